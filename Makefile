@@ -1,0 +1,56 @@
+# fapmuscle: `make demo` runs the main job, `make test` runs every test. Both set up first.
+PY       := /usr/bin/python3
+BUILD    := build
+JOBS     ?= 2
+CMAKE_FLAGS := -DPython_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: setup build test test-native test-python test-blender test-sanitize test-fuzz bench demo zip clean format
+
+setup:
+	@scripts/setup.sh
+
+build: setup
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null
+	cmake --build $(BUILD) -j$(JOBS)
+
+test: build test-native test-python test-blender test-sanitize test-fuzz
+	@echo "make test: all suites passed"
+
+test-native:
+	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+test-python:
+	$(PY) -m pytest -q tests/python
+
+test-blender:
+	$(PY) blender_tests/run.py
+
+# The core's tests again, under AddressSanitizer and UndefinedBehaviorSanitizer.
+test-sanitize:
+	cmake -S . -B $(BUILD)-asan -DFAPMUSCLE_SANITIZE=ON -DFAPMUSCLE_PYTHON=OFF -DFAPMUSCLE_BENCH=OFF \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+	cmake --build $(BUILD)-asan -j$(JOBS)
+	cd $(BUILD)-asan && ctest --output-on-failure -j$(JOBS)
+
+# The decoder's libFuzzer target, for a bounded time.
+test-fuzz:
+	cmake -S . -B $(BUILD)-fuzz -DCMAKE_CXX_COMPILER=clang++ -DFAPMUSCLE_FUZZ=ON -DFAPMUSCLE_PYTHON=OFF \
+	  -DFAPMUSCLE_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+	cmake --build $(BUILD)-fuzz -j$(JOBS) --target fap_decode_fuzz
+	native/fuzz/run_fuzz.sh $(BUILD)-fuzz/fap_decode_fuzz
+
+bench: build
+	$(BUILD)/fap_decode_bench
+	$(PY) native/bench/fap_decode_vs_python.py
+
+demo: build
+	bin/fapmuscle demo --out out
+
+zip: build
+	$(PY) scripts/make_zip.py
+
+format:
+	clang-format -i native/*/*.cpp native/*/*.h
+
+clean:
+	rm -rf $(BUILD) $(BUILD)-asan $(BUILD)-fuzz addon/fapmuscle/_core*.so out

@@ -1,0 +1,1 @@
+"""Everything that uses bpy lives in this sub-package."""

@@ -1,0 +1,45 @@
+"""The differences between Blender 3.4 and 4.x/5.x behind one small module."""
+
+import bpy
+
+VERSION = bpy.app.version
+
+
+def temp_override(context, **kwargs):
+    """context.temp_override exists from 3.2; dict overrides are gone in 4.0."""
+    return context.temp_override(**kwargs)
+
+
+def action_fcurves(action, id_data=None):
+    """The F-curve collection of `action` for `id_data`: slotted actions (4.4+) keep them on a
+    channelbag, older ones on Action.fcurves (removed in 5.0)."""
+    if hasattr(action, "fcurves") and VERSION < (5, 0, 0):
+        return action.fcurves
+    slot = None
+    if id_data is not None and id_data.animation_data is not None:
+        slot = getattr(id_data.animation_data, "action_slot", None)
+    if slot is None:
+        slot = action.slots[0] if len(action.slots) else action.slots.new(id_type="KEY", name="Key")
+    layer = action.layers[0] if len(action.layers) else action.layers.new("Layer")
+    strip = layer.strips[0] if len(layer.strips) else layer.strips.new(type="KEYFRAME")
+    bag = strip.channelbag(slot, ensure=True)
+    return bag.fcurves
+
+
+def import_obj(filepath, **kwargs):
+    """OBJ import: the C++ importer (wm.obj_import) from 3.3, the Python one before."""
+    if hasattr(bpy.ops.wm, "obj_import"):
+        return bpy.ops.wm.obj_import(filepath=filepath, **kwargs)
+    return bpy.ops.import_scene.obj(filepath=filepath, **kwargs)
+
+
+def export_obj(filepath, **kwargs):
+    if hasattr(bpy.ops.wm, "obj_export"):
+        return bpy.ops.wm.obj_export(filepath=filepath, **kwargs)
+    return bpy.ops.export_scene.obj(filepath=filepath, **kwargs)
+
+
+def import_ply(filepath):
+    if VERSION >= (4, 0, 0) and hasattr(bpy.ops.wm, "ply_import"):
+        return bpy.ops.wm.ply_import(filepath=filepath)
+    return bpy.ops.import_mesh.ply(filepath=filepath)

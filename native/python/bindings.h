@@ -1,0 +1,10 @@
+// Each area of the core adds its bindings to the one module `_core` from its own file.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace fapmuscle::bind {
+void bind_table(pybind11::module_& m);  // bind_table.cpp
+void bind_fap(pybind11::module_& m);    // bind_fap.cpp
+void bind_rig(pybind11::module_& m);    // bind_rig.cpp
+}  // namespace fapmuscle::bind

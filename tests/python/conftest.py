@@ -1,0 +1,25 @@
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SHARED = Path(os.environ.get("FAPMUSCLE_SHARED", ROOT.parent / "shared"))
+sys.path.insert(0, str(ROOT / "addon"))
+sys.path.insert(0, str(ROOT / "sample_scenes"))
+
+
+@pytest.fixture(scope="session")
+def core():
+    from fapmuscle.core import _core
+
+    return _core
+
+
+@pytest.fixture(scope="session")
+def shared_data():
+    d = SHARED / "data"
+    if not d.exists():
+        pytest.skip(f"{d} is absent (tests read ../shared/data beside the checkout)")
+    return d
