@@ -7,4 +7,5 @@ namespace fapmuscle::bind {
 void bind_table(pybind11::module_& m);  // bind_table.cpp
 void bind_fap(pybind11::module_& m);    // bind_fap.cpp
 void bind_rig(pybind11::module_& m);    // bind_rig.cpp
+void bind_bake(pybind11::module_& m);   // bind_bake.cpp
 }  // namespace fapmuscle::bind

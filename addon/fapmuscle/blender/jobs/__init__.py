@@ -1,0 +1,1 @@
+"""Jobs the command line runs inside headless Blender (see cli/blender_run.py)."""

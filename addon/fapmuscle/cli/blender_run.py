@@ -1,0 +1,41 @@
+"""Runs a job inside headless Blender: `run_job(name, **kwargs)` starts
+`blender -b --factory-startup --python-exit-code 1 --python in_blender.py -- NAME JSON`, which enables
+the add-on from this checkout and calls fapmuscle.blender.jobs.NAME.main(**kwargs).
+A FapmuscleError inside Blender comes back as one (exit status 2 there)."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from ..errors import FapmuscleError
+
+HERE = Path(__file__).resolve().parent
+ERROR_TAG = "FAPMUSCLE-ERROR: "
+
+
+def blender_binary():
+    exe = os.environ.get("FAPMUSCLE_BLENDER") or shutil.which("blender")
+    if not exe:
+        raise FapmuscleError("Blender is not installed (apt-get install blender, or set FAPMUSCLE_BLENDER)")
+    return exe
+
+
+def run_job(name, quiet=True, **kwargs):
+    cmd = [blender_binary(), "-b", "--factory-startup", "--python-exit-code", "1",
+           "--python", str(HERE / "in_blender.py"), "--", name, json.dumps(kwargs)]
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    errors = [l[len(ERROR_TAG):] for l in proc.stdout.splitlines() if l.startswith(ERROR_TAG)]
+    if errors:
+        raise FapmuscleError(errors[-1])
+    if proc.returncode != 0:
+        sys.stderr.write(proc.stdout)
+        raise FapmuscleError(f"Blender job '{name}' failed (exit status {proc.returncode}); its log is above")
+    if not quiet:
+        sys.stdout.write(proc.stdout)
+    for line in proc.stdout.splitlines():
+        if line.startswith("FAPMUSCLE-OUT: "):
+            print(line[len("FAPMUSCLE-OUT: "):])
+    return 0

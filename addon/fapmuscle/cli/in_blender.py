@@ -1,0 +1,28 @@
+"""Inside Blender: enable the add-on from the checkout and run fapmuscle.blender.jobs.NAME.main().
+Lines the job prints with the prefix `FAPMUSCLE-OUT: ` are passed through to the user."""
+
+import importlib
+import json
+import sys
+import traceback
+from pathlib import Path
+
+import addon_utils
+
+ADDON_PARENT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ADDON_PARENT))
+name, kwargs = sys.argv[sys.argv.index("--") + 1:][:2]
+if addon_utils.enable("fapmuscle", default_set=True, handle_error=None) is None:
+    print("FAPMUSCLE-ERROR: the fapmuscle add-on could not be enabled from " + str(ADDON_PARENT))
+    sys.exit(2)
+
+from fapmuscle.errors import FapmuscleError  # noqa: E402
+
+try:
+    importlib.import_module(f"fapmuscle.blender.jobs.{name}").main(**json.loads(kwargs))
+except FapmuscleError as exc:
+    print(f"FAPMUSCLE-ERROR: {exc}")
+    sys.exit(2)
+except Exception:
+    traceback.print_exc()
+    sys.exit(1)
