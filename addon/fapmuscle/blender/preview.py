@@ -1,0 +1,77 @@
+"""Live FAP preview: when a FAP slider changes (update callback) or the frame changes (animated
+sliders fire no update callbacks), evaluate the native rig and write the "FAP Preview" shape key."""
+
+import bpy
+
+from ..errors import FapmuscleError
+from . import rig_store
+
+_busy = set()
+_last_error = {}
+
+
+def evaluate(obj):
+    """Evaluate the rig at the object's current FAP values and write the preview keys."""
+    rig = rig_store.face_rig(obj)
+    faps, viseme, expression = rig_store.frame_values(obj)
+    positions = rig.evaluate(faps, viseme, expression)
+    rig_store.apply_positions(obj, positions)
+    return positions
+
+
+def update(obj):
+    """evaluate() for a live-preview object; errors are printed once per message, not raised
+    (this runs inside property callbacks and frame handlers)."""
+    if not rig_store.is_rigged(obj) or not obj.fapmuscle.preview or obj.name_full in _busy:
+        return False
+    _busy.add(obj.name_full)
+    try:
+        evaluate(obj)
+        _last_error.pop(obj.name_full, None)
+        return True
+    except (FapmuscleError, ValueError, RuntimeError) as exc:
+        if _last_error.get(obj.name_full) != str(exc):
+            _last_error[obj.name_full] = str(exc)
+            print(f"fapmuscle preview of '{obj.name}': {exc}")
+        return False
+    finally:
+        _busy.discard(obj.name_full)
+
+
+def last_error(obj):
+    return _last_error.get(obj.name_full)
+
+
+def on_faps_changed(obj):
+    update(obj)
+
+
+def on_preview_toggled(obj):
+    if obj.fapmuscle.preview:
+        update(obj)
+
+
+def _animated(obj):
+    ad = obj.animation_data
+    return ad is not None and (ad.action is not None or len(ad.drivers) or len(ad.nla_tracks))
+
+
+@bpy.app.handlers.persistent
+def _frame_changed(scene, depsgraph=None):
+    for obj in scene.objects:
+        if obj.type == "MESH" and obj.fapmuscle.is_rig and obj.fapmuscle.preview and _animated(obj):
+            update(obj)
+
+
+CLASSES = ()
+REGISTER_ORDER = 60
+
+
+def register_extra():
+    if _frame_changed not in bpy.app.handlers.frame_change_post:
+        bpy.app.handlers.frame_change_post.append(_frame_changed)
+
+
+def unregister_extra():
+    if _frame_changed in bpy.app.handlers.frame_change_post:
+        bpy.app.handlers.frame_change_post.remove(_frame_changed)

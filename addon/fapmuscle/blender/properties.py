@@ -1,0 +1,195 @@
+"""The rig's data, stored in the .blend on the face object as `obj.fapmuscle` (FAPMUSCLE_PG_rig).
+
+Coordinates stored here are in the face object's LOCAL mesh space (they follow the object when it
+moves); muscles are in the rig's face axes (see rig_store.face_matrix). `obj.fapmuscle.faps` holds
+one animatable FloatProperty per low-level FAP, generated from _core.fap_table() so the table is
+read, not retyped: keyframe `fapmuscle.faps.open_jaw` on the object to animate FAP 3."""
+
+import bpy
+from bpy.props import (
+    BoolProperty,
+    CollectionProperty,
+    EnumProperty,
+    FloatProperty,
+    FloatVectorProperty,
+    IntProperty,
+    PointerProperty,
+    StringProperty,
+)
+
+from ..core import _core
+
+REGISTER_ORDER = 10
+
+PART_NAMES = ("eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue")
+PIVOT_NAMES = ("jaw_pivot", "eye_center_l", "eye_center_r")
+FORWARD_ITEMS = [
+    ("AUTO", "Auto", "Find the direction the face looks along from the mesh itself"),
+    ("-Y", "-Y", "The face looks along -Y (Blender's front view looks at it)"),
+    ("+Y", "+Y", "The face looks along +Y"),
+    ("-X", "-X", "The face looks along -X"),
+    ("+X", "+X", "The face looks along +X"),
+    ("-Z", "-Z", "The face looks along -Z (down)"),
+    ("+Z", "+Z", "The face looks along +Z (up; a Y-up file imported without axis conversion)"),
+]
+FAP_TABLE = _core.fap_table()
+LOW_LEVEL_FAPS = [f for f in FAP_TABLE if f["kind"] != "high_level"]
+
+
+def _touch(self, context):
+    from . import rig_store
+
+    rig_store.touch(self.id_data)
+
+
+def _faps_changed(self, context):
+    from . import preview
+
+    preview.on_faps_changed(self.id_data)
+
+
+def _preview_toggled(self, context):
+    from . import preview
+
+    preview.on_preview_toggled(self.id_data)
+
+
+def _is_mesh(self, obj):
+    return obj.type == "MESH" and obj != self.id_data
+
+
+def _is_empty(self, obj):
+    return obj.type == "EMPTY"
+
+
+class FAPMUSCLE_PG_feature_point(bpy.types.PropertyGroup):
+    # `name` (from PropertyGroup) mirrors fdp so collection["2.1"] works
+    fdp: StringProperty(name="FDP", description="MPEG-4 feature point id, e.g. 2.1")
+    vertex: IntProperty(name="Vertex", default=-1, min=-1,
+                        description="Skin vertex index the point sits on (-1: off the skin)")
+    co: FloatVectorProperty(name="Location", size=3, subtype="XYZ", update=_touch,
+                            description="Position in the face object's local space")
+    confidence: FloatProperty(name="Confidence", min=0.0, max=1.0, default=1.0,
+                              description="How sure detection was (1 = given or placed by hand)")
+    object: StringProperty(name="Object", default="skin",
+                           description="'skin' or the part the point lies on (eyeball_l, ...)")
+
+
+class FAPMUSCLE_PG_region(bpy.types.PropertyGroup):
+    # `name` is the region name from _core.REGIONS
+    k_s: FloatProperty(name="Stretch k_s", min=0.0, soft_max=10.0, default=1.0, update=_touch,
+                       description="Spring constant of the edge stretch term E_s")
+    k_d: FloatProperty(name="Distortion k_d", min=0.0, soft_max=10.0, default=1.0, update=_touch,
+                       description="Spring constant of the anti-distortion term E_d (quad diagonals)")
+    k_b: FloatProperty(name="Bending k_b", min=0.0, soft_max=10.0, default=1.0, update=_touch,
+                       description="Spring constant of the anti-bending term E_b (virtual threads)")
+    rest_scale: FloatProperty(name="Rest scale", min=0.01, soft_min=0.5, soft_max=1.5, default=1.0,
+                              update=_touch, description="Scale of the springs' rest lengths")
+    muscle_gain: FloatProperty(name="Muscle gain", min=0.0, soft_max=4.0, default=1.0, update=_touch,
+                               description="Multiplies the pull of the muscles inserted in this region")
+
+
+class FAPMUSCLE_PG_muscle(bpy.types.PropertyGroup):
+    """One muscle vector as built (face axes); `edited` marks the user's override."""
+    fap: IntProperty(name="FAP", description="FAP number driving this muscle vector")
+    v1: FloatVectorProperty(name="Attachment v1", size=3, subtype="XYZ", update=_touch)
+    v2: FloatVectorProperty(name="Insertion v2", size=3, subtype="XYZ", update=_touch)
+    phi: FloatProperty(name="Zone angle", subtype="ANGLE", min=0.0, max=3.14159, update=_touch,
+                       description="The whole angle of the muscle's cone of influence")
+    rs: FloatProperty(name="Falloff start", min=0.0, update=_touch,
+                      description="Distance from v1 where the pull peaks")
+    rf: FloatProperty(name="Falloff end", min=0.0, update=_touch,
+                      description="Distance from v1 beyond which the muscle has no effect")
+    k: FloatProperty(name="Gain", min=0.0, soft_max=4.0, default=1.0, update=_touch,
+                     description="The muscle's own gain (elasticity k of eq. 1)")
+    edited: BoolProperty(name="Edited", default=False,
+                         description="Set when the user changed this muscle: kept on rebuild")
+
+
+def _faps_annotations():
+    ann = {}
+    for f in LOW_LEVEL_FAPS:
+        lo, hi = f["range"]
+        ann[f["name"]] = FloatProperty(
+            name=f["name"].replace("_", " "), default=0.0, soft_min=float(lo), soft_max=float(hi),
+            update=_faps_changed, options={"ANIMATABLE"},
+            description=f"FAP {f['number']} in {f['unit']} units ({f['group_name']})")
+    ann["viseme_select1"] = IntProperty(name="Viseme 1", min=0, max=14, update=_faps_changed)
+    ann["viseme_select2"] = IntProperty(name="Viseme 2", min=0, max=14, update=_faps_changed)
+    ann["viseme_blend"] = FloatProperty(name="Viseme blend", min=0.0, max=63.0,
+                                        update=_faps_changed,
+                                        description="0 = viseme 1 only, 63 = viseme 2 only")
+    ann["expression_select1"] = IntProperty(name="Expression 1", min=0, max=6, update=_faps_changed)
+    ann["expression_select2"] = IntProperty(name="Expression 2", min=0, max=6, update=_faps_changed)
+    ann["expression_intensity1"] = FloatProperty(name="Intensity 1", min=0.0, max=63.0,
+                                                 update=_faps_changed)
+    ann["expression_intensity2"] = FloatProperty(name="Intensity 2", min=0.0, max=63.0,
+                                                 update=_faps_changed)
+    return ann
+
+
+FAPMUSCLE_PG_faps = type("FAPMUSCLE_PG_faps", (bpy.types.PropertyGroup,), {
+    "__annotations__": _faps_annotations(),
+    "__doc__": "One animatable value per MPEG-4 FAP (low-level FAPs by their table name) plus "
+               "the viseme and expression pickers.",
+})
+
+
+def _rig_annotations():
+    ann = {
+        "is_rig": BoolProperty(name="Is rig", default=False),
+        "forward": EnumProperty(name="Face looks along", items=FORWARD_ITEMS, default="AUTO",
+                                update=_touch,
+                                description="Which world axis the face looks along"),
+        # world -> face axes rotation (row-major 3x3) found at detection or build time
+        "face_rotation": FloatVectorProperty(size=9, default=(1, 0, 0, 0, 1, 0, 0, 0, 1),
+                                             update=_touch),
+        "feature_points": CollectionProperty(type=FAPMUSCLE_PG_feature_point),
+        "active_point": IntProperty(default=0),
+        "regions": CollectionProperty(type=FAPMUSCLE_PG_region),
+        "active_region": IntProperty(default=0),
+        "solver_json": StringProperty(default="", update=_touch,
+                                      description="RigSettings.to_dict() without the regions"),
+        "muscles": CollectionProperty(type=FAPMUSCLE_PG_muscle),
+        "active_muscle": IntProperty(default=-1, min=-1),
+        "faps": PointerProperty(type=FAPMUSCLE_PG_faps),
+        "preview": BoolProperty(name="Live preview", default=True, update=_preview_toggled,
+                                description="Deform the mesh through the core as FAPs change"),
+        "show_points": BoolProperty(name="Feature points", default=True),
+        "show_muscles": BoolProperty(name="Muscles", default=True),
+        "had_shape_keys": BoolProperty(default=False),
+        "owned_objects": StringProperty(default="",
+                                        description="Names of the empties the rig created"),
+        "rig_token": StringProperty(default="", description="Changes whenever the rig changes"),
+        "vertex_count": IntProperty(default=0, description="Skin vertices when the rig was built"),
+        "report": StringProperty(default="", description="The last check's findings (JSON)"),
+    }
+    for name in PART_NAMES:
+        ann[name] = PointerProperty(type=bpy.types.Object, poll=_is_mesh, update=_touch,
+                                    name=name.replace("_", " ").title())
+    for name in PIVOT_NAMES:
+        ann[name] = PointerProperty(type=bpy.types.Object, poll=_is_empty, update=_touch,
+                                    name=name.replace("_", " ").title())
+    return ann
+
+
+FAPMUSCLE_PG_rig = type("FAPMUSCLE_PG_rig", (bpy.types.PropertyGroup,), {
+    "__annotations__": _rig_annotations(),
+    "__doc__": "Everything the rig needs, saved in the .blend with the face object.",
+})
+
+CLASSES = (
+    FAPMUSCLE_PG_feature_point,
+    FAPMUSCLE_PG_region,
+    FAPMUSCLE_PG_muscle,
+    FAPMUSCLE_PG_faps,
+    FAPMUSCLE_PG_rig,
+)
+
+
+def register_extra():
+    bpy.types.Object.fapmuscle = PointerProperty(type=FAPMUSCLE_PG_rig)
+
+
+def unregister_extra():
+    del bpy.types.Object.fapmuscle
