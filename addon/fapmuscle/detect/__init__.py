@@ -1,0 +1,9 @@
+"""Feature-point detection on arbitrary face meshes (numpy only, no bpy, no native module).
+
+check_mesh: what is wrong with a mesh, in plain words. find_face_frame: the rotation into
+Blender's face frame. detect_feature_points: the MPEG-4 feature points the FAPs need, with a
+confidence each. cut_mouth: open joined lips along the detected lip line."""
+
+from .frame import find_face_frame
+
+__all__ = ["find_face_frame"]
