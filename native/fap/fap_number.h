@@ -1,0 +1,37 @@
+// Number parsing for the FAP readers: an integer fast path, std::from_chars for the rest.
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+
+namespace fapmuscle {
+
+/// Parses [b, e) as a finite decimal number (optional sign, integer or decimal, exponent).
+/// Returns false for anything else, including "inf", "nan" and out-of-range values.
+inline bool parse_number(const char* b, const char* e, double& out) {
+  const char* p = b;
+  bool neg = false;
+  if (p < e && (*p == '-' || *p == '+')) {
+    neg = *p == '-';
+    ++p;
+  }
+  const char* digits = p;
+  std::uint64_t v = 0;
+  // Up to 18 digits cannot overflow 64 bits; most FAP values are short integers.
+  while (p < e && p - digits < 18 && static_cast<unsigned>(*p - '0') < 10u) {
+    v = v * 10 + static_cast<unsigned>(*p - '0');
+    ++p;
+  }
+  if (p == e && p > digits) {
+    out = neg ? -static_cast<double>(v) : static_cast<double>(v);
+    return true;
+  }
+  // from_chars takes no leading '+' and parses "inf"/"nan": strip the one, reject the other.
+  const char* s = (b < e && *b == '+') ? b + 1 : b;
+  if (s == e || *s == '+' || (s != b && *s == '-')) return false;
+  auto r = std::from_chars(s, e, out, std::chars_format::general);
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(out);
+}
+
+}  // namespace fapmuscle
