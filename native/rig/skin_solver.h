@@ -25,6 +25,11 @@ struct SkinSettings {
   double data_weight = 1.0;  ///< pull of a muscle-driven vertex toward its muscle target
   int max_iterations = 10;   ///< local/global iterations per frame
   double tolerance = 1e-4;   ///< stop when the largest step / mesh scale falls below this
+  /// Free-set restriction (the main speed win on big meshes). 0: every vertex that is not pinned
+  /// is solved. > 0: only vertices within this surface distance (x the rest bounding-box
+  /// diagonal) of a vertex with weight > 0 are solved; the others are held at their target, like
+  /// pinned ones (so pass a target for every vertex, e.g. rest + jaw/head motion).
+  double free_radius = 0.0;
 };
 
 /// The skin of a face: neutral positions and polygons (quads kept as quads).
@@ -38,6 +43,8 @@ struct SolveReport {
   double energy = 0.0;  ///< final skin energy (eq. 4-6 summed, weighted)
 };
 
+class MeshTopology;
+
 /// A virtual thread triple (eq. 6): three consecutive vertices along a muscle's direction.
 using Thread = std::array<int, 3>;
 
@@ -49,16 +56,43 @@ class SkinSolver {
   SkinSolver(const SkinMesh& mesh, const Eigen::VectorXi& region, const Eigen::VectorXd& weight,
              const std::vector<int>& pinned, const std::vector<Thread>& threads,
              const SkinSettings& settings);
+  /// The same, reusing a topology already built from mesh (it must be; saves the rebuild).
+  SkinSolver(std::shared_ptr<const MeshTopology> topology, const SkinMesh& mesh,
+             const Eigen::VectorXi& region, const Eigen::VectorXd& weight,
+             const std::vector<int>& pinned, const std::vector<Thread>& threads,
+             const SkinSettings& settings);
   ~SkinSolver();
   SkinSolver(SkinSolver&&) noexcept;
 
   /// target: #V by 3 muscle/DPA targets (read where weight > 0 or pinned).
   /// x: in: warm start (e.g. previous frame); out: minimiser. Thread-safe per instance.
+  /// Pinned and held vertices are set to their target exactly. A vertex that no spring or data
+  /// term ties to a pinned or weighted vertex (e.g. an undriven separate component) is held at its
+  /// target too. SolveReport::energy covers the terms that touch a solved vertex plus all data
+  /// terms. Throws std::invalid_argument on a size mismatch.
   SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x) const;
+
+  /// Scratch buffers for solve(): keep one per thread to make repeated solves allocation-free.
+  struct Workspace {
+    std::vector<double> rhs, base, scratch;
+  };
+  SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x,
+                    Workspace& workspace) const;
 
   /// The full energy (skin terms + data terms) and its gradient, for tests.
   double energy(const Eigen::Ref<const MatX3>& target, const Eigen::Ref<const MatX3>& x,
                 MatX3* gradient = nullptr) const;
+
+  int vertex_count() const;
+  /// Number of vertices the solve moves (not pinned, not held by free_radius or lack of support).
+  int free_count() const;
+  /// Is v solved (false: pinned or held at its target)?
+  bool is_free(int v) const;
+  /// Nonzeros of the Cholesky factor (cost of one global step is proportional to it).
+  long factor_nonzeros() const;
+  const MeshTopology& topology() const;
+  /// Mean rest edge length: data terms are divided by its square so constants are scale-free.
+  double edge_scale() const;
 
  private:
   struct Impl;

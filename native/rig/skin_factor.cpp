@@ -1,0 +1,76 @@
+#include "rig/skin_factor.h"
+
+#include <Eigen/SparseCholesky>
+#include <stdexcept>
+#include <string>
+
+namespace fapmuscle::skin {
+
+Ldlt3::Ldlt3(const Eigen::SparseMatrix<double>& k) {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(k);
+  if (ldlt.info() != Eigen::Success)
+    throw std::runtime_error("skin solver: the system matrix could not be factored");
+  const auto& d = ldlt.vectorD();
+  const int n = static_cast<int>(k.rows());
+  diag_inv_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!(d[i] > 0.0))
+      throw std::runtime_error("skin solver: the system matrix is not positive definite (pivot " +
+                               std::to_string(i) + ")");
+    diag_inv_[i] = 1.0 / d[i];
+  }
+  const auto& perm = ldlt.permutationP().indices();
+  perm_.assign(perm.data(), perm.data() + n);
+
+  const Eigen::SparseMatrix<double>& l = ldlt.matrixL().nestedExpression();
+  col_start_.assign(n + 1, 0);
+  row_.reserve(l.nonZeros());
+  value_.reserve(l.nonZeros());
+  for (int j = 0; j < n; ++j) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
+      if (it.row() > j) {  // the unit diagonal is implicit
+        row_.push_back(static_cast<int>(it.row()));
+        value_.push_back(it.value());
+      }
+    col_start_[j + 1] = static_cast<int>(row_.size());
+  }
+}
+
+void Ldlt3::solve_in_place(double* b, double* y) const {
+  const int n = size();
+  // y = P b
+  for (int i = 0; i < n; ++i) {
+    double* yi = y + 3 * perm_[i];
+    yi[0] = b[3 * i], yi[1] = b[3 * i + 1], yi[2] = b[3 * i + 2];
+  }
+  // L y' = y (column-oriented forward substitution)
+  for (int j = 0; j < n; ++j) {
+    const double y0 = y[3 * j], y1 = y[3 * j + 1], y2 = y[3 * j + 2];
+    for (int k = col_start_[j]; k < col_start_[j + 1]; ++k) {
+      double* yr = y + 3 * row_[k];
+      const double v = value_[k];
+      yr[0] -= v * y0, yr[1] -= v * y1, yr[2] -= v * y2;
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    const double s = diag_inv_[j];
+    y[3 * j] *= s, y[3 * j + 1] *= s, y[3 * j + 2] *= s;
+  }
+  // L^T z = y (backward, dot products down each column)
+  for (int j = n - 1; j >= 0; --j) {
+    double s0 = y[3 * j], s1 = y[3 * j + 1], s2 = y[3 * j + 2];
+    for (int k = col_start_[j]; k < col_start_[j + 1]; ++k) {
+      const double* yr = y + 3 * row_[k];
+      const double v = value_[k];
+      s0 -= v * yr[0], s1 -= v * yr[1], s2 -= v * yr[2];
+    }
+    y[3 * j] = s0, y[3 * j + 1] = s1, y[3 * j + 2] = s2;
+  }
+  // x = P^-1 z
+  for (int i = 0; i < n; ++i) {
+    const double* yi = y + 3 * perm_[i];
+    b[3 * i] = yi[0], b[3 * i + 1] = yi[1], b[3 * i + 2] = yi[2];
+  }
+}
+
+}  // namespace fapmuscle::skin

@@ -1,0 +1,31 @@
+// A sparse LDL^T factorisation (Eigen's, AMD-ordered) solved for 3 interleaved right-hand sides.
+#pragma once
+
+#include <Eigen/SparseCore>
+#include <vector>
+
+namespace fapmuscle::skin {
+
+/// Factors a sparse SPD matrix once; solve_in_place() then solves K X = B for a #n by 3 row-major
+/// B in one pass over the factor (Eigen's own solve walks the factor once per column).
+class Ldlt3 {
+ public:
+  Ldlt3() = default;
+  /// Throws std::runtime_error if k is not positive definite.
+  explicit Ldlt3(const Eigen::SparseMatrix<double>& k);
+
+  int size() const { return static_cast<int>(diag_inv_.size()); }
+  long factor_nonzeros() const { return static_cast<long>(value_.size()); }
+
+  /// b: size() x 3 row-major values in, solution out. scratch: at least 3 * size() doubles.
+  void solve_in_place(double* b, double* scratch) const;
+
+ private:
+  std::vector<int> perm_;       // row i of K is row perm_[i] of the permuted system
+  std::vector<int> col_start_;  // strictly lower factor L, compressed columns
+  std::vector<int> row_;
+  std::vector<double> value_;
+  std::vector<double> diag_inv_;  // 1 / D
+};
+
+}  // namespace fapmuscle::skin

@@ -1,0 +1,442 @@
+// Local/global (projective dynamics) minimisation of the skin energy, see skin_terms.h.
+//
+// Each elastic term w/2 (|A p| - r)^2 equals min over |q| = r of w/2 |A p - q|^2, so the energy is
+// minimised by alternating: local step, q = A p rescaled to length r (per term, closed form);
+// global step, minimise sum w/2 |A p - q|^2 + data terms over the solved vertices, a linear system
+// whose matrix K = sum w A^T A + M does not depend on p: it is factored once in the constructor.
+// Every iteration cannot increase the energy, and warm-starting from the previous frame means few
+// iterations are needed when the face moves a little between frames.
+#include "rig/skin_solver.h"
+
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "rig/mesh_topology.h"
+#include "rig/skin_factor.h"
+#include "rig/skin_terms.h"
+#include "rig/surface_distance.h"
+
+namespace fapmuscle {
+
+using skin::Vec3;
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
+
+struct Spring {  // w/2 (|p_a - p_b| - r)^2
+  int a, b;
+  double w, r;
+  Vec3 dir;  // rest direction, the local step's fallback when p_a == p_b
+};
+
+struct Bend {  // w/2 (|p_a - 2 p_b + p_c| - r)^2
+  int a, b, c;
+  double w, r;
+  Vec3 dir;
+};
+
+enum Status : char { kFree = 0, kPinned = 1, kHeld = 2 };
+
+void check_inputs(const SkinMesh& mesh, const Eigen::VectorXi& region,
+                  const Eigen::VectorXd& weight, const std::vector<int>& pinned,
+                  const std::vector<Thread>& threads, const SkinSettings& settings) {
+  const int n = static_cast<int>(mesh.rest.rows());
+  if (region.size() != n)
+    fail("skin solver: " + std::to_string(region.size()) + " region ids for " + std::to_string(n) +
+         " vertices");
+  if (weight.size() != n)
+    fail("skin solver: " + std::to_string(weight.size()) + " weights for " + std::to_string(n) +
+         " vertices");
+  for (int v = 0; v < n; ++v) {
+    if (region[v] < 0 || region[v] >= kNumRegions)
+      fail("skin solver: vertex " + std::to_string(v) + " has region id " +
+           std::to_string(region[v]) + ", expected 0.." + std::to_string(kNumRegions - 1));
+    if (!(weight[v] >= 0.0) || !std::isfinite(weight[v]))
+      fail("skin solver: vertex " + std::to_string(v) + " has weight " + std::to_string(weight[v]) +
+           ", expected a finite value >= 0");
+  }
+  for (size_t i = 0; i < pinned.size(); ++i)
+    if (pinned[i] < 0 || pinned[i] >= n)
+      fail("skin solver: pinned[" + std::to_string(i) + "] = " + std::to_string(pinned[i]) +
+           " out of range [0, " + std::to_string(n) + ")");
+  for (size_t t = 0; t < threads.size(); ++t) {
+    const Thread& th = threads[t];
+    for (int v : th)
+      if (v < 0 || v >= n)
+        fail("skin solver: thread " + std::to_string(t) + " vertex " + std::to_string(v) +
+             " out of range [0, " + std::to_string(n) + ")");
+    if (th[0] == th[1] || th[1] == th[2] || th[0] == th[2])
+      fail("skin solver: thread " + std::to_string(t) + " (" + std::to_string(th[0]) + ", " +
+           std::to_string(th[1]) + ", " + std::to_string(th[2]) + ") repeats a vertex");
+  }
+  for (int r = 0; r < kNumRegions; ++r) {
+    const RegionSkin& s = settings.regions[r];
+    if (!(s.k_s >= 0 && s.k_d >= 0 && s.k_b >= 0 && std::isfinite(s.k_s + s.k_d + s.k_b)))
+      fail(std::string("skin settings: region ") + kRegionNames[r] +
+           ": spring constants must be finite and >= 0");
+    if (!(s.rest_scale > 0) || !std::isfinite(s.rest_scale))
+      fail(std::string("skin settings: region ") + kRegionNames[r] + ": rest_scale must be > 0");
+  }
+  if (!(settings.data_weight >= 0) || !std::isfinite(settings.data_weight))
+    fail("skin settings: data_weight must be finite and >= 0");
+  if (settings.max_iterations < 1) fail("skin settings: max_iterations must be >= 1");
+  if (!(settings.tolerance >= 0)) fail("skin settings: tolerance must be >= 0");
+  if (!(settings.free_radius >= 0)) fail("skin settings: free_radius must be >= 0");
+}
+
+int find_root(std::vector<int>& parent, int v) {
+  while (parent[v] != v) v = parent[v] = parent[parent[v]];
+  return v;
+}
+
+}  // namespace
+
+struct SkinSolver::Impl {
+  int n = 0;
+  double diagonal = 1.0;    // rest bounding-box diagonal: the tolerance's length unit
+  double edge_scale = 1.0;  // mean rest edge length: the data terms' length unit
+  std::shared_ptr<const MeshTopology> topology;
+  std::vector<Spring> springs;  // [0, active_springs) touch a free vertex
+  std::vector<Bend> bends;      // [0, active_bends) touch a free vertex
+  size_t active_springs = 0, active_bends = 0;
+  std::vector<double> mass;        // #V data-term weights m_i (already scale-normalised)
+  std::vector<int> data_vertices;  // vertices with m_i > 0
+  std::vector<char> status;        // #V Status
+  std::vector<int> free_index;     // #V row in the system, -1 for pinned/held
+  std::vector<int> free_vertices, fixed_vertices;
+  // K's free-by-fixed block, row-compressed: rhs_i -= sum value * target[vertex].
+  std::vector<int> coupling_start, coupling_vertex;
+  std::vector<double> coupling_value;
+  skin::Ldlt3 factor;
+  int max_iterations = 10;
+  double tolerance = 1e-4;
+
+  void build(const SkinMesh& mesh, const Eigen::VectorXi& region, const Eigen::VectorXd& weight,
+             const std::vector<int>& pinned, const std::vector<Thread>& threads,
+             const SkinSettings& settings);
+  void build_terms(const SkinMesh& mesh, const Eigen::VectorXi& region,
+                   const std::vector<Thread>& threads, const SkinSettings& settings);
+  void choose_free_set(const SkinMesh& mesh, const Eigen::VectorXd& weight,
+                       const std::vector<int>& pinned, const SkinSettings& settings);
+  void assemble_and_factor();
+  double active_energy(const Eigen::Ref<const MatX3>& target,
+                       const Eigen::Ref<const MatX3>& x) const;
+};
+
+void SkinSolver::Impl::build(const SkinMesh& mesh, const Eigen::VectorXi& region,
+                             const Eigen::VectorXd& weight, const std::vector<int>& pinned,
+                             const std::vector<Thread>& threads, const SkinSettings& settings) {
+  n = static_cast<int>(mesh.rest.rows());
+  max_iterations = settings.max_iterations;
+  tolerance = settings.tolerance;
+  if (n > 0) {
+    diagonal = (mesh.rest.colwise().maxCoeff() - mesh.rest.colwise().minCoeff()).norm();
+    if (!(diagonal > 0)) diagonal = 1.0;
+  }
+  double total = 0;
+  for (const auto& e : topology->edges())
+    total += (mesh.rest.row(e[0]) - mesh.rest.row(e[1])).norm();
+  edge_scale = topology->edges().empty() ? diagonal : total / topology->edges().size();
+
+  build_terms(mesh, region, threads, settings);
+  mass.assign(n, 0.0);
+  const double unit = settings.data_weight / (edge_scale * edge_scale);
+  for (int v = 0; v < n; ++v) {
+    mass[v] = unit * weight[v];
+    if (mass[v] > 0) data_vertices.push_back(v);
+  }
+  choose_free_set(mesh, weight, pinned, settings);
+  assemble_and_factor();
+}
+
+// Stretch springs on edges, diagonal springs on quads, bend terms on threads. A term's constants
+// are the mean of its vertices' region constants; terms with k = 0 are dropped.
+void SkinSolver::Impl::build_terms(const SkinMesh& mesh, const Eigen::VectorXi& region,
+                                   const std::vector<Thread>& threads,
+                                   const SkinSettings& settings) {
+  const auto& regs = settings.regions;
+  auto add_springs = [&](const std::vector<std::array<int, 2>>& pairs, double RegionSkin::*k) {
+    for (const auto& e : pairs) {
+      const RegionSkin &ra = regs[region[e[0]]], &rb = regs[region[e[1]]];
+      const double ke = 0.5 * (ra.*k + rb.*k);
+      if (ke <= 0) continue;
+      const Vec3 d = (mesh.rest.row(e[0]) - mesh.rest.row(e[1])).transpose();
+      const double len = 0.5 * (ra.rest_scale + rb.rest_scale) * d.norm();
+      springs.push_back({e[0], e[1], ke / (len * len), len, d.normalized()});
+    }
+  };
+  add_springs(topology->edges(), &RegionSkin::k_s);
+  add_springs(topology->quad_diagonals(), &RegionSkin::k_d);
+
+  for (size_t t = 0; t < threads.size(); ++t) {
+    const Thread& th = threads[t];
+    double kb = 0, rs = 0;
+    for (int v : th) kb += regs[region[v]].k_b / 3.0, rs += regs[region[v]].rest_scale / 3.0;
+    const Vec3 p0 = mesh.rest.row(th[0]), p1 = mesh.rest.row(th[1]), p2 = mesh.rest.row(th[2]);
+    const double l01 = (p1 - p0).norm(), l12 = (p2 - p1).norm();
+    if (l01 <= 1e-12 * diagonal || l12 <= 1e-12 * diagonal)
+      fail("skin solver: thread " + std::to_string(t) + " (" + std::to_string(th[0]) + ", " +
+           std::to_string(th[1]) + ", " + std::to_string(th[2]) + ") has a zero-length segment");
+    if (kb <= 0) continue;
+    const double len = rs * 0.5 * (l01 + l12);
+    const Vec3 d = p0 - 2.0 * p1 + p2;
+    const double dn = d.norm();
+    bends.push_back(
+        {th[0], th[1], th[2], kb / (len * len), rs * dn, dn > 0 ? Vec3(d / dn) : Vec3::UnitX()});
+  }
+}
+
+// Pinned vertices, then (free_radius > 0) vertices far from every weighted vertex, then vertices
+// nothing ties down are held; the rest are solved.
+void SkinSolver::Impl::choose_free_set(const SkinMesh& mesh, const Eigen::VectorXd& weight,
+                                       const std::vector<int>& pinned,
+                                       const SkinSettings& settings) {
+  status.assign(n, kFree);
+  for (int v : pinned) status[v] = kPinned;
+  if (settings.free_radius > 0) {
+    std::vector<std::pair<int, double>> seeds;
+    for (int v = 0; v < n; ++v)
+      if (weight[v] > 0) seeds.emplace_back(v, 0.0);
+    SurfaceDistanceOptions options;
+    options.max_distance = settings.free_radius * diagonal;
+    std::vector<char> near(n, 0);
+    for (const auto& reached : surface_distance_sparse(*topology, mesh.rest, seeds, options))
+      near[reached.first] = 1;
+    for (int v = 0; v < n; ++v)
+      if (status[v] == kFree && !near[v]) status[v] = kHeld;
+  }
+
+  // Support: a free vertex must reach, through springs, a data term or a fixed vertex; otherwise
+  // the system is singular for it (it could float freely).
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> anchored(n, 0);
+  for (int v = 0; v < n; ++v) anchored[v] = mass[v] > 0;
+  for (const Spring& s : springs) {
+    const bool fa = status[s.a] == kFree, fb = status[s.b] == kFree;
+    if (fa && fb) {
+      const int ra = find_root(parent, s.a), rb = find_root(parent, s.b);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    } else if (fa) {
+      anchored[s.a] = 1;
+    } else if (fb) {
+      anchored[s.b] = 1;
+    }
+  }
+  std::vector<char> root_anchored(n, 0);
+  for (int v = 0; v < n; ++v)
+    if (status[v] == kFree && anchored[v]) root_anchored[find_root(parent, v)] = 1;
+  for (int v = 0; v < n; ++v)
+    if (status[v] == kFree && !root_anchored[find_root(parent, v)]) status[v] = kHeld;
+
+  free_index.assign(n, -1);
+  for (int v = 0; v < n; ++v) {
+    if (status[v] == kFree) {
+      free_index[v] = static_cast<int>(free_vertices.size());
+      free_vertices.push_back(v);
+    } else {
+      fixed_vertices.push_back(v);
+    }
+  }
+  auto touches_free = [&](std::initializer_list<int> vs) {
+    for (int v : vs)
+      if (status[v] == kFree) return true;
+    return false;
+  };
+  active_springs = std::stable_partition(springs.begin(), springs.end(),
+                                         [&](const Spring& s) {
+                                           return touches_free({s.a, s.b});
+                                         }) -
+                   springs.begin();
+  active_bends = std::stable_partition(bends.begin(), bends.end(),
+                                       [&](const Bend& b) {
+                                         return touches_free({b.a, b.b, b.c});
+                                       }) -
+                 bends.begin();
+}
+
+// K = sum w A^T A + M over the free vertices; the free-by-fixed block goes to the right-hand side.
+void SkinSolver::Impl::assemble_and_factor() {
+  const int nf = static_cast<int>(free_vertices.size());
+  std::vector<Eigen::Triplet<double>> inner;
+  std::vector<std::vector<std::pair<int, double>>> outer(nf);
+  auto add = [&](int i, int j, double value) {
+    const int fi = free_index[i], fj = free_index[j];
+    if (fi < 0) return;
+    if (fj >= 0)
+      inner.emplace_back(fi, fj, value);
+    else
+      outer[fi].emplace_back(j, value);
+  };
+  inner.reserve(4 * active_springs + 9 * active_bends + nf);
+  for (size_t k = 0; k < active_springs; ++k) {
+    const Spring& s = springs[k];
+    add(s.a, s.a, s.w), add(s.b, s.b, s.w), add(s.a, s.b, -s.w), add(s.b, s.a, -s.w);
+  }
+  for (size_t k = 0; k < active_bends; ++k) {
+    const Bend& b = bends[k];
+    const int v[3] = {b.a, b.b, b.c};
+    const double c[3] = {1.0, -2.0, 1.0};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) add(v[i], v[j], b.w * c[i] * c[j]);
+  }
+  for (int fi = 0; fi < nf; ++fi)
+    if (mass[free_vertices[fi]] > 0) inner.emplace_back(fi, fi, mass[free_vertices[fi]]);
+
+  coupling_start.assign(nf + 1, 0);
+  for (int fi = 0; fi < nf; ++fi) {
+    for (const auto& [v, value] : outer[fi]) {
+      coupling_vertex.push_back(v);
+      coupling_value.push_back(value);
+    }
+    coupling_start[fi + 1] = static_cast<int>(coupling_vertex.size());
+  }
+  if (nf == 0) return;
+  Eigen::SparseMatrix<double> k(nf, nf);
+  k.setFromTriplets(inner.begin(), inner.end());
+  factor = skin::Ldlt3(k);
+}
+
+double SkinSolver::Impl::active_energy(const Eigen::Ref<const MatX3>& target,
+                                       const Eigen::Ref<const MatX3>& x) const {
+  double e = 0;
+  for (size_t k = 0; k < active_springs; ++k) {
+    const Spring& s = springs[k];
+    e += skin::spring_energy(x.row(s.a), x.row(s.b), s.w, s.r);
+  }
+  for (size_t k = 0; k < active_bends; ++k) {
+    const Bend& b = bends[k];
+    e += skin::bend_energy(x.row(b.a), x.row(b.b), x.row(b.c), b.w, b.r);
+  }
+  for (int v : data_vertices) e += skin::data_energy(x.row(v), target.row(v), mass[v]);
+  return e;
+}
+
+SkinSolver::SkinSolver(const SkinMesh& mesh, const Eigen::VectorXi& region,
+                       const Eigen::VectorXd& weight, const std::vector<int>& pinned,
+                       const std::vector<Thread>& threads, const SkinSettings& settings)
+    : SkinSolver(std::make_shared<const MeshTopology>(mesh), mesh, region, weight, pinned, threads,
+                 settings) {}
+
+SkinSolver::SkinSolver(std::shared_ptr<const MeshTopology> topology, const SkinMesh& mesh,
+                       const Eigen::VectorXi& region, const Eigen::VectorXd& weight,
+                       const std::vector<int>& pinned, const std::vector<Thread>& threads,
+                       const SkinSettings& settings)
+    : impl_(std::make_unique<Impl>()) {
+  if (!topology) fail("skin solver: no topology given");
+  if (topology->vertex_count() != mesh.rest.rows())
+    fail("skin solver: topology has " + std::to_string(topology->vertex_count()) +
+         " vertices, mesh " + std::to_string(mesh.rest.rows()));
+  check_inputs(mesh, region, weight, pinned, threads, settings);
+  impl_->topology = std::move(topology);
+  impl_->build(mesh, region, weight, pinned, threads, settings);
+}
+
+SkinSolver::~SkinSolver() = default;
+SkinSolver::SkinSolver(SkinSolver&&) noexcept = default;
+
+SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x) const {
+  Workspace workspace;
+  return solve(target, x, workspace);
+}
+
+SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x,
+                              Workspace& ws) const {
+  const Impl& m = *impl_;
+  if (target.rows() != m.n || x.rows() != m.n)
+    fail("skin solve: target has " + std::to_string(target.rows()) + " rows and x " +
+         std::to_string(x.rows()) + ", expected " + std::to_string(m.n));
+  for (int v : m.fixed_vertices) x.row(v) = target.row(v);
+  const int nf = static_cast<int>(m.free_vertices.size());
+  SolveReport report;
+  if (nf == 0) {
+    report.energy = m.active_energy(target, x);
+    return report;
+  }
+  ws.rhs.resize(3 * nf);
+  ws.base.resize(3 * nf);
+  ws.scratch.resize(3 * nf);
+
+  // Constant part of the right-hand side: data pull M t minus the coupling to fixed vertices.
+  for (int fi = 0; fi < nf; ++fi) {
+    const int v = m.free_vertices[fi];
+    Vec3 b = m.mass[v] * target.row(v).transpose();
+    for (int k = m.coupling_start[fi]; k < m.coupling_start[fi + 1]; ++k)
+      b -= m.coupling_value[k] * target.row(m.coupling_vertex[k]).transpose();
+    ws.base[3 * fi] = b[0], ws.base[3 * fi + 1] = b[1], ws.base[3 * fi + 2] = b[2];
+  }
+
+  double* rhs = ws.rhs.data();
+  auto scatter = [&](int v, const Vec3& q) {
+    const int fi = m.free_index[v];
+    if (fi < 0) return;
+    rhs[3 * fi] += q[0], rhs[3 * fi + 1] += q[1], rhs[3 * fi + 2] += q[2];
+  };
+  const double step_limit = m.tolerance * m.diagonal;
+  for (int it = 1; it <= m.max_iterations; ++it) {
+    // Local step: each term's projection, scattered as w A^T q.
+    std::copy(ws.base.begin(), ws.base.end(), ws.rhs.begin());
+    for (size_t k = 0; k < m.active_springs; ++k) {
+      const Spring& s = m.springs[k];
+      const Vec3 q = s.w * skin::project_to_length(x.row(s.a) - x.row(s.b), s.r, s.dir);
+      scatter(s.a, q), scatter(s.b, -q);
+    }
+    for (size_t k = 0; k < m.active_bends; ++k) {
+      const Bend& b = m.bends[k];
+      const Vec3 d = x.row(b.a) - 2.0 * x.row(b.b) + x.row(b.c);
+      const Vec3 q = b.w * skin::project_to_length(d, b.r, b.dir);
+      scatter(b.a, q), scatter(b.b, -2.0 * q), scatter(b.c, q);
+    }
+    // Global step.
+    m.factor.solve_in_place(rhs, ws.scratch.data());
+    double step = 0;
+    for (int fi = 0; fi < nf; ++fi) {
+      auto row = x.row(m.free_vertices[fi]);
+      const Vec3 next(rhs[3 * fi], rhs[3 * fi + 1], rhs[3 * fi + 2]);
+      step = std::max(step, (next - row.transpose()).squaredNorm());
+      row = next.transpose();
+    }
+    report.iterations = it;
+    if (std::sqrt(step) <= step_limit) break;
+  }
+  report.energy = m.active_energy(target, x);
+  return report;
+}
+
+double SkinSolver::energy(const Eigen::Ref<const MatX3>& target, const Eigen::Ref<const MatX3>& x,
+                          MatX3* gradient) const {
+  const Impl& m = *impl_;
+  if (target.rows() != m.n || x.rows() != m.n)
+    fail("skin energy: target has " + std::to_string(target.rows()) + " rows and x " +
+         std::to_string(x.rows()) + ", expected " + std::to_string(m.n));
+  std::vector<Vec3> g(gradient ? m.n : 0, Vec3::Zero());
+  auto at = [&](int v) { return gradient ? &g[v] : nullptr; };
+  double e = 0;
+  for (const Spring& s : m.springs)
+    e += skin::spring_energy(x.row(s.a), x.row(s.b), s.w, s.r, at(s.a), at(s.b));
+  for (const Bend& b : m.bends)
+    e += skin::bend_energy(x.row(b.a), x.row(b.b), x.row(b.c), b.w, b.r, at(b.a), at(b.b), at(b.c));
+  for (int v : m.data_vertices) e += skin::data_energy(x.row(v), target.row(v), m.mass[v], at(v));
+  if (gradient) {
+    gradient->resize(m.n, 3);
+    for (int v = 0; v < m.n; ++v) gradient->row(v) = g[v].transpose();
+  }
+  return e;
+}
+
+int SkinSolver::vertex_count() const { return impl_->n; }
+int SkinSolver::free_count() const { return static_cast<int>(impl_->free_vertices.size()); }
+bool SkinSolver::is_free(int v) const {
+  if (v < 0 || v >= impl_->n) fail("skin solver: vertex " + std::to_string(v) + " out of range");
+  return impl_->status[v] == kFree;
+}
+long SkinSolver::factor_nonzeros() const { return impl_->factor.factor_nonzeros(); }
+const MeshTopology& SkinSolver::topology() const { return *impl_->topology; }
+double SkinSolver::edge_scale() const { return impl_->edge_scale; }
+
+}  // namespace fapmuscle
