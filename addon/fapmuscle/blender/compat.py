@@ -43,3 +43,35 @@ def import_ply(filepath):
     if VERSION >= (4, 0, 0) and hasattr(bpy.ops.wm, "ply_import"):
         return bpy.ops.wm.ply_import(filepath=filepath)
     return bpy.ops.import_mesh.ply(filepath=filepath)
+
+
+def uniform_color_shader():
+    """The flat-colour GPU shader: 'UNIFORM_COLOR' (4.x, 3D and 2D), '3D_UNIFORM_COLOR' before."""
+    import gpu
+
+    for name in ("UNIFORM_COLOR", "3D_UNIFORM_COLOR"):
+        try:
+            return gpu.shader.from_builtin(name)
+        except (ValueError, TypeError):
+            continue
+    raise RuntimeError("no uniform-colour GPU shader in this Blender")
+
+
+def assign_action(id_data, action):
+    """Assign an action; from 4.4 an action also needs a slot for this ID."""
+    ad = id_data.animation_data or id_data.animation_data_create()
+    ad.action = action
+    if action is not None and hasattr(ad, "action_slot") and ad.action_slot is None:
+        slots = getattr(action, "slots", None)
+        if slots is not None and len(slots):
+            ad.action_slot = slots[0]
+
+
+def blf_size(font, size):
+    """blf.size lost its dpi argument in 4.0."""
+    import blf
+
+    if VERSION < (4, 0, 0):
+        blf.size(font, size, 72)
+    else:
+        blf.size(font, size)

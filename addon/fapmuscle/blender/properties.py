@@ -42,6 +42,15 @@ def _touch(self, context):
     rig_store.touch(self.id_data)
 
 
+_quiet = [0]  # > 0 while the add-on itself writes muscles (not a user edit)
+
+
+def _muscle_edited(self, context):
+    if not _quiet[0]:
+        self["edited"] = True  # item access: no update callback
+    _touch(self, context)
+
+
 def _faps_changed(self, context):
     from . import preview
 
@@ -92,15 +101,15 @@ class FAPMUSCLE_PG_region(bpy.types.PropertyGroup):
 class FAPMUSCLE_PG_muscle(bpy.types.PropertyGroup):
     """One muscle vector as built (face axes); `edited` marks the user's override."""
     fap: IntProperty(name="FAP", description="FAP number driving this muscle vector")
-    v1: FloatVectorProperty(name="Attachment v1", size=3, subtype="XYZ", update=_touch)
-    v2: FloatVectorProperty(name="Insertion v2", size=3, subtype="XYZ", update=_touch)
-    phi: FloatProperty(name="Zone angle", subtype="ANGLE", min=0.0, max=3.14159, update=_touch,
+    v1: FloatVectorProperty(name="Attachment v1", size=3, subtype="XYZ", update=_muscle_edited)
+    v2: FloatVectorProperty(name="Insertion v2", size=3, subtype="XYZ", update=_muscle_edited)
+    phi: FloatProperty(name="Zone angle", subtype="ANGLE", min=0.0, max=3.14159, update=_muscle_edited,
                        description="The whole angle of the muscle's cone of influence")
-    rs: FloatProperty(name="Falloff start", min=0.0, update=_touch,
+    rs: FloatProperty(name="Falloff start", min=0.0, update=_muscle_edited,
                       description="Distance from v1 where the pull peaks")
-    rf: FloatProperty(name="Falloff end", min=0.0, update=_touch,
+    rf: FloatProperty(name="Falloff end", min=0.0, update=_muscle_edited,
                       description="Distance from v1 beyond which the muscle has no effect")
-    k: FloatProperty(name="Gain", min=0.0, soft_max=4.0, default=1.0, update=_touch,
+    k: FloatProperty(name="Gain", min=0.0, soft_max=4.0, default=1.0, update=_muscle_edited,
                      description="The muscle's own gain (elasticity k of eq. 1)")
     edited: BoolProperty(name="Edited", default=False,
                          description="Set when the user changed this muscle: kept on rebuild")

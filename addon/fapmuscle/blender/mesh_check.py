@@ -1,0 +1,133 @@
+"""Step 1: what is wrong with a face object, in plain words with a fix, and its parts (eyeballs,
+teeth, tongue) found by name and position. Plain functions (no operators), raising FapmuscleError."""
+
+import re
+
+import numpy as np
+
+from ..errors import FapmuscleError
+from . import rig_store
+from .properties import PART_NAMES
+
+
+def world_mesh(obj):
+    """(world vertices (N,3), polygons) of the object's neutral mesh."""
+    local = rig_store.neutral_positions(obj)
+    return rig_store.transform(local, np.array(obj.matrix_world, dtype=np.float64)), \
+        rig_store.mesh_polygons(obj.data)
+
+
+def require_face(obj):
+    if obj is None:
+        raise FapmuscleError("no object selected: select the face mesh")
+    if obj.type != "MESH":
+        raise FapmuscleError(f"'{obj.name}' is a {obj.type.lower()}, not a mesh: select the face mesh")
+    if len(obj.data.polygons) == 0:
+        raise FapmuscleError(f"'{obj.name}' has no faces (polygons): it cannot be rigged")
+
+
+def finding(code, message, fix="", severity="warning"):
+    return {"code": code, "message": message, "fix": fix, "severity": severity}
+
+
+def check(obj, forward="AUTO"):
+    """Findings about `obj` as a list of {code, message, fix, severity} plus the face frame."""
+    from ..detect import check_mesh, find_face_frame
+
+    require_face(obj)
+    out = []
+    mods = [m.name for m in obj.modifiers if m.show_viewport]
+    if mods:
+        out.append(finding("modifiers", f"modifiers are not applied ({', '.join(mods)}): the rig "
+                           "deforms the base mesh", "apply them (Object > Apply > Visual Geometry "
+                           "to Mesh) or remove them"))
+    if obj.data.users > 1:
+        out.append(finding("shared_mesh", f"the mesh '{obj.data.name}' is shared by "
+                           f"{obj.data.users} objects: the preview would move all of them",
+                           "make it single-user (Object > Relations > Make Single User)"))
+    verts, polys = world_mesh(obj)
+    for item in check_mesh(verts, polys):
+        out.append(_as_finding(item))
+    frame = None
+    try:
+        frame = find_face_frame(verts, polys, None if forward == "AUTO" else forward)
+    except FapmuscleError as exc:
+        out.append(finding("orientation", f"the face's orientation could not be found: {exc}",
+                           "set 'Face looks along' to the axis the face looks along",
+                           "error"))
+    if frame is not None and forward == "AUTO" and frame["forward"] != "-Y":
+        out.append(finding("orientation", f"the face looks along {frame['forward']}, not -Y "
+                           "(Blender's front view)", f"nothing to do: the rig uses the face's own "
+                           f"axes; set 'Face looks along' to {frame['forward']} to make it explicit",
+                           "info"))
+    return out, frame
+
+
+def _as_finding(item):
+    """detect.check_mesh items -> findings (it may give dicts or plain strings)."""
+    if isinstance(item, str):
+        return finding("mesh", item)
+    return finding(item.get("code", "mesh"), item.get("message", str(item)), item.get("fix", ""),
+                   item.get("severity", "warning"))
+
+
+def needs_mouth_cut(findings):
+    return any(f["code"] in ("no_mouth_opening", "mouth_closed", "no_mouth") for f in findings)
+
+
+# ---------------------------------------------------------------- parts by name and position
+_PATTERNS = {
+    "eyeball": re.compile(r"eye(ball)?|pupil|iris|cornea", re.I),
+    "teeth": re.compile(r"teeth|tooth|dent", re.I),
+    "tongue": re.compile(r"tongue", re.I),
+}
+_LEFT = re.compile(r"(^|[._\- ])(l|left)([._\- ]|$)|left", re.I)
+_RIGHT = re.compile(r"(^|[._\- ])(r|right)([._\- ]|$)|right", re.I)
+_UPPER = re.compile(r"up|top|upper|sup", re.I)
+_LOWER = re.compile(r"low|bot|bottom|lower|inf", re.I)
+
+
+def find_parts(obj, candidates):
+    """{part name: Object} among `candidates` (mesh objects), by name first, then by position in
+    the face frame (left/right by x, upper/lower by z); only objects whose centre lies inside
+    the face object's bounding box count."""
+    m = np.array(obj.matrix_world, dtype=np.float64)
+    box = rig_store.transform(np.array([c[:] for c in obj.bound_box]), m)
+    lo, hi = box.min(0), box.max(0)
+    pad = 0.05 * (hi - lo)
+    found = {}
+    groups = {"eyeball": [], "teeth": [], "tongue": []}
+    for ob in candidates:
+        if ob == obj or ob.type != "MESH" or len(ob.data.vertices) == 0:
+            continue
+        centre = rig_store.transform(rig_store.neutral_positions(ob),
+                                     np.array(ob.matrix_world)).mean(0)
+        if np.any(centre < lo - pad) or np.any(centre > hi + pad):
+            continue
+        for kind, pat in _PATTERNS.items():
+            if pat.search(ob.name):
+                groups[kind].append((ob, rig_store.world_to_face(obj, [centre])[0]))
+                break
+    found.update(_split(groups["eyeball"], "eyeball_l", "eyeball_r", 0, _LEFT, _RIGHT))
+    found.update(_split(groups["teeth"], "teeth_upper", "teeth_lower", 2, _UPPER, _LOWER))
+    if groups["tongue"]:
+        found["tongue"] = groups["tongue"][0][0]
+    return {k: v for k, v in found.items() if k in PART_NAMES}
+
+
+def _split(items, high_name, low_name, axis, high_pat, low_pat):
+    """Two parts told apart by name (left/upper) or else by the coordinate on `axis` (face's
+    left is +x, up is +z)."""
+    out = {}
+    for ob, _ in items:
+        if high_pat.search(ob.name) and not low_pat.search(ob.name):
+            out.setdefault(high_name, ob)
+        elif low_pat.search(ob.name) and not high_pat.search(ob.name):
+            out.setdefault(low_name, ob)
+    rest = [(ob, c) for ob, c in items if ob not in out.values()]
+    rest.sort(key=lambda t: -t[1][axis])
+    for ob, _ in rest:
+        name = high_name if high_name not in out else low_name if low_name not in out else None
+        if name:
+            out[name] = ob
+    return out

@@ -1,0 +1,199 @@
+"""Step 2 operators: detect feature points, place one by hand (drag on the surface, or the
+selected vertex), import and export them as Xface .fdp XML or JSON."""
+
+import bpy
+import numpy as np
+from bpy.props import IntProperty, StringProperty
+from bpy_extras.io_utils import ExportHelper, ImportHelper
+
+from . import fp_files, ops_common, rig_store, workflow
+
+
+class FAPMUSCLE_OT_detect_points(bpy.types.Operator):
+    """Place the MPEG-4 feature points on the face mesh automatically, each with a confidence"""
+    bl_idname = "fapmuscle.detect_points"
+    bl_label = "Detect Feature Points"
+    bl_options = ops_common.OPTIONS
+
+    @classmethod
+    def poll(cls, context):
+        return ops_common.poll_face(context) and context.mode == "OBJECT"
+
+    def execute(self, context):
+        obj = ops_common.face_object(context)
+        with ops_common.progress(context) as step:
+            status, res = ops_common.run(self, workflow.detect, obj, obj.fapmuscle.forward, step)
+        if res is not None:
+            for w in res.get("warnings", []):
+                self.report({"WARNING"}, str(w))
+            low = [k for k, p in res["points"].items() if p.get("confidence", 1) < 0.5]
+            self.report({"INFO"}, f"{len(res['points'])} feature points placed"
+                        + (f"; check {', '.join(low)} (low confidence)" if low else ""))
+        return status
+
+
+class FAPMUSCLE_OT_set_point(bpy.types.Operator):
+    """Put a feature point on a vertex (in Edit Mode: on the active selected vertex)"""
+    bl_idname = "fapmuscle.set_point"
+    bl_label = "Set Feature Point"
+    bl_options = ops_common.OPTIONS
+
+    fdp: StringProperty(name="FDP", description="Feature point id, e.g. 8.3")
+    vertex: IntProperty(name="Vertex", default=-1, min=-1,
+                        description="Vertex index (-1: the selected vertex in Edit Mode)")
+
+    @classmethod
+    def poll(cls, context):
+        return ops_common.poll_face(context)
+
+    def execute(self, context):
+        obj = ops_common.face_object(context)
+        fdp = self.fdp or _active_fdp(obj)
+        if not fdp:
+            self.report({"ERROR"}, "no feature point named: give fdp or pick one in the list")
+            return {"CANCELLED"}
+        vertex = self.vertex
+        if vertex < 0:
+            vertex = _selected_vertex(obj)
+            if vertex is None:
+                self.report({"ERROR"}, "select one vertex in Edit Mode, or give a vertex index")
+                return {"CANCELLED"}
+        status, _ = ops_common.run(self, workflow.set_point, obj, fdp, vertex)
+        return status
+
+
+def _active_fdp(obj):
+    fps = obj.fapmuscle.feature_points
+    i = obj.fapmuscle.active_point
+    return fps[i].fdp if 0 <= i < len(fps) else ""
+
+
+def _selected_vertex(obj):
+    if obj.mode == "EDIT":
+        import bmesh
+
+        bm = bmesh.from_edit_mesh(obj.data)
+        active = bm.select_history.active
+        if isinstance(active, bmesh.types.BMVert):
+            return active.index
+        sel = [v.index for v in bm.verts if v.select]
+        return sel[0] if len(sel) == 1 else None
+    sel = np.zeros(len(obj.data.vertices), dtype=bool)
+    obj.data.vertices.foreach_get("select", sel)
+    idx = np.nonzero(sel)[0]
+    return int(idx[0]) if len(idx) == 1 else None
+
+
+class FAPMUSCLE_OT_move_point(bpy.types.Operator):
+    """Drag the feature point nearest the mouse over the face; it snaps to the surface's vertices"""
+    bl_idname = "fapmuscle.move_point"
+    bl_label = "Drag Feature Point"
+    bl_options = ops_common.OPTIONS
+
+    @classmethod
+    def poll(cls, context):
+        obj = ops_common.face_object(context)
+        return obj is not None and len(obj.fapmuscle.feature_points) > 0 and \
+            context.area is not None and context.area.type == "VIEW_3D"
+
+    def invoke(self, context, event):
+        from bpy_extras.view3d_utils import location_3d_to_region_2d
+
+        obj = ops_common.face_object(context)
+        mouse = np.array([event.mouse_region_x, event.mouse_region_y], dtype=float)
+        world = rig_store.feature_points_world(obj)
+        best, best_d = None, 30.0  # pixels
+        for fdp, co in world.items():
+            p = location_3d_to_region_2d(context.region, context.region_data, co)
+            if p is not None and np.hypot(*(np.array(p) - mouse)) < best_d:
+                best, best_d = fdp, np.hypot(*(np.array(p) - mouse))
+        if best is None:
+            self.report({"WARNING"}, "no feature point under the mouse")
+            return {"CANCELLED"}
+        fp = obj.fapmuscle.feature_points[best]
+        self._fdp, self._saved = best, (fp.vertex, tuple(fp.co), fp.confidence, fp.object)
+        obj.fapmuscle.active_point = list(obj.fapmuscle.feature_points.keys()).index(best)
+        context.window_manager.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context, event):
+        obj = ops_common.face_object(context)
+        if event.type == "MOUSEMOVE":
+            v = _vertex_under_mouse(context, obj, event)
+            if v is not None:
+                workflow.set_point(obj, self._fdp, v)
+                context.area.tag_redraw()
+            return {"RUNNING_MODAL"}
+        if event.type in {"LEFTMOUSE", "RET"} and event.value == "RELEASE":
+            return {"FINISHED"}
+        if event.type in {"RIGHTMOUSE", "ESC"}:
+            fp = obj.fapmuscle.feature_points[self._fdp]
+            fp.vertex, fp.co, fp.confidence, fp.object = self._saved
+            context.area.tag_redraw()
+            return {"CANCELLED"}
+        return {"RUNNING_MODAL"}
+
+
+def _vertex_under_mouse(context, obj, event):
+    """The vertex of the face under the mouse nearest the hit point, or None."""
+    from bpy_extras.view3d_utils import region_2d_to_origin_3d, region_2d_to_vector_3d
+
+    xy = (event.mouse_region_x, event.mouse_region_y)
+    origin = region_2d_to_origin_3d(context.region, context.region_data, xy)
+    direction = region_2d_to_vector_3d(context.region, context.region_data, xy)
+    inv = obj.matrix_world.inverted()
+    o_local = inv @ origin
+    d_local = (inv.to_3x3() @ direction).normalized()
+    hit, loc, _, face = obj.ray_cast(o_local, d_local)
+    if not hit or face < 0:
+        return None
+    verts = list(obj.data.polygons[face].vertices)
+    co = rig_store.neutral_positions(obj)[verts]
+    return verts[int(np.argmin(np.linalg.norm(co - np.array(loc), axis=1)))]
+
+
+class FAPMUSCLE_OT_import_points(bpy.types.Operator, ImportHelper):
+    """Read feature points from an Xface .fdp XML file or a feature-point JSON file"""
+    bl_idname = "fapmuscle.import_points"
+    bl_label = "Import Feature Points"
+    bl_options = ops_common.OPTIONS
+
+    filter_glob: StringProperty(default="*.fdp;*.json", options={"HIDDEN"})
+
+    @classmethod
+    def poll(cls, context):
+        return ops_common.poll_face(context)
+
+    def execute(self, context):
+        obj = ops_common.face_object(context)
+        status, n = ops_common.run(self, fp_files.import_points, obj, self.filepath)
+        if n is not None:
+            self.report({"INFO"}, f"{n} feature points read from {self.filepath}")
+        return status
+
+
+class FAPMUSCLE_OT_export_points(bpy.types.Operator, ExportHelper):
+    """Write the feature points as Xface .fdp XML or JSON (by the file's extension)"""
+    bl_idname = "fapmuscle.export_points"
+    bl_label = "Export Feature Points"
+    bl_options = ops_common.OPTIONS
+
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.fdp;*.json", options={"HIDDEN"})
+    check_extension = None  # keep .fdp when the user types it
+
+    @classmethod
+    def poll(cls, context):
+        obj = ops_common.face_object(context)
+        return obj is not None and len(obj.fapmuscle.feature_points) > 0
+
+    def execute(self, context):
+        obj = ops_common.face_object(context)
+        status, n = ops_common.run(self, fp_files.export_points, obj, self.filepath)
+        if n is not None:
+            self.report({"INFO"}, f"{n} feature points written to {self.filepath}")
+        return status
+
+
+CLASSES = (FAPMUSCLE_OT_detect_points, FAPMUSCLE_OT_set_point, FAPMUSCLE_OT_move_point,
+           FAPMUSCLE_OT_import_points, FAPMUSCLE_OT_export_points)

@@ -1,0 +1,269 @@
+"""The rig workflow as plain functions on a face object (the operators and the `rig` job call
+these): detect feature points, build the rig, reset to neutral, remove the rig. Each computes
+first and writes to the scene only when nothing can fail any more."""
+
+import json
+
+import numpy as np
+
+from ..core import _core
+from ..errors import FapmuscleError
+from . import mesh_check, properties, rig_store
+from .properties import PART_NAMES, PIVOT_NAMES
+
+_NOOP = lambda f: None  # noqa: E731  progress callback taking 0..1
+
+
+def face_rotation_for(obj, forward, frame=None):
+    """(3,3) world -> face rotation: from the user's axis, or the detected frame on AUTO."""
+    from ..detect.frame import find_face_frame
+
+    if frame is None:
+        verts, polys = mesh_check.world_mesh(obj)
+        frame = find_face_frame(verts, polys, None if forward == "AUTO" else forward)
+    return np.asarray(frame["R"], dtype=np.float64)
+
+
+def parts_world(obj):
+    """{part: (world verts, polygons)} for detection."""
+    out = {}
+    for name, part in rig_store.rig_parts(obj).items():
+        out[name] = mesh_check.world_mesh(part)
+    return out
+
+
+def detect(obj, forward="AUTO", progress=_NOOP):
+    """Detect the feature points on `obj` and store them (local space) with the face frame.
+    Returns the detection result (frame, points, warnings; coordinates in world axes)."""
+    from ..detect import detect_feature_points
+
+    mesh_check.require_face(obj)
+    verts, polys = mesh_check.world_mesh(obj)
+    progress(0.1)
+    res = detect_feature_points(verts, polys, forward=None if forward == "AUTO" else forward,
+                                parts=parts_world(obj) or None)
+    progress(0.9)
+    points = res["points"]
+    if not points:
+        raise FapmuscleError(f"no feature points were found on '{obj.name}'")
+    store_points(obj, {k: dict(v, object=v.get("object", "skin")) for k, v in points.items()},
+                 world=True)
+    obj.fapmuscle.face_rotation = np.asarray(res["frame"]["R"], dtype=np.float64).ravel()
+    obj.fapmuscle.forward = forward
+    rig_store.touch(obj)
+    progress(1.0)
+    return res
+
+
+def store_points(obj, points, world=False):
+    """Replace the stored feature points: {fdp: {"vertex", "co", "confidence"?, "object"?}}.
+    `co` in world axes when `world`, else local; missing co is taken from the vertex."""
+    n = len(obj.data.vertices)
+    neutral = rig_store.neutral_positions(obj)
+    inv = np.linalg.inv(np.array(obj.matrix_world, dtype=np.float64))
+    rows = []
+    for fdp, p in sorted(points.items(), key=lambda kv: _fdp_key(kv[0])):
+        v = int(p.get("vertex", -1) if p.get("vertex") is not None else -1)
+        if v >= n:
+            raise FapmuscleError(f"feature point {fdp}: vertex {v} is out of range "
+                                 f"('{obj.name}' has {n} vertices)")
+        obj_name = p.get("object", "skin") or "skin"
+        if p.get("co") is not None:
+            co = np.asarray(p["co"], dtype=np.float64)
+            co = rig_store.transform([co], inv)[0] if world else co
+        elif v >= 0 and obj_name == "skin":
+            co = neutral[v]
+        else:
+            raise FapmuscleError(f"feature point {fdp}: neither a vertex nor a position is given")
+        rows.append((fdp, v, co, float(p.get("confidence", 1.0)), obj_name))
+    fps = obj.fapmuscle.feature_points
+    fps.clear()
+    for fdp, v, co, conf, obj_name in rows:
+        fp = fps.add()
+        fp.name = fp.fdp = fdp
+        fp.vertex, fp.co, fp.confidence, fp.object = v, co, conf, obj_name
+
+
+def _fdp_key(fdp):
+    try:
+        return tuple(int(x) for x in fdp.split("."))
+    except ValueError:
+        return (999, fdp)
+
+
+def set_point(obj, fdp, vertex):
+    """Move (or add) one feature point onto skin vertex `vertex`."""
+    n = len(obj.data.vertices)
+    if not 0 <= vertex < n:
+        raise FapmuscleError(f"vertex {vertex} is out of range ('{obj.name}' has {n} vertices)")
+    fps = obj.fapmuscle.feature_points
+    fp = fps.get(fdp)
+    if fp is None:
+        fp = fps.add()
+        fp.name = fp.fdp = fdp
+    fp.vertex, fp.object, fp.confidence = vertex, "skin", 1.0
+    fp.co = rig_store.neutral_positions(obj)[vertex]
+    rig_store.touch(obj)
+
+
+def fapu(obj):
+    """The FAPU of the current feature points (face axes), or {} when points are missing."""
+    pts = {}
+    m = rig_store.face_matrix(obj)
+    for fp in obj.fapmuscle.feature_points:
+        pts[fp.fdp] = tuple(rig_store.transform([fp.co], m)[0])
+    try:
+        return dict(_core.fapu_from_points(pts))
+    except (ValueError, KeyError, RuntimeError, AttributeError):
+        return {}
+
+
+# ---------------------------------------------------------------- build
+def build(obj, forward=None, reset_regions=False, progress=_NOOP):
+    """Build the rig from the stored feature points: store settings, region vertex groups,
+    muscles, pivot empties and the preview shape key. Returns the FaceRig."""
+    import bpy
+
+    mesh_check.require_face(obj)
+    rig = obj.fapmuscle
+    if len(rig.feature_points) == 0:
+        raise FapmuscleError(f"'{obj.name}' has no feature points: detect or import them first")
+    fresh = not rig.is_rig
+    if forward is not None and forward != rig.forward:
+        rot = face_rotation_for(obj, forward)
+        rig.face_rotation = rot.ravel()
+        rig.forward = forward
+    progress(0.1)
+    kw = rig_store.build_inputs(obj)
+    if not rig.regions:
+        kw["settings"] = _core.RigSettings()
+    if reset_regions:
+        kw["regions"] = None
+    try:
+        face = _core.FaceRig(**kw)
+    except (ValueError, RuntimeError, KeyError, TypeError) as exc:
+        raise FapmuscleError(f"the rig of '{obj.name}' could not be built: {exc}") from exc
+    progress(0.7)
+    # nothing below can fail on bad input: write the rig into the scene
+    if fresh:
+        rig.had_shape_keys = obj.data.shape_keys is not None
+        owned = {"empties": [], "part_keys": [p.name for p in rig_store.rig_parts(obj).values()
+                                              if p.type == "MESH" and p.data.shape_keys is None]}
+        rig.owned_objects = json.dumps(owned)
+    if not rig.regions:
+        rig_store.store_settings(obj, kw["settings"])
+    if kw["regions"] is None and hasattr(face, "regions"):
+        rig_store.write_region_groups(obj, np.asarray(face.regions))
+    store_muscles(obj, face.muscles)
+    _ensure_pivots(obj, face, bpy)
+    rig.vertex_count = len(obj.data.vertices)
+    rig.is_rig = True
+    rig_store.touch(obj)
+    for ob in [obj] + [p for p in rig_store.rig_parts(obj).values() if p.type == "MESH"]:
+        rig_store.ensure_preview_key(ob)
+    rig_store.reset_preview(obj)
+    progress(1.0)
+    return face
+
+
+def store_muscles(obj, muscles):
+    """Store the core's muscle list, keeping the user's edited muscles (same index and FAP)."""
+    coll = obj.fapmuscle.muscles
+    edited = {i: m for i, m in enumerate(coll) if m.edited}
+    kept = {i: dict(v1=tuple(m.v1), v2=tuple(m.v2), phi=m.phi, rs=m.rs, rf=m.rf, k=m.k)
+            for i, m in edited.items()}
+    kept_fap = {i: m.fap for i, m in edited.items()}
+    properties._quiet[0] += 1
+    try:
+        _fill_muscles(coll, muscles, kept, kept_fap)
+    finally:
+        properties._quiet[0] -= 1
+
+
+def _fill_muscles(coll, muscles, kept, kept_fap):
+    coll.clear()
+    for i, d in enumerate(muscles):
+        m = coll.add()
+        m.name = f"FAP {d['fap']} #{i}"
+        m.fap = int(d["fap"])
+        src = kept[i] if kept_fap.get(i) == m.fap else d
+        m.v1, m.v2 = tuple(src["v1"]), tuple(src["v2"])
+        m.phi, m.rs, m.rf, m.k = (float(src[k]) for k in ("phi", "rs", "rf", "k"))
+        m.edited = i in kept and kept_fap.get(i) == m.fap
+
+
+def _ensure_pivots(obj, face, bpy):
+    """Empties for the jaw pivot and the eye centres (parented to the face) where unset."""
+    from mathutils import Matrix
+
+    rig = obj.fapmuscle
+    owned = json.loads(rig.owned_objects or "{}")
+    eyes = list(getattr(face, "eye_centers", None) or [])
+    places = {"jaw_pivot": getattr(face, "jaw_pivot", None),
+              "eye_center_l": eyes[0] if len(eyes) > 0 else None,
+              "eye_center_r": eyes[1] if len(eyes) > 1 else None}
+    coll = obj.users_collection[0] if obj.users_collection else bpy.context.scene.collection
+    for name in PIVOT_NAMES:
+        if getattr(rig, name) is not None or places[name] is None:
+            continue
+        empty = bpy.data.objects.new(f"{obj.name} {name.replace('_', ' ')}", None)
+        empty.empty_display_type = "SPHERE" if name.startswith("eye") else "PLAIN_AXES"
+        empty.empty_display_size = max(obj.dimensions) * 0.03 or 0.01
+        coll.objects.link(empty)
+        world = rig_store.face_to_world(obj, [np.asarray(places[name], dtype=np.float64)])[0]
+        empty.parent = obj  # follows the head; matrix_world set after parenting keeps the spot
+        empty.matrix_world = Matrix.Translation(tuple(world))
+        setattr(rig, name, empty)
+        owned.setdefault("empties", []).append(empty.name)
+    rig.owned_objects = json.dumps(owned)
+
+
+# ---------------------------------------------------------------- reset / remove
+def reset(obj):
+    """All FAPs to 0 and the preview keys back to the exact neutral positions."""
+    if not rig_store.is_rigged(obj):
+        raise FapmuscleError(f"'{obj.name}' has no FAP Muscle rig")
+    preview_on = obj.fapmuscle.preview
+    obj.fapmuscle.preview = False  # no evaluation per cleared slider
+    try:
+        rig_store.clear_faps(obj)
+    finally:
+        obj.fapmuscle["preview"] = preview_on  # without the update callback
+    rig_store.reset_preview(obj)
+
+
+def remove(obj):
+    """Remove the rig: preview keys (and a Basis the rig added), region groups, pivot empties and
+    every stored property, leaving the mesh exactly as it was before rigging."""
+    import bpy
+
+    rig = obj.fapmuscle
+    if not rig.is_rig and len(rig.feature_points) == 0:
+        raise FapmuscleError(f"'{obj.name}' has no FAP Muscle rig")
+    owned = json.loads(rig.owned_objects or "{}")
+    if rig.is_rig:
+        rig_store.remove_preview_key(obj, rig.had_shape_keys)
+        for part in rig_store.rig_parts(obj).values():
+            if part.type == "MESH":
+                rig_store.remove_preview_key(part, part.name not in owned.get("part_keys", []))
+    for vg in list(obj.vertex_groups):
+        if vg.name.startswith(rig_store.REGION_GROUP_PREFIX):
+            obj.vertex_groups.remove(vg)
+    for name in owned.get("empties", []):
+        ob = bpy.data.objects.get(name)
+        if ob is not None and ob.type == "EMPTY":
+            bpy.data.objects.remove(ob)
+    rig_store.forget(obj)
+    obj.property_unset("fapmuscle")
+
+
+def find_and_set_parts(obj, candidates):
+    """Fill the unset part slots from `candidates`; returns {part: object name} set."""
+    found = mesh_check.find_parts(obj, candidates)
+    rig = obj.fapmuscle
+    out = {}
+    for name in PART_NAMES:
+        if getattr(rig, name) is None and name in found:
+            setattr(rig, name, found[name])
+            out[name] = found[name].name
+    return out
