@@ -5,5 +5,6 @@ Blender's face frame. detect_feature_points: the MPEG-4 feature points the FAPs 
 confidence each. cut_mouth: open joined lips along the detected lip line."""
 
 from .frame import find_face_frame
+from .points import detect_feature_points
 
-__all__ = ["find_face_frame"]
+__all__ = ["find_face_frame", "detect_feature_points"]

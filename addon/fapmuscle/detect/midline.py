@@ -1,0 +1,100 @@
+"""Landmarks of the midline profile below the nose tip, read from the front depth map.
+
+Going down from the nose tip (all in the normalised frame): subnasale (deepest point under
+the nose, 9.15), upper lip (most forward, 8.1), the lip line (deepest crease, or the mouth
+opening), lower lip (8.2), the mentolabial sulcus, the chin boss (2.10) and the chin bottom
+(2.1). y grows backwards, so bumps are minima of y and creases maxima."""
+
+import numpy as np
+
+from .view import local_extrema, smooth1d
+
+
+def _argmin_in(zs, ys, lo, hi):
+    m = (zs >= lo) & (zs <= hi)
+    if not m.any():
+        return None
+    i = np.flatnonzero(m)
+    return int(i[np.argmin(ys[i])])
+
+
+def _argmax_in(zs, ys, lo, hi):
+    m = (zs >= lo) & (zs <= hi)
+    if not m.any():
+        return None
+    i = np.flatnonzero(m)
+    return int(i[np.argmax(ys[i])])
+
+
+def crease_strength(zs, ys, i, above=0.08, below=0.1):
+    """How far the profile point i lies behind the bumps on both sides of it (0 if one side
+    has none)."""
+    z, y = zs[i], ys[i]
+    up = (zs > z) & (zs <= z + above)
+    dn = (zs < z) & (zs >= z - below)
+    if not up.any() or not dn.any():
+        return 0.0
+    return float(y - max(ys[up].min(), ys[dn].min()))
+
+
+def profile_landmarks(view, mouth_z=None):
+    """Dict of midline landmark -> (z, y, confidence) on the normalised frame's x = 0 line.
+
+    mouth_z: height of the lip line when a mouth opening gave it; otherwise the deepest
+    crease between the lips is used (joined lips), with a lower confidence."""
+    zs, ys = view.column(0.0, -1.0, 0.05)
+    if len(zs) < 10:
+        return {}
+    ys = smooth1d(ys, 1.0)
+    out = {}
+    i = _argmax_in(zs, ys, -0.13, -0.02)
+    out["subnasale"] = (zs[i], ys[i], 0.7)
+    z_sn = zs[i]
+    if mouth_z is None:
+        pits = local_extrema(ys, "max")
+        pits = [p for p in pits if z_sn - 0.22 <= zs[p] <= z_sn - 0.04]
+        if pits:
+            strength = [crease_strength(zs, ys, p) for p in pits]
+            k = pits[int(np.argmax(strength))]
+            out["lipline"] = (zs[k], ys[k], float(np.clip(max(strength) / 0.01, 0.2, 0.8)))
+        else:
+            z = z_sn - 0.1
+            out["lipline"] = (z, float(np.interp(z, zs, ys)), 0.2)
+    else:
+        out["lipline"] = (mouth_z, float(np.interp(mouth_z, zs, ys)), 0.9)
+    z_line = out["lipline"][0]
+    i = _argmin_in(zs, ys, z_line + 0.008, z_sn - 0.01)
+    if i is not None:
+        out["upper_lip"] = (zs[i], ys[i], 0.7)
+    i = _argmin_in(zs, ys, z_line - 0.15, z_line - 0.008)
+    if i is None:
+        return out
+    z_ll, y_ll = zs[i], ys[i]
+    # the sulcus: deepest point under the lower lip, if the chin comes forward again below it
+    j = _argmax_in(zs, ys, z_ll - 0.2, z_ll - 0.02)
+    sulcus = None
+    if j is not None and crease_strength(zs, ys, j, above=0.1, below=0.2) > 0.002:
+        sulcus = j
+        z82 = z_ll + 0.3 * (zs[j] - z_ll)  # the vermilion border lies a little below the bulge
+        out["lower_lip"] = (z82, float(np.interp(z82, zs, ys)), 0.6)
+        out["sulcus"] = (zs[j], ys[j], 0.6)
+        k = _argmin_in(zs, ys, zs[j] - 0.22, zs[j] - 0.02)
+        if k is not None:
+            out["chin"] = (zs[k], ys[k], 0.6)
+    else:
+        out["lower_lip"] = (z_ll, y_ll, 0.6)
+        # no sulcus: the chin boss is the knee where the receding profile straightens
+        m = np.flatnonzero((zs < z_ll - 0.02) & (zs > z_ll - 0.25))
+        if len(m) > 4:
+            d2 = np.gradient(np.gradient(ys, zs), zs)
+            k = int(m[np.argmin(d2[m])])
+            out["chin"] = (zs[k], ys[k], 0.4)
+    z_chin = out["chin"][0] if "chin" in out else z_ll - 0.15
+    # chin bottom: where the profile turns under (slope beyond 45 deg), else its lowest point
+    below = np.flatnonzero(zs < z_chin - 0.03)
+    if len(below):
+        slope = np.gradient(ys, zs)
+        steep = [b for b in below[::-1] if slope[b] < -1.0]
+        k = steep[0] if steep else below[0]
+        out["chin_bottom"] = (zs[k], ys[k], 0.6 if steep else 0.5)
+    return out

@@ -1,0 +1,146 @@
+"""Lip feature points: inner lip (2.2-2.9) and outer lip (8.1-8.8) in the normalised frame.
+
+An open mouth is a boundary loop: corners are its lateral extremes, inner mid points its
+midline crossings. Joined lips (no slit) are traced as the deepest crease of the front depth
+map, outwards from the midline until the crease fades (the corners)."""
+
+import numpy as np
+
+from .openings import upper_lower
+from .view import smooth1d
+
+
+def _nearest_x(Q, chain, x):
+    P = Q[chain]
+    return chain[int(np.argmin(np.abs(P[:, 0] - x)))]
+
+
+def from_loop(view, loop):
+    """Points (name -> (frame point, vertex, confidence)) and the lip line from a mouth loop."""
+    Q = view.Q
+    P = Q[loop]
+    i, j = int(np.argmax(P[:, 0])), int(np.argmin(P[:, 0]))
+    up, lo = upper_lower(Q, loop, i, j)
+    cl, cr = loop[i], loop[j]
+    pts = {"2.4": (Q[cl], cl, 0.9), "2.5": (Q[cr], cr, 0.9)}
+    for name, chain, x in (("2.2", up, 0.0), ("2.3", lo, 0.0),
+                           ("2.6", up, 0.5 * Q[cl, 0]), ("2.7", up, 0.5 * Q[cr, 0]),
+                           ("2.8", lo, 0.5 * Q[cl, 0]), ("2.9", lo, 0.5 * Q[cr, 0])):
+        v = _nearest_x(Q, chain, x)
+        pts[name] = (Q[v], v, 0.85)
+    line = [Q[v] for v in up]  # the upper inner contour, corner to corner
+    return pts, np.array(line)
+
+
+def trace_crease(view, z0, step=None, max_x=0.4):
+    """Follow the lip crease from (0, z0) outwards on both sides.
+
+    Returns {+1: [(x, z, strength)...], -1: [...]}; each list ends where the crease's depth
+    behind the lips on both sides falls under a quarter of its depth at the midline."""
+    D = view.D
+    step = step or D.cell
+    out = {}
+    for side in (1, -1):
+        trail = []
+        z = z0
+        ref = None
+        x = 0.0
+        while abs(x) <= max_x:
+            zs, ys = view.column(x, z - 0.07, z + 0.07, half=0)
+            if len(zs) < 8:
+                break
+            ys = smooth1d(ys, 1.0)
+            near = np.flatnonzero(np.abs(zs - z) <= 0.012)
+            if not len(near):
+                break
+            k = near[np.argmax(ys[near])]
+            zc, yc = zs[k], ys[k]
+            up = ys[(zs > zc + 0.004)]
+            dn = ys[(zs < zc - 0.004)]
+            if not len(up) or not len(dn):
+                break
+            strength = yc - max(up.min(), dn.min())
+            if ref is None:
+                ref = max(strength, 1e-6)
+            if strength < 0.25 * ref:
+                break
+            trail.append((x, zc, strength))
+            z = zc
+            x += side * step
+        out[side] = trail
+    return out
+
+
+def from_crease(view, z_line):
+    """Inner lip points and the lip line (frame points) for joined lips."""
+    tr = trace_crease(view, z_line)
+    pts = {}
+    line = {}
+    for side, name in ((1, "2.4"), (-1, "2.5")):
+        trail = tr[side]
+        if len(trail) < 3:
+            x, z = side * 0.14, z_line  # no crease to follow: a typical mouth half-width
+            conf = 0.2
+        else:
+            x, z, _ = trail[-1]
+            conf = 0.5
+        q, v = view.surface(x, z)
+        pts[name] = (q, v, conf)
+        line[side] = trail
+    # inner mid points: the crease itself (upper and lower lip meet there)
+    for name, x_of, lip in (("2.2", 0.0, +1), ("2.3", 0.0, -1),
+                            ("2.6", 0.5 * pts["2.4"][0][0], +1), ("2.7", 0.5 * pts["2.5"][0][0], +1),
+                            ("2.8", 0.5 * pts["2.4"][0][0], -1), ("2.9", 0.5 * pts["2.5"][0][0], -1)):
+        side = 1 if x_of >= 0 else -1
+        trail = line[side] or [(0.0, z_line, 0.0)]
+        xs = np.array([t[0] for t in trail])
+        zz = np.array([t[1] for t in trail])
+        z = float(zz[np.argmin(np.abs(xs - x_of))])
+        q, v = view.surface(x_of, z)
+        v = _lip_side_vertex(view, q, v, lip)
+        pts[name] = (view.Q[v] if v >= 0 else q, v, 0.45)
+    left = [(x, z) for x, z, _ in line[1]]
+    right = [(x, z) for x, z, _ in line[-1]][1:]
+    poly = right[::-1] + left
+    line_pts = np.array([view.surface(x, z)[0] for x, z in poly]) if poly else np.zeros((0, 3))
+    return pts, line_pts
+
+
+def _lip_side_vertex(view, q, v, lip):
+    """Of the vertices close to q, the nearest one on the upper (lip=+1) or lower (-1) side of
+    the crease, so 2.2 and 2.3 land on different lips where the mesh allows it."""
+    Q = view.Q
+    r = 0.05
+    d = np.linalg.norm(Q - q, axis=1)
+    cand = np.flatnonzero(view.front & (d < r) & (lip * (Q[:, 2] - q[2]) >= -1e-9))
+    if not len(cand):
+        return v
+    # prefer the vertex nearest in x (stay on this column), then nearest to the crease
+    score = np.abs(Q[cand, 0] - q[0]) * 3.0 + np.abs(Q[cand, 2] - q[2])
+    return int(cand[np.argmin(score)])
+
+
+def outer_lips(view, inner, prof):
+    """Outer lip points 8.1-8.8 from the inner corners and the midline profile."""
+    pts = {}
+    for name, key in (("8.1", "upper_lip"), ("8.2", "lower_lip")):
+        if key in prof:
+            z, _, c = prof[key]
+            q, v = view.surface(0.0, z)
+            pts[name] = (q, v, c)
+    for name, src, side in (("8.3", "2.4", 1), ("8.4", "2.5", -1)):
+        q0 = inner[src][0]
+        # the outer corner sits just outside the inner one on the skin
+        q, v = view.surface(q0[0] + side * 0.025, q0[2])
+        pts[name] = (q, v, inner[src][2] * 0.9)
+    if "8.1" in pts and "8.2" in pts:
+        zc = 0.5 * (pts["8.3"][0][2] + pts["8.4"][0][2])
+        z81, z82 = pts["8.1"][0][2], pts["8.2"][0][2]
+        for name, corner, z in (("8.5", "8.3", z81 + 0.25 * (zc - z81)),
+                                ("8.6", "8.4", z81 + 0.25 * (zc - z81)),
+                                ("8.7", "8.3", z82 + 0.25 * (zc - z82)),
+                                ("8.8", "8.4", z82 + 0.25 * (zc - z82))):
+            x = 0.5 * pts[corner][0][0]
+            q, v = view.surface(x, z)
+            pts[name] = (q, v, 0.45)
+    return pts

@@ -1,0 +1,130 @@
+"""detect_feature_points: the MPEG-4 feature points the FAPs need, found on any face mesh.
+
+Order of work (normalised face frame, see view.py): openings -> midline profile -> lips ->
+nose -> eyes -> brows, cheeks, hairline, ears, head centre; each point keeps a confidence
+that says how it was found (an opening's vertex ~0.9, a profile extremum ~0.6, a proportion
+~0.2-0.4). Points go back to the input's coordinates at the end."""
+
+import numpy as np
+
+from . import brows, eyes, midline, mouth, nose, openings, sides
+from .frame import Surface, frame_of
+from .view import FaceView
+
+
+def _nose_tip_in(surf, R):
+    """Nose tip for a user-given orientation: most forward vertex near the midline."""
+    Q = (surf.V - surf.V[surf.used].mean(0)) @ R.T
+    width = np.ptp(Q[surf.used, 0])
+    mid = np.median(Q[surf.used, 0])
+    near = surf.used & (np.abs(Q[:, 0] - mid) < 0.03 * width)
+    if not near.any():
+        near = surf.used
+    idx = np.flatnonzero(near)
+    return surf.V[idx[np.argmin(Q[idx, 1])]]
+
+
+def _eye_summary(pts, side):
+    n = eyes._SIDE[side]
+    centre = pts[n["pupil"]][0]
+    return (pts[n["inner"]][0], centre, pts[n["outer"]][0], pts[n["up"]][0])
+
+
+def detect_in_view(view, parts=None):
+    """All points in the normalised frame: {fdp: (q, vertex, confidence)}, warnings, extras."""
+    warnings = []
+    ops = openings.classify(view.Q, view.surf.loops)
+    pts = {}
+    # lips
+    mouth_z = None
+    if ops["mouth"] is not None:
+        inner, lipline = mouth.from_loop(view, ops["mouth"])
+        mouth_z = 0.5 * (inner["2.2"][0][2] + inner["2.3"][0][2])
+    prof = midline.profile_landmarks(view, mouth_z)
+    if not prof:
+        raise_msg = "the midline profile under the nose is missing: is the face whole?"
+        warnings.append(raise_msg)
+        return pts, warnings, {}
+    if ops["mouth"] is None:
+        warnings.append("no mouth opening: the lips are joined; lip points follow the lip "
+                        "crease (lower confidence) - use cut_mouth to open the mouth")
+        inner, lipline = mouth.from_crease(view, prof["lipline"][0])
+    pts.update(inner)
+    pts.update(mouth.outer_lips(view, inner, prof))
+    # midline landmarks
+    for fdp, key in (("2.10", "chin"), ("2.1", "chin_bottom"), ("9.15", "subnasale")):
+        if key in prof:
+            z, _, c = prof[key]
+            q, v = view.surface(0.0, z)
+            pts[fdp] = (q, v, c)
+    pts["9.3"] = nose.tip(view)
+    pts.update(nose.nostrils(view, pts["9.15"][0][2] if "9.15" in pts else -0.07))
+    # eyes
+    half_mouth = 0.5 * (pts["8.3"][0][0] - pts["8.4"][0][0])
+    if ops["eye_l"] is not None:
+        pts.update(eyes.from_loop(view, ops["eye_l"], 1))
+        pts.update(eyes.from_loop(view, ops["eye_r"], -1))
+    else:
+        warnings.append("no eye openings (closed eyes): eye points come from proportions and "
+                        "the eyelid crease (low confidence)")
+        zl = eyes._crease_height(view, 1.27 * half_mouth)
+        zr = eyes._crease_height(view, -1.27 * half_mouth)
+        zc = None if zl is None or zr is None else 0.5 * (zl + zr)
+        pts.update(eyes.closed(view, 1, half_mouth, zc))
+        pts.update(eyes.closed(view, -1, half_mouth, zc))
+    for side, fdp, name in ((1, "3.5", "eyeball_l"), (-1, "3.6", "eyeball_r")):
+        if parts and name in parts:
+            verts = parts[name][0] if isinstance(parts[name], (tuple, list)) else parts[name]
+            q, k = eyes.pupil_from_part(view, verts, side)
+            pts[fdp] = (q, -1, 0.9)
+    if not parts or "eyeball_l" not in parts:
+        warnings.append("no eyeball parts given: pupils (3.5, 3.6) are estimated behind the eye "
+                        "openings")
+    eye = {s: _eye_summary(pts, s) for s in (1, -1)}
+    pts.update(brows.brows(view, eye))
+    brow_z = max(pts["4.3"][0][2], pts["4.4"][0][2])
+    pts.update(brows.hairline(view, brow_z, eye[1][1][0]))
+    # cheeks, ears, head centre
+    pts.update(sides.cheeks(view, {1: pts["8.3"][0], -1: pts["8.4"][0]}, eye))
+    ear = sides.ears(view, ops["outer"])
+    pts.update(ear)
+    if not ear:
+        warnings.append("no ears found (10.1, 10.2 left out)")
+    pts["7.1"] = sides.head_centre(view, pts["2.1"][0][2] if "2.1" in pts else -0.5, ear)
+    for loop in ops["other"]:
+        warnings.append(f"unexpected hole: a boundary loop of {len(loop)} edges around vertex "
+                        f"{loop[0]} (not mouth, eyes or the outer rim)")
+    return pts, warnings, {"openings": ops, "lipline": lipline, "profile": prof}
+
+
+def detect_feature_points(vertices, polygons, forward=None, parts=None):
+    """Place the MPEG-4 feature points the FAPs need on a face mesh.
+
+    vertices (N,3) in any axes and scale, polygons (list of index lists); forward ("-Y",
+    "+Z", ...) overrides the detected orientation; parts {"eyeball_l": (verts, polys), ...}
+    gives the pupils. Returns {"frame": find_face_frame's dict, "points": {fdp: {"vertex":
+    skin vertex or -1 (off the skin), "co": [x, y, z] in the input's coordinates,
+    "confidence": 0..1}}, "warnings": [plain-word strings]}."""
+    surf = Surface(vertices, polygons)
+    frame, tip = frame_of(surf, forward)
+    if tip is None:
+        tip = _nose_tip_in(surf, frame["R"])
+    view = FaceView(surf, frame, tip)
+    pts, warnings, _ = detect_in_view(view, parts)
+    out = {}
+    for fdp, (q, v, c) in pts.items():
+        co = surf.V[v] if v is not None and v >= 0 else view.to_input(q)
+        out[fdp] = {"vertex": int(v) if v is not None and v >= 0 else -1,
+                    "co": [float(t) for t in co], "confidence": round(float(c) * frame_conf(frame), 3)}
+    return {"frame": _plain(frame), "points": out, "warnings": warnings}
+
+
+def frame_conf(frame):
+    """A doubtful orientation makes every point doubtful: scale confidences by it (gently)."""
+    return 0.5 + 0.5 * float(frame["confidence"])
+
+
+def _plain(frame):
+    return {"R": np.asarray(frame["R"]).tolist(), "origin": [float(t) for t in frame["origin"]],
+            "scale": float(frame["scale"]), "forward": frame["forward"],
+            "confidence": float(frame["confidence"])}

@@ -1,0 +1,58 @@
+"""Cheeks (5.1-5.4), ears (10.1, 10.2) and the head's rotation centre (7.1)."""
+
+import numpy as np
+
+
+def cheeks(view, mouth_corner, eye):
+    """5.1/5.2 cheeks: beside the mouth corners at their height; 5.3/5.4 cheekbones: below
+    the eye between its centre and outer corner, a third of the way down to the nose tip."""
+    pts = {}
+    for side, (cheek, bone) in ((1, ("5.1", "5.3")), (-1, ("5.2", "5.4"))):
+        mc = mouth_corner[side]
+        q, v = view.surface(mc[0] + side * 0.12, mc[2])
+        pts[cheek] = (q, v, 0.4)
+        _, centre, outer, _ = eye[side]
+        x = 0.5 * (centre[0] + outer[0])
+        q, v = view.surface(x, 0.4 * centre[2])
+        pts[bone] = (q, v, 0.4)
+    return pts
+
+
+def ears(view, outer_loop):
+    """10.1/10.2 (upper ear): the top of a lateral protrusion behind the face that is not the
+    mesh's rim; nothing for a face mask."""
+    Q = view.Q
+    rim = np.zeros(len(Q), dtype=bool)
+    if outer_loop is not None:
+        rim[outer_loop] = True
+    pts = {}
+    for side, name in ((1, "10.1"), (-1, "10.2")):
+        band = view.surf.used & (Q[:, 2] > -0.35) & (Q[:, 2] < 0.45) & (Q[:, 1] > 0.3)
+        idx = np.flatnonzero(band & (side * Q[:, 0] > 0))
+        if not len(idx):
+            continue
+        k = idx[np.argmax(side * Q[idx, 0])]
+        if rim[k]:
+            continue
+        # the ear: everything within 0.06 of the outermost extent near k
+        near = idx[(side * Q[idx, 0] > side * Q[k, 0] - 0.06)
+                   & (np.linalg.norm(Q[idx] - Q[k], axis=1) < 0.25)]
+        # an ear sticks out of the skull: the head is much narrower just above and below it
+        above = idx[(Q[idx, 2] > Q[near, 2].max() + 0.05) & (Q[idx, 2] < Q[near, 2].max() + 0.12)]
+        if len(above) and np.max(side * Q[above, 0]) > side * Q[k, 0] - 0.03:
+            continue
+        top = int(near[np.argmax(Q[near, 2])])
+        pts[name] = (Q[top].copy(), top, 0.5)
+    return pts
+
+
+def head_centre(view, chin_bottom_z, ears_pts):
+    """7.1, off the surface: on the midline between the ears if there are ears, else behind
+    the jaw at a typical depth (0.6 head widths behind the nose tip), at mouth height."""
+    if "10.1" in ears_pts and "10.2" in ears_pts:
+        a, b = ears_pts["10.1"][0], ears_pts["10.2"][0]
+        q = 0.5 * (a + b)
+        q[0] = 0.0
+        q[2] -= 0.12
+        return q, -1, 0.4
+    return np.array([0.0, 0.6, 0.45 * chin_bottom_z]), -1, 0.2
