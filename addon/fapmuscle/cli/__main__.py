@@ -7,6 +7,7 @@ from ..errors import FapmuscleError
 # verb -> module in this package
 VERBS = {
     "info": "info",
+    "rig": "rig",
 }
 
 

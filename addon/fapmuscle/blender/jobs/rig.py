@@ -1,0 +1,76 @@
+"""`bin/fapmuscle rig` inside Blender: import the face, check it (cutting a joined mouth open),
+detect feature points (or read them), build the rig, save the .blend, write the report."""
+
+import json
+from pathlib import Path
+
+import bpy
+
+from ...errors import FapmuscleError
+from .. import face_import, fp_files, mesh_check, mouth_cut, rig_store, workflow
+
+
+def rig_face(face, fp_file=None, forward=None):
+    """Import and rig; returns (face object, report dict)."""
+    forward = forward or "AUTO"
+    obj, others = face_import.import_face(face)
+    warnings = []
+    parts = workflow.find_and_set_parts(obj, others)
+    findings, _ = mesh_check.check(obj, forward)
+    if fp_file is None and mesh_check.needs_mouth_cut(findings) and not obj.fapmuscle.is_rig:
+        n = mouth_cut.cut(obj, forward)
+        warnings.append(f"the lips were joined: the mouth was cut open along the lip line "
+                        f"({n} edges split)")
+        findings, _ = mesh_check.check(obj, forward)
+    warnings += [f["message"] + (f" (fix: {f['fix']})" if f["fix"] else "")
+                 for f in findings if f["severity"] != "info"]
+    if fp_file:
+        fp_files.import_points(obj, fp_file)
+        obj.fapmuscle.face_rotation = workflow.face_rotation_for(obj, forward).ravel()
+        obj.fapmuscle.forward = forward
+    elif obj.fapmuscle.is_rig and len(obj.fapmuscle.feature_points):
+        pass  # a rigged .blend: keep its (possibly hand-placed) points and rebuild
+    else:
+        res = workflow.detect(obj, forward)
+        warnings += [str(w) for w in res.get("warnings", [])]
+    face_rig = workflow.build(obj)
+    return obj, report(obj, face_rig, parts, warnings)
+
+
+def report(obj, face_rig, parts, warnings):
+    table = fp_files.points_table(obj)
+    return {
+        "object": obj.name,
+        "vertices": len(obj.data.vertices),
+        "forward": obj.fapmuscle.forward,
+        "feature_points": {k: {"co": p["co"], "vertex": p["vertex"], "object": p["object"]}
+                           for k, p in table.items()},
+        "confidence": {k: p["confidence"] for k, p in table.items()},
+        "fapu": dict(face_rig.fapu),
+        "muscles": len(face_rig.muscles),
+        "parts": parts,
+        "unsupported_faps": {str(k): v for k, v in dict(face_rig.unsupported_faps).items()},
+        "warnings": warnings,
+    }
+
+
+def main(face, out, json_out=None, fp_file=None, forward=None):
+    obj, rep = rig_face(face, fp_file, forward)
+    out = Path(out)
+    if out.suffix.lower() != ".blend":
+        raise FapmuscleError(f"{out}: the rig is saved as a .blend file")
+    rig_store.reset_preview(obj)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        bpy.ops.wm.save_as_mainfile(filepath=str(out.resolve()))
+    except (OSError, RuntimeError) as exc:
+        raise FapmuscleError(f"{out}: cannot be saved ({exc})") from exc
+    if json_out:
+        try:
+            Path(json_out).write_text(json.dumps(rep, indent=1))
+        except OSError as exc:
+            raise FapmuscleError(f"{json_out}: cannot be written ({exc})") from exc
+    print(f"FAPMUSCLE-OUT: rigged '{rep['object']}': {rep['vertices']} vertices, "
+          f"{len(rep['feature_points'])} feature points, {rep['muscles']} muscle vectors -> {out}")
+    for w in rep["warnings"]:
+        print(f"FAPMUSCLE-OUT: warning: {w}")
