@@ -7,18 +7,29 @@ from ..errors import FapmuscleError
 # verb -> module in this package
 VERBS = {
     "info": "info",
+    "sample-head": "sample_head",
+    "pose": "pose",
+    "bench": "bench",
     "rig": "rig",
+    "bake": "bake",
+    "export": "export",
+    "render": "render",
+    "demo": "demo",
 }
 
 
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
     parser = argparse.ArgumentParser(prog="fapmuscle", description="MPEG-4 FAP facial animation")
     sub = parser.add_subparsers(dest="verb", required=True)
+    # Import only the verb asked for, so one verb's dependencies never break another.
+    wanted = [argv[0]] if argv and argv[0] in VERBS else list(VERBS)
     modules = {}
-    for verb, modname in VERBS.items():
-        mod = importlib.import_module(f"{__package__}.{modname}")
+    for verb in wanted:
+        mod = importlib.import_module(f"{__package__}.{VERBS[verb]}")
         modules[verb] = mod
-        p = sub.add_parser(verb, help=mod.__doc__.strip().splitlines()[0])
+        p = sub.add_parser(verb, help=mod.__doc__.strip().splitlines()[0],
+                           description=mod.__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
         mod.add_arguments(p)
     args = parser.parse_args(argv)
     try:
