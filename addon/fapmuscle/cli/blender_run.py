@@ -27,6 +27,10 @@ def run_job(name, quiet=True, **kwargs):
     cmd = [blender_binary(), "-b", "--factory-startup", "--python-exit-code", "1",
            "--python", str(HERE / "in_blender.py"), "--", name, json.dumps(kwargs)]
     proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return _finish(proc, name, quiet)
+
+
+def _finish(proc, name, quiet):
     errors = [l[len(ERROR_TAG):] for l in proc.stdout.splitlines() if l.startswith(ERROR_TAG)]
     if errors:
         raise FapmuscleError(errors[-1])
@@ -39,3 +43,12 @@ def run_job(name, quiet=True, **kwargs):
         if line.startswith("FAPMUSCLE-OUT: "):
             print(line[len("FAPMUSCLE-OUT: "):])
     return 0
+
+
+def run_script(script, *args):
+    """Run a Blender Python script of the project (it enables the add-on itself) with the same
+    error protocol as run_job."""
+    cmd = [blender_binary(), "-b", "--factory-startup", "--python-exit-code", "1",
+           "--python", str(script), "--", *map(str, args)]
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return _finish(proc, Path(script).name, quiet=True)

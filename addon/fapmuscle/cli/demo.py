@@ -1,0 +1,50 @@
+"""The main job on the project's own sample scene: generate, rig, bake, save, render.
+
+`fapmuscle demo --out out` generates the sample head, rigs it in headless Blender with detected
+feature points, imports a sample FAP track, bakes it, saves out/sample.blend and renders
+out/contact_sheet.png, out/before_after.png and out/animation.mp4."""
+
+import os
+import sys
+import time
+from pathlib import Path
+
+from ..errors import FapmuscleError
+from .blender_run import run_job, run_script
+
+ROOT = Path(os.environ.get("FAPMUSCLE_ROOT", Path(__file__).resolve().parents[3]))
+
+
+def add_arguments(p):
+    p.add_argument("--out", default="out", help="output folder (default out/)")
+    p.add_argument("--vertices", type=int, default=20000, help="sample head density")
+    p.add_argument("--track", default=str(ROOT / "sample_scenes" / "tracks" / "expressions.fap"))
+    p.add_argument("--mode", choices=("basis", "exact"), default="basis")
+    p.add_argument("--step", type=int, default=2, help="render every STEP-th frame")
+    p.add_argument("--no-render", action="store_true")
+
+
+def run(args):
+    sys.path.insert(0, str(ROOT / "sample_scenes"))
+    try:
+        from samplehead import generate, write_fp_json, write_obj
+    except ImportError as exc:
+        raise FapmuscleError(f"the sample head generator is missing from {ROOT / 'sample_scenes'}: {exc}")
+    out = Path(args.out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    head = generate(vertices=args.vertices)
+    obj_path, fp_path = out / "sample_head.obj", out / "sample_head_fp.json"
+    write_obj(head, str(obj_path))
+    write_fp_json(head, str(fp_path))
+    print(f"sample head: {len(head.skin_vertices)} skin vertices -> {obj_path}")
+    blend = out / "sample.blend"
+    run_script(ROOT / "sample_scenes" / "build_scene.py", obj_path, fp_path, args.track, blend,
+               args.mode)
+    if not args.no_render:
+        run_job("render", scene_path=str(blend), out_dir=str(out), step=args.step)
+    print(f"demo done in {time.perf_counter() - t0:.0f} s:")
+    for name in ("sample.blend", "contact_sheet.png", "before_after.png", "animation.mp4"):
+        if (out / name).exists():
+            print(f"  {out / name}")
+    return 0
