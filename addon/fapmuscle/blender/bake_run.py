@@ -1,0 +1,158 @@
+"""One bake, as a generator of progress fractions so that a modal operator can run it a slice at
+a time (and Esc can stop it) while headless jobs run it to the end. Nothing in the scene changes
+until bake_write.write() at the very end."""
+
+import time
+
+import numpy as np
+
+from ..errors import FapmuscleError
+from . import bake_basis, bake_exact, bake_parts, bake_source, rig_store
+
+DEFAULTS = dict(mode="BASIS", frame_start=None, frame_end=None, tolerance=1e-4, max_shapes=64,
+                parts=True)
+MODES = ("BASIS", "EXACT")
+
+
+class BakeResult:
+    """What bake_write writes: the skin's KeySet, {part: (Object, KeySet, stats)}, the frames, and
+    the report's numbers (errors relative to the head's bounding-box diagonal)."""
+
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+class Bake:
+    def __init__(self, obj, scene, **settings):
+        unknown = set(settings) - set(DEFAULTS)
+        if unknown:
+            raise FapmuscleError(f"unknown bake settings: {', '.join(sorted(unknown))}")
+        self.settings = dict(DEFAULTS, **settings)
+        self.settings["mode"] = self.settings["mode"].upper()
+        if self.settings["mode"] not in MODES:
+            raise FapmuscleError(f"bake mode '{self.settings['mode']}': use basis or exact")
+        if not self.settings["tolerance"] > 0:
+            raise FapmuscleError("the bake tolerance must be > 0 (relative to the head size)")
+        if not rig_store.is_rigged(obj):
+            raise FapmuscleError(f"'{obj.name}' has no FAP Muscle rig: build one first")
+        self.obj, self.scene = obj, scene
+        self.result = None
+
+    def run(self, chunk=16):
+        """Yields progress 0..1; self.result holds the BakeResult at the end."""
+        t0 = time.perf_counter()
+        s, obj = self.settings, self.obj
+        rig = rig_store.face_rig(obj)
+        start, end = bake_source.bake_range(obj, self.scene, s["frame_start"], s["frame_end"])
+        frames = np.arange(start, end + 1)
+        n = len(frames)
+        src = bake_source.sample_faps(obj, frames)
+        values, viseme, expression = src["values"], src["viseme"], src["expression"]
+        neutral = rig_store.local_to_face(obj, rig_store.neutral_positions(obj))
+        diag = float(np.linalg.norm(neutral.max(axis=0) - neutral.min(axis=0)))
+        bound = s["tolerance"] * diag
+        yield 0.02
+
+        first = rig.evaluate(values[0], viseme[0], expression[0])
+        parts = bake_parts.collect(obj, n, set(first)) if s["parts"] else {}
+        basis = s["mode"] == "BASIS"
+        if basis:
+            rows = bake_basis.plan(values, src["mask"], viseme, expression)
+            skin = bake_basis.shapes(rig, neutral, rows, diag, n)
+            err_max, err_sum = 0.0, 0.0
+            frame_max = np.zeros(n)
+            exact = np.empty((min(chunk, n),) + neutral.shape)
+        else:
+            disp = bake_exact.Displacements(n, neutral)
+        yield 0.1
+
+        for a in range(0, n, chunk):
+            b = min(n, a + chunk)
+            for f in range(a, b):
+                pos = rig.evaluate(values[f], viseme[f], expression[f])
+                if basis:
+                    exact[f - a] = pos["skin"]
+                else:
+                    disp.put(f, pos["skin"])
+                for name, (_, pdisp) in parts.items():
+                    pdisp.put(f, pos[name])
+            if basis:
+                e = bake_basis.mix_error(exact[: b - a], neutral, skin, slice(a, b))
+                err_max = max(err_max, e["max"])
+                err_sum += e["sum"]
+                frame_max[a:b] = e["frame_max"]
+            yield 0.1 + 0.8 * b / n
+
+        if basis:
+            stats = dict(max_error=err_max, mean_error=err_sum / (n * len(neutral)),
+                         bound=None, bound_met=True)
+        else:
+            skin, stats = bake_exact.svd_keys(disp, bound, s["max_shapes"])
+            frame_max = None
+        part_keys = bake_parts.keysets(parts, bound, s["max_shapes"])
+        yield 0.98
+
+        self.result = BakeResult(
+            mode=s["mode"], frames=frames, fps=bake_source.scene_fps(self.scene), skin=skin,
+            parts=part_keys, diag=diag, stats=stats, frame_max=frame_max,
+            tolerance=s["tolerance"], unsupported=_unsupported(rig, values, src["mask"]),
+            compute_seconds=time.perf_counter() - t0)
+        yield 1.0
+
+    def run_all(self):
+        for _ in self.run():
+            pass
+        return self.result
+
+
+def _unsupported(rig, values, mask):
+    """{FAP number: reason} of the FAPs the track uses that this rig cannot show."""
+    used = set(int(i) + 1 for i in np.nonzero((values != 0).any(axis=0))[0])
+    if mask[:, 0].any():
+        used.add(1)
+    if mask[:, 1].any():
+        used.add(2)
+    table = getattr(rig, "unsupported_faps", None) or {}
+    return {int(k): str(v) for k, v in table.items() if int(k) in used}
+
+
+def finish(obj, result, t0):
+    """Write the result (all or nothing), store and return the report."""
+    from . import bake_write
+
+    shape_keys, fcurves, keys = bake_write.write(obj, result)
+    d = result.diag or 1.0
+    st = result.stats
+    rep = dict(
+        object=obj.name, mode=result.mode.lower(), frames=int(len(result.frames)),
+        frame_start=int(result.frames[0]), frame_end=int(result.frames[-1]), fps=result.fps,
+        shape_keys=shape_keys, fcurves=fcurves, keys=keys,
+        seconds=round(time.perf_counter() - t0, 3),
+        max_error=st["max_error"] / d, mean_error=st["mean_error"] / d, head_diagonal=d,
+        bound=None if result.mode == "BASIS" else result.tolerance, bound_met=st["bound_met"],
+        unsupported_faps={str(k): v for k, v in sorted(result.unsupported.items())},
+        parts={name: dict(object=ob.name, shape_keys=len(ks.names),
+                          max_error=pst["max_error"] / d, bound_met=pst["bound_met"])
+               for name, (ob, ks, pst) in result.parts.items()},
+    )
+    bake_write.store_record(obj, rep)
+    return rep
+
+
+def bake(obj, scene, **settings):
+    """Run a bake to the end and write it: the report dict."""
+    t0 = time.perf_counter()
+    result = Bake(obj, scene, **settings).run_all()
+    return finish(obj, result, t0)
+
+
+def summary(rep):
+    """One line for the user."""
+    s = (f"baked {rep['frames']} frames ({rep['mode']}): {rep['shape_keys']} shape keys, "
+         f"{rep['keys']} keys in {rep['seconds']:.1f} s; largest vertex error "
+         f"{100 * rep['max_error']:.3f}% of the head (mean {100 * rep['mean_error']:.4f}%)")
+    if rep["bound"] is not None:
+        s += f", bound {100 * rep['bound']:.3f}%" + ("" if rep["bound_met"] else " NOT met")
+    if rep["unsupported_faps"]:
+        s += f"; {len(rep['unsupported_faps'])} FAPs this rig cannot show"
+    return s

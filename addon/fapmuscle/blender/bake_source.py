@@ -1,0 +1,82 @@
+"""The FAP values a bake or an export reads: the rig's animatable properties obj.fapmuscle.faps,
+sampled from their F-curves (what the import keyed, or what an animator edited or keyed by hand)
+at the frames asked for. A property without a curve holds its current value."""
+
+import numpy as np
+
+from ..core import _core
+from ..errors import FapmuscleError
+from . import bake_fcurves
+from .properties import LOW_LEVEL_FAPS
+
+PREFIX = "fapmuscle.faps."
+VISEME_FIELDS = ("viseme_select1", "viseme_select2", "viseme_blend")
+EXPRESSION_FIELDS = ("expression_select1", "expression_intensity1", "expression_select2",
+                     "expression_intensity2")
+SELECT_FIELDS = {"viseme_select1", "viseme_select2", "expression_select1", "expression_select2"}
+LOW = [(f["number"] - 1, f["name"]) for f in LOW_LEVEL_FAPS]
+
+
+def scene_fps(scene):
+    return scene.render.fps / scene.render.fps_base
+
+
+def keyed_range(obj):
+    """(first, last) frame keyed on any FAP property, or None when none is keyed."""
+    lo, hi = None, None
+    for fcs in bake_fcurves.curves_of(obj, PREFIX).values():
+        for fc in fcs:
+            if len(fc.keyframe_points):
+                a, b = fc.range()
+                lo = a if lo is None else min(lo, a)
+                hi = b if hi is None else max(hi, b)
+    return None if lo is None else (int(round(lo)), int(round(hi)))
+
+
+def bake_range(obj, scene, frame_start=None, frame_end=None):
+    """The frames to bake: the given range, else the keyed FAP range, else the scene's."""
+    keyed = keyed_range(obj)
+    start = frame_start if frame_start is not None else (keyed or (scene.frame_start,))[0]
+    end = frame_end if frame_end is not None else (keyed[1] if keyed else scene.frame_end)
+    if end < start:
+        raise FapmuscleError(f"the frame range {start}..{end} is empty")
+    return int(start), int(end)
+
+
+def _field(curves, props, name, frames):
+    fcs = curves.get(PREFIX + name)
+    if fcs:
+        v = bake_fcurves.sample(fcs[0], frames)
+        return (np.round(v) if name in SELECT_FIELDS else v), True
+    value = float(getattr(props, name))
+    return np.full(len(frames), value), value != 0.0
+
+
+def sample_faps(obj, frames):
+    """The FAP values at `frames` (scene frames, fractional allowed) as a dict of arrays:
+    values (F, 68) (column i = FAP i+1), mask (F, 68) bool (keyed or non-zero), viseme (F, 3),
+    expression (F, 4)."""
+    frames = np.asarray(frames, dtype=np.float64)
+    n = len(frames)
+    curves = bake_fcurves.curves_of(obj, PREFIX)
+    props = obj.fapmuscle.faps
+    values = np.zeros((n, 68))
+    mask = np.zeros((n, 68), dtype=bool)
+    for i, name in LOW:
+        values[:, i], mask[:, i] = _field(curves, props, name, frames)
+    viseme = np.zeros((n, 3))
+    expression = np.zeros((n, 4))
+    for j, name in enumerate(VISEME_FIELDS):
+        viseme[:, j], used = _field(curves, props, name, frames)
+        mask[:, 0] |= used
+    for j, name in enumerate(EXPRESSION_FIELDS):
+        expression[:, j], used = _field(curves, props, name, frames)
+        mask[:, 1] |= used
+    return dict(values=values, mask=mask, viseme=viseme, expression=expression)
+
+
+def track_from_curves(obj, frames, fps, name=None):
+    """A _core.FapTrack of the keyed FAP values at `frames`, played at `fps`."""
+    s = sample_faps(obj, frames)
+    return _core.FapTrack(float(fps), s["values"], mask=s["mask"], viseme=s["viseme"],
+                          expression=s["expression"], name=name or obj.name)

@@ -1,0 +1,149 @@
+"""The bake operators: bake the rig's keyed FAP values to shape keys (modal, with a progress bar;
+Esc cancels and leaves the scene as it was), and remove a bake. Settings live on the scene
+(scene.fapmuscle_bake) so the panel and File > Import share them."""
+
+import time
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty
+
+from ..errors import FapmuscleError
+from . import bake_run, bake_write, ops_common, rig_store
+
+REGISTER_ORDER = 60
+MODE_ITEMS = [
+    ("BASIS", "FAP basis", "One shape key per FAP (and viseme/expression) used, keyed with the "
+                           "FAP values: light, editable, mixable; reports how far the linear mix "
+                           "departs from the exact solve"),
+    ("EXACT", "Exact", "The per-frame solved shapes as a small SVD shape-key basis with keyed "
+                       "coefficients, every vertex within the tolerance of the solve"),
+]
+SLICE_SECONDS = 0.05  # work per timer tick, so the UI stays responsive and Esc is seen
+
+
+class FAPMUSCLE_PG_bake_settings(bpy.types.PropertyGroup):
+    mode: EnumProperty(name="Mode", items=MODE_ITEMS, default="BASIS")
+    tolerance: FloatProperty(
+        name="Tolerance", default=1e-4, min=1e-7, max=0.1, precision=6, step=0.001,
+        description="Exact mode and parts: largest vertex error allowed, as a fraction of the "
+                    "head's bounding-box diagonal")
+    max_shapes: IntProperty(name="Max shapes", default=64, min=1, max=512,
+                            description="Exact mode and parts: at most this many SVD shape keys")
+    parts: BoolProperty(name="Parts", default=True,
+                        description="Bake the eyeballs, teeth and tongue too (their own keys)")
+    use_scene_range: BoolProperty(
+        name="Scene range", default=False,
+        description="Bake the scene's frame range instead of the range keyed on the FAPs")
+
+
+def settings_of(scene):
+    s = scene.fapmuscle_bake
+    kw = dict(mode=s.mode, tolerance=s.tolerance, max_shapes=s.max_shapes, parts=s.parts)
+    if s.use_scene_range:
+        kw.update(frame_start=scene.frame_start, frame_end=scene.frame_end)
+    return kw
+
+
+class FAPMUSCLE_OT_bake(bpy.types.Operator):
+    """Bake the keyed FAP values of the rig to shape keys and F-curves (Esc cancels)"""
+    bl_idname = "fapmuscle.bake"
+    bl_label = "Bake FAP Animation"
+    bl_options = ops_common.OPTIONS
+
+    mode: EnumProperty(name="Mode", items=MODE_ITEMS + [("SCENE", "Scene setting", "")],
+                       default="SCENE")
+
+    @classmethod
+    def poll(cls, context):
+        return ops_common.poll_rig(context) and context.mode == "OBJECT"
+
+    def _start(self, context):
+        self._obj = ops_common.face_object(context)
+        kw = settings_of(context.scene)
+        if self.mode != "SCENE":
+            kw["mode"] = self.mode
+        self._t0 = time.perf_counter()
+        self._bake = bake_run.Bake(self._obj, context.scene, **kw)
+
+    def _finish(self, context):
+        rep = bake_run.finish(self._obj, self._bake.result, self._t0)
+        self.report({"INFO"}, bake_run.summary(rep))
+        return {"FINISHED"}
+
+    def execute(self, context):
+        def go():
+            self._start(context)
+            self._bake.run_all()
+            return self._finish(context)
+        status, out = ops_common.run(self, go)
+        return out if out is not None else status
+
+    def invoke(self, context, event):
+        if bpy.app.background:
+            return self.execute(context)
+        status, _ = ops_common.run(self, self._start, context)
+        if "FINISHED" not in status:
+            return status
+        self._steps = self._bake.run()
+        wm = context.window_manager
+        wm.progress_begin(0, 100)
+        self._timer = wm.event_timer_add(0.01, window=context.window)
+        wm.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def _end(self, context):
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+
+    def modal(self, context, event):
+        if event.type == "ESC":
+            self._steps.close()
+            self._end(context)
+            self.report({"WARNING"}, "bake cancelled: the scene is as it was")
+            return {"CANCELLED"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        t_end = time.perf_counter() + SLICE_SECONDS
+        try:
+            while time.perf_counter() < t_end:
+                frac = next(self._steps)
+                context.window_manager.progress_update(int(100 * frac))
+        except StopIteration:
+            self._end(context)
+            status, out = ops_common.run(self, self._finish, context)
+            return out if out is not None else status
+        except (FapmuscleError, ValueError, RuntimeError) as exc:
+            self._end(context)
+            self.report({"ERROR"}, f"bake failed, the scene is as it was: {exc}")
+            return {"CANCELLED"}
+        return {"RUNNING_MODAL"}
+
+
+class FAPMUSCLE_OT_remove_bake(bpy.types.Operator):
+    """Remove the baked shape keys and their F-curves (the FAP curves stay, to bake again)"""
+    bl_idname = "fapmuscle.remove_bake"
+    bl_label = "Remove Bake"
+    bl_options = ops_common.OPTIONS
+
+    @classmethod
+    def poll(cls, context):
+        obj = ops_common.face_object(context)
+        return obj is not None and rig_store.is_rigged(obj) and context.mode == "OBJECT"
+
+    def execute(self, context):
+        obj = ops_common.face_object(context)
+        n = bake_write.remove(obj)
+        self.report({"INFO"}, f"removed {n} baked shape keys")
+        return {"FINISHED"}
+
+
+CLASSES = (FAPMUSCLE_PG_bake_settings, FAPMUSCLE_OT_bake, FAPMUSCLE_OT_remove_bake)
+
+
+def register_extra():
+    bpy.types.Scene.fapmuscle_bake = PointerProperty(type=FAPMUSCLE_PG_bake_settings)
+
+
+def unregister_extra():
+    del bpy.types.Scene.fapmuscle_bake

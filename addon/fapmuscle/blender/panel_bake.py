@@ -1,0 +1,53 @@
+"""The "FAP Animation" panel in the sidebar tab "FAP Muscle": import a track, bake it (mode,
+tolerance, parts, range), the last bake's report, remove the bake, export the FAPs."""
+
+import bpy
+
+from . import bake_write, ops_common
+from .panels import CATEGORY
+
+REGISTER_ORDER = 80  # below the rig helper's panels in the tab
+
+
+class FAPMUSCLE_PT_animation(bpy.types.Panel):
+    bl_label = "FAP Animation"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = CATEGORY
+
+    @classmethod
+    def poll(cls, context):
+        return ops_common.poll_rig(context)
+
+    def draw(self, context):
+        obj = ops_common.face_object(context)
+        s = context.scene.fapmuscle_bake
+        col = self.layout.column()
+        row = col.row(align=True)
+        row.operator("fapmuscle.import_fap", text="Import .fap", icon="IMPORT")
+        row.operator("fapmuscle.export_fap", text="Export .fap", icon="EXPORT")
+        col.separator()
+        col.prop(s, "mode", expand=True)
+        sub = col.column(align=True)
+        sub.prop(s, "tolerance")
+        sub.prop(s, "max_shapes")
+        row = col.row(align=True)
+        row.prop(s, "parts", toggle=True)
+        row.prop(s, "use_scene_range", toggle=True)
+        row = col.row(align=True)
+        row.operator("fapmuscle.bake", icon="REC").mode = "SCENE"
+        row.operator("fapmuscle.remove_bake", text="", icon="TRASH")
+        rep = bake_write.record(obj)
+        if rep:
+            box = col.box()
+            box.label(text=f"{rep['mode']}: {rep['frames']} frames, {rep['shape_keys']} keys, "
+                           f"{rep['seconds']:.1f} s")
+            box.label(text=f"error max {100 * rep['max_error']:.3f}% "
+                           f"mean {100 * rep['mean_error']:.4f}% of head")
+            for k, why in rep.get("unsupported_faps", {}).items():
+                box.label(text=f"FAP {k}: {why}", icon="ERROR")
+            if obj.fapmuscle.preview:
+                box.label(text="Live preview is on: it adds to the bake", icon="ERROR")
+
+
+CLASSES = (FAPMUSCLE_PT_animation,)
