@@ -1,0 +1,58 @@
+"""`bin/fapmuscle bake` inside Blender: open the rig (or import and rig a raw face first), import
+the track (scene rate and range set to the track's), bake, save, write the report."""
+
+import json
+from pathlib import Path
+
+import bpy
+
+from ...errors import FapmuscleError
+from .. import bake_run, face_import, fap_import, rig_store
+
+
+def rigged_face(face, fp_file=None, forward=None):
+    """(face object, rig report or None): a .blend's rigged object as it is, else rigged now."""
+    if Path(face).suffix.lower() == ".blend":
+        obj, _ = face_import.import_face(face)
+        if rig_store.is_rigged(obj):
+            return obj, None
+    from .rig import rig_face  # the rig helper's job: import, detect, build
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    return rig_face(face, fp_file, forward)
+
+
+def main(face, track, out, mode="basis", json_out=None, tolerance=None, max_shapes=None,
+         start_frame=1, fps_policy="SET_SCENE", fp_file=None, forward=None):
+    out = Path(out)
+    if out.suffix.lower() != ".blend":
+        raise FapmuscleError(f"--out {out}: the baked scene is saved as a .blend file")
+    fap = fap_import.read_track(track)  # a bad track fails before the (slow) rigging
+    obj, rig_report = rigged_face(face, fp_file, forward)
+    scene = bpy.context.scene
+    summary = fap_import.import_track(obj, fap, scene, start_frame=start_frame,
+                                      fps_policy=fps_policy, source=track)
+    settings = {"mode": mode}
+    if tolerance is not None:
+        settings["tolerance"] = tolerance
+    if max_shapes is not None:
+        settings["max_shapes"] = max_shapes
+    rep = bake_run.bake(obj, scene, **settings)
+    rep["track"] = summary["file"]
+    rep["faps_used"] = summary["faps_used"]
+    if rig_report is not None:
+        rep["rigged"] = {k: rig_report[k] for k in ("vertices", "muscles", "warnings")}
+    scene.frame_set(scene.frame_start)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        bpy.ops.wm.save_as_mainfile(filepath=str(out.resolve()))
+    except (OSError, RuntimeError) as exc:
+        raise FapmuscleError(f"{out}: cannot be saved ({exc})") from exc
+    if json_out:
+        try:
+            Path(json_out).write_text(json.dumps(rep, indent=1, sort_keys=True))
+        except OSError as exc:
+            raise FapmuscleError(f"{json_out}: cannot be written ({exc})") from exc
+    print("FAPMUSCLE-OUT: " + bake_run.summary(rep) + f" -> {out}")
+    for k, why in rep["unsupported_faps"].items():
+        print(f"FAPMUSCLE-OUT: FAP {k} cannot be shown on this rig: {why}")
