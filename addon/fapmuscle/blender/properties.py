@@ -109,8 +109,11 @@ class FAPMUSCLE_PG_muscle(bpy.types.PropertyGroup):
                       description="Distance from v1 where the pull peaks")
     rf: FloatProperty(name="Falloff end", min=0.0, update=_muscle_edited,
                       description="Distance from v1 beyond which the muscle has no effect")
-    k: FloatProperty(name="Gain", min=0.0, soft_max=4.0, default=1.0, update=_muscle_edited,
-                     description="The muscle's own gain (elasticity k of eq. 1)")
+    gain: FloatProperty(name="Gain", min=0.0, soft_max=4.0, default=1.0, update=_muscle_edited,
+                        description="Your scale of the muscle's pull")
+    k: FloatProperty(name="Elasticity k",
+                     description="Displacement per FAP unit at full influence (computed by the "
+                                 "core, includes the gain)")
     edited: BoolProperty(name="Edited", default=False,
                          description="Set when the user changed this muscle: kept on rebuild")
 

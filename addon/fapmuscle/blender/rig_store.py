@@ -156,6 +156,10 @@ def region_weights(obj):
     return ids
 
 
+def has_region_groups(obj):
+    return any(vg.name.startswith(REGION_GROUP_PREFIX) for vg in obj.vertex_groups)
+
+
 def write_region_groups(obj, ids):
     """Vertex groups "FAP <region>" from (N,) region ids (weight 1), replacing earlier ones."""
     for vg in list(obj.vertex_groups):
@@ -229,14 +233,33 @@ def build_inputs(obj):
     )
 
 
-def _make_rig(obj):
+def make_rig(obj, **overrides):
+    """A new FaceRig from the stored rig (keyword arguments replace build_inputs entries), with
+    the user's muscle edits applied."""
     kw = build_inputs(obj)
-    return _core.FaceRig(**kw)
+    kw.update(overrides)
+    face = _core.FaceRig(**kw)
+    apply_muscle_overrides(face, muscle_overrides(obj))
+    pivot = obj.fapmuscle.jaw_pivot
+    if pivot is not None:
+        face.set_jaw_pivot(tuple(world_to_face(obj, [tuple(pivot.matrix_world.translation)])[0]))
+    return face
+
+
+def apply_muscle_overrides(face, overrides):
+    if not overrides:
+        return
+    muscles = [dict(m) for m in face.muscles]
+    for i, d in overrides:
+        if i < len(muscles) and muscles[i]["fap"] == d["fap"]:
+            muscles[i].update(d)
+    face.set_muscles(muscles)
 
 
 def muscle_overrides(obj):
-    """[(index, {phi, rs, rf, k, v1, v2})] of the muscles the user edited."""
-    return [(i, dict(phi=m.phi, rs=m.rs, rf=m.rf, k=m.k, v1=tuple(m.v1), v2=tuple(m.v2)))
+    """[(index, {fap, phi, rs, rf, gain, v1, v2})] of the muscles the user edited."""
+    return [(i, dict(fap=m.fap, phi=m.phi, rs=m.rs, rf=m.rf, gain=m.gain, v1=tuple(m.v1),
+                     v2=tuple(m.v2)))
             for i, m in enumerate(obj.fapmuscle.muscles) if m.edited]
 
 
@@ -257,7 +280,7 @@ def face_rig(obj):
     if hit is not None and hit[0] == key:
         return hit[1]
     try:
-        rig = _make_rig(obj)
+        rig = make_rig(obj)
     except (ValueError, RuntimeError, KeyError, TypeError) as exc:
         raise FapmuscleError(f"the rig of '{obj.name}' could not be built: {exc}") from exc
     _cache[obj.name_full] = (key, rig)

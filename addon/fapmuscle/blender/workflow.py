@@ -134,13 +134,9 @@ def build(obj, forward=None, reset_regions=False, progress=_NOOP):
         rig.face_rotation = rot.ravel()
         rig.forward = forward
     progress(0.1)
-    kw = rig_store.build_inputs(obj)
-    if not rig.regions:
-        kw["settings"] = _core.RigSettings()
-    if reset_regions:
-        kw["regions"] = None
+    overrides = {"regions": None} if reset_regions else {}
     try:
-        face = _core.FaceRig(**kw)
+        face = rig_store.make_rig(obj, **overrides)
     except (ValueError, RuntimeError, KeyError, TypeError) as exc:
         raise FapmuscleError(f"the rig of '{obj.name}' could not be built: {exc}") from exc
     progress(0.7)
@@ -151,8 +147,8 @@ def build(obj, forward=None, reset_regions=False, progress=_NOOP):
                                               if p.type == "MESH" and p.data.shape_keys is None]}
         rig.owned_objects = json.dumps(owned)
     if not rig.regions:
-        rig_store.store_settings(obj, kw["settings"])
-    if kw["regions"] is None and hasattr(face, "regions"):
+        rig_store.store_settings(obj, _core.RigSettings())
+    if reset_regions or not rig_store.has_region_groups(obj):
         rig_store.write_region_groups(obj, np.asarray(face.regions))
     store_muscles(obj, face.muscles)
     _ensure_pivots(obj, face, bpy)
@@ -170,7 +166,7 @@ def store_muscles(obj, muscles):
     """Store the core's muscle list, keeping the user's edited muscles (same index and FAP)."""
     coll = obj.fapmuscle.muscles
     edited = {i: m for i, m in enumerate(coll) if m.edited}
-    kept = {i: dict(v1=tuple(m.v1), v2=tuple(m.v2), phi=m.phi, rs=m.rs, rf=m.rf, k=m.k)
+    kept = {i: dict(v1=tuple(m.v1), v2=tuple(m.v2), phi=m.phi, rs=m.rs, rf=m.rf, gain=m.gain)
             for i, m in edited.items()}
     kept_fap = {i: m.fap for i, m in edited.items()}
     properties._quiet[0] += 1
@@ -188,7 +184,9 @@ def _fill_muscles(coll, muscles, kept, kept_fap):
         m.fap = int(d["fap"])
         src = kept[i] if kept_fap.get(i) == m.fap else d
         m.v1, m.v2 = tuple(src["v1"]), tuple(src["v2"])
-        m.phi, m.rs, m.rf, m.k = (float(src[k]) for k in ("phi", "rs", "rf", "k"))
+        m.phi, m.rs, m.rf = (float(src[k]) for k in ("phi", "rs", "rf"))
+        m.gain = float(src.get("gain", 1.0))
+        m.k = float(d.get("k", 0.0))
         m.edited = i in kept and kept_fap.get(i) == m.fap
 
 
@@ -198,10 +196,9 @@ def _ensure_pivots(obj, face, bpy):
 
     rig = obj.fapmuscle
     owned = json.loads(rig.owned_objects or "{}")
-    eyes = list(getattr(face, "eye_centers", None) or [])
-    places = {"jaw_pivot": getattr(face, "jaw_pivot", None),
-              "eye_center_l": eyes[0] if len(eyes) > 0 else None,
-              "eye_center_r": eyes[1] if len(eyes) > 1 else None}
+    eyes = dict(face.eye_centers)  # by part name, where eyeballs are given
+    places = {"jaw_pivot": face.jaw_pivot, "eye_center_l": eyes.get("eyeball_l"),
+              "eye_center_r": eyes.get("eyeball_r")}
     coll = obj.users_collection[0] if obj.users_collection else bpy.context.scene.collection
     for name in PIVOT_NAMES:
         if getattr(rig, name) is not None or places[name] is None:
