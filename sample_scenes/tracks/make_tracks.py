@@ -53,7 +53,7 @@ def expressions_track(hold=20, ramp=8):
         for t in range(per):
             f = (e - 1) * per + t
             up = min(1.0, t / ramp, (per - t) / ramp)
-            expr[f] = (e, 0, round(63 * up), 0)
+            expr[f] = (e, round(63 * up), 0, 0)
     return _core.FapTrack(FPS, values, mask=mask, viseme=vis, expression=expr,
                           name="expressions.fap")
 
