@@ -6,12 +6,26 @@
 
 namespace fapmuscle::skin {
 
-Ldlt3::Ldlt3(const Eigen::SparseMatrix<double>& k) {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt(k);
+namespace {
+
+template <typename Ordering>
+using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Ordering>;
+
+}  // namespace
+
+Ldlt3::Ldlt3(const Eigen::SparseMatrix<double>& k, bool amd) {
+  if (amd)
+    init(Ldlt<Eigen::AMDOrdering<int>>(k));
+  else
+    init(Ldlt<Eigen::NaturalOrdering<int>>(k));
+}
+
+template <typename Factor>
+void Ldlt3::init(const Factor& ldlt) {
   if (ldlt.info() != Eigen::Success)
     throw std::runtime_error("skin solver: the system matrix could not be factored");
   const auto& d = ldlt.vectorD();
-  const int n = static_cast<int>(k.rows());
+  const int n = static_cast<int>(ldlt.rows());
   diag_inv_.resize(n);
   for (int i = 0; i < n; ++i) {
     if (!(d[i] > 0.0))
@@ -19,8 +33,9 @@ Ldlt3::Ldlt3(const Eigen::SparseMatrix<double>& k) {
                                std::to_string(i) + ")");
     diag_inv_[i] = 1.0 / d[i];
   }
+  perm_.resize(n);
   const auto& perm = ldlt.permutationP().indices();
-  perm_.assign(perm.data(), perm.data() + n);
+  for (int i = 0; i < n; ++i) perm_[i] = perm.size() == n ? perm[i] : i;
 
   const Eigen::SparseMatrix<double>& l = ldlt.matrixL().nestedExpression();
   col_start_.assign(n + 1, 0);

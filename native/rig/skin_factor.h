@@ -11,8 +11,9 @@ namespace fapmuscle::skin {
 class Ldlt3 {
  public:
   Ldlt3() = default;
-  /// Throws std::runtime_error if k is not positive definite.
-  explicit Ldlt3(const Eigen::SparseMatrix<double>& k);
+  /// Throws std::runtime_error if k is not positive definite. amd: reorder with Eigen's AMD
+  /// (false: k is already in a fill-reducing order, e.g. nested_dissection_order()).
+  explicit Ldlt3(const Eigen::SparseMatrix<double>& k, bool amd = true);
 
   int size() const { return static_cast<int>(diag_inv_.size()); }
   long factor_nonzeros() const { return static_cast<long>(value_.size()); }
@@ -21,6 +22,9 @@ class Ldlt3 {
   void solve_in_place(double* b, double* scratch) const;
 
  private:
+  template <typename Factor>
+  void init(const Factor& ldlt);
+
   std::vector<int> perm_;       // row i of K is row perm_[i] of the permuted system
   std::vector<int> col_start_;  // strictly lower factor L, compressed columns
   std::vector<int> row_;

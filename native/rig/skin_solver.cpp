@@ -17,6 +17,7 @@
 
 #include "rig/mesh_topology.h"
 #include "rig/skin_factor.h"
+#include "rig/skin_ordering.h"
 #include "rig/skin_terms.h"
 #include "rig/surface_distance.h"
 
@@ -123,6 +124,7 @@ struct SkinSolver::Impl {
                    const std::vector<Thread>& threads, const SkinSettings& settings);
   void choose_free_set(const SkinMesh& mesh, const Eigen::VectorXd& weight,
                        const std::vector<int>& pinned, const SkinSettings& settings);
+  void order_free_vertices(const SkinMesh& mesh);
   void assemble_and_factor();
   double active_energy(const Eigen::Ref<const MatX3>& target,
                        const Eigen::Ref<const MatX3>& x) const;
@@ -151,6 +153,7 @@ void SkinSolver::Impl::build(const SkinMesh& mesh, const Eigen::VectorXi& region
     if (mass[v] > 0) data_vertices.push_back(v);
   }
   choose_free_set(mesh, weight, pinned, settings);
+  order_free_vertices(mesh);
   assemble_and_factor();
 }
 
@@ -260,6 +263,33 @@ void SkinSolver::Impl::choose_free_set(const SkinMesh& mesh, const Eigen::Vector
                  bends.begin();
 }
 
+// Renumbers the free vertices in nested-dissection order of the system's graph.
+void SkinSolver::Impl::order_free_vertices(const SkinMesh& mesh) {
+  const int nf = static_cast<int>(free_vertices.size());
+  std::vector<std::array<int, 2>> pairs;
+  pairs.reserve(active_springs + 3 * active_bends);
+  auto link = [&](int i, int j) {
+    if (free_index[i] >= 0 && free_index[j] >= 0) pairs.push_back({free_index[i], free_index[j]});
+  };
+  for (size_t k = 0; k < active_springs; ++k) link(springs[k].a, springs[k].b);
+  for (size_t k = 0; k < active_bends; ++k) {
+    const Bend& b = bends[k];
+    link(b.a, b.b), link(b.b, b.c), link(b.a, b.c);
+  }
+  std::vector<int> offset(nf + 1, 0), adjacent(2 * pairs.size());
+  for (const auto& e : pairs) ++offset[e[0] + 1], ++offset[e[1] + 1];
+  std::partial_sum(offset.begin(), offset.end(), offset.begin());
+  std::vector<int> fill(offset.begin(), offset.end() - 1);
+  for (const auto& e : pairs) adjacent[fill[e[0]]++] = e[1], adjacent[fill[e[1]]++] = e[0];
+  MatX3 positions(nf, 3);
+  for (int fi = 0; fi < nf; ++fi) positions.row(fi) = mesh.rest.row(free_vertices[fi]);
+  const std::vector<int> order = skin::nested_dissection_order(offset, adjacent, positions);
+  std::vector<int> renumbered(nf);
+  for (int k = 0; k < nf; ++k) renumbered[k] = free_vertices[order[k]];
+  free_vertices = std::move(renumbered);
+  for (int k = 0; k < nf; ++k) free_index[free_vertices[k]] = k;
+}
+
 // K = sum w A^T A + M over the free vertices; the free-by-fixed block goes to the right-hand side.
 void SkinSolver::Impl::assemble_and_factor() {
   const int nf = static_cast<int>(free_vertices.size());
@@ -299,7 +329,7 @@ void SkinSolver::Impl::assemble_and_factor() {
   if (nf == 0) return;
   Eigen::SparseMatrix<double> k(nf, nf);
   k.setFromTriplets(inner.begin(), inner.end());
-  factor = skin::Ldlt3(k);
+  factor = skin::Ldlt3(k, /*amd=*/false);
 }
 
 double SkinSolver::Impl::active_energy(const Eigen::Ref<const MatX3>& target,
