@@ -1,0 +1,42 @@
+"""Material names per polygon (written as OBJ `usemtl`, with a matching .mtl), so a viewer shows
+lips, brows, the inside of the mouth, iris and pupil without extra files."""
+
+import numpy as np
+
+from .parts import IRIS, PUPIL
+from .regions import BROWS, LIPS
+
+# name -> diffuse colour (linear RGB)
+COLORS = {
+    "skin": (0.80, 0.52, 0.40), "lips": (0.62, 0.24, 0.22), "brows": (0.16, 0.09, 0.05),
+    "mouth": (0.30, 0.06, 0.06), "sclera": (0.85, 0.83, 0.80), "iris": (0.10, 0.22, 0.32),
+    "pupil": (0.01, 0.01, 0.01), "teeth": (0.85, 0.82, 0.72), "tongue": (0.60, 0.22, 0.24),
+}
+
+
+def skin_materials(polys, regions, cavity_vertex):
+    """Per skin polygon: mouth inside the cavity, lips or brows where all corners are, else skin."""
+    out = []
+    for p in polys:
+        r = regions[p]
+        if cavity_vertex[p].any():
+            out.append("mouth")
+        elif (r == LIPS).all():
+            out.append("lips")
+        elif (r == BROWS).sum() >= len(p) - 1:
+            out.append("brows")
+        else:
+            out.append("skin")
+    return out
+
+
+def eyeball_materials(polys, labels):
+    labels = np.asarray(labels)
+    names = {PUPIL: "pupil", IRIS: "iris"}
+    return [names.get(int(labels[p].min()), "sclera") for p in polys]
+
+
+def part_materials(name, polys, info):
+    if name.startswith("eyeball"):
+        return eyeball_materials(polys, info["labels"])
+    return [("teeth" if name.startswith("teeth") else "tongue")] * len(polys)

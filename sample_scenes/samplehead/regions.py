@@ -1,0 +1,56 @@
+"""The region of every skin vertex (index into REGION_NAMES, the list of native/rig/regions.h),
+decided from where the vertex sits in the (alpha, beta) grid; later rules win."""
+
+import numpy as np
+
+from .eyes import round_rings
+from .params import RAD
+from .surface import lip_heights, mouth_corner_alpha, nose, nose_beta
+
+OTHER, LIPS, CHEEKS, FOREHEAD, BROWS, EYELIDS, NOSE, JAW, CHIN, NECK = range(10)
+D = RAD
+
+
+def brow_band(a, b, ea):
+    """The eyebrow: an arch from above the inner eye corner out past the outer one."""
+    u = (np.abs(a) - ea) / (15 * D)  # -1 inner end .. +1 outer end
+    centre = 12.0 * D - 2.5 * D * u * u + 0.8 * D * u
+    half = (2.2 - 0.8 * np.abs(u)) * D
+    return (np.abs(u) <= 1.05) & (np.abs(b - centre) <= half)
+
+
+def skin_regions(P, lay, verts):
+    a = np.nan_to_num(lay.vert_alpha, nan=0.0)
+    b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
+    aa = np.abs(a)
+    reg = np.full(len(a), OTHER, np.int64)
+    on_grid = np.isfinite(lay.vert_beta)
+    ea = lay.holes[0].alpha
+    front = aa < 50 * D
+    reg[on_grid & front & (b > 8 * D) & (b < 46 * D)] = FOREHEAD
+    reg[on_grid & (aa > 12 * D) & (aa < 64 * D) & (b > -42 * D) & (b < 4 * D)] = CHEEKS
+    reg[on_grid & (aa >= 20 * D) & (aa < 100 * D) & (b <= -42 * D)] = JAW
+    reg[on_grid & (aa < 20 * D) & (b <= -44 * D)] = CHIN
+    reg[on_grid & (b < -64 * D)] = NECK
+    reg[lay.vert_kind == 1] = NECK
+    reg[on_grid & brow_band(a, b, ea)] = BROWS
+    n = nose(a, b, P)
+    reg[on_grid & (aa < 14 * D) & (b < nose_beta(6.0, P)) & (b > nose_beta(-29.0, P))
+        & ((n > 0.0025) | (aa < 6 * D))] = NOSE
+    for h in lay.holes:
+        ring = round_rings(h, a, b)[2]
+        reg[on_grid & (ring < 2.2)] = EYELIDS
+    hu, hl = lip_heights(a, P)
+    amc = mouth_corner_alpha(P)
+    db = b - P.mouth_beta
+    lips = (aa <= amc * 1.08) & (db <= hu + 0.8 * D) & (db >= -hl - 0.8 * D)
+    reg[on_grid & lips] = LIPS
+    # inside the mouth: the lip edges and the cavity's first ring are lips, the rest follows the
+    # jaw on the floor and the head on the roof
+    reg[lay.vert_kind == 2] = LIPS
+    reg[lay.roof_ids] = LIPS
+    reg[lay.cavity_ids[0]] = LIPS
+    cav = lay.cavity_ids[1:].ravel()
+    reg[cav] = np.where(lay.vert_kind[cav] == 4, JAW, OTHER)
+    reg[lay.cavity_cap] = OTHER
+    return reg

@@ -1,0 +1,180 @@
+"""The skin as a radial function of direction (alpha, beta) from the origin.
+
+The base is three midline/side profiles (front, side, back) joined by a superellipse around each
+elevation; face features are smooth radial displacement fields on top. Angles are radians."""
+
+import numpy as np
+
+from .interp import bump, pchip, smoothstep
+from .params import RAD
+
+# Profile points (horizontal distance, height) in metres: front midline (face, under the nose),
+# back midline and side (ear line). They become ray distance as a function of elevation.
+FRONT = [(0.040, 0.118), (0.068, 0.100), (0.080, 0.082), (0.090, 0.055), (0.095, 0.030),
+         (0.097, 0.016), (0.092, 0.006), (0.091, -0.005), (0.093, -0.020), (0.095, -0.040),
+         (0.096, -0.050), (0.097, -0.060), (0.095, -0.067), (0.094, -0.076), (0.088, -0.089),
+         (0.091, -0.103), (0.085, -0.115), (0.072, -0.125), (0.058, -0.130), (0.050, -0.135),
+         (0.048, -0.150), (0.048, -0.250)]
+BACK = [(0.040, 0.118), (0.075, 0.095), (0.097, 0.060), (0.106, 0.025), (0.104, -0.005),
+        (0.095, -0.030), (0.078, -0.050), (0.062, -0.070), (0.056, -0.100), (0.055, -0.260)]
+SIDE = [(0.045, 0.118), (0.066, 0.090), (0.074, 0.050), (0.0755, 0.020), (0.075, 0.000),
+        (0.072, -0.025), (0.066, -0.050), (0.060, -0.070), (0.055, -0.090), (0.054, -0.120),
+        (0.054, -0.260)]
+TOP = 0.124
+# superellipse exponent of the front half by elevation (flatter face, rounder chin)
+FRONT_EXP = [(-90, 2.0), (-60, 2.0), (-45, 2.1), (-20, 2.4), (20, 2.4), (60, 2.1), (90, 2.0)]
+BACK_EXP = 2.1
+
+
+def _profile(points):
+    pts = np.array(points, float)
+    beta = np.arctan2(pts[:, 1], pts[:, 0])
+    r = np.hypot(pts[:, 0], pts[:, 1])
+    beta = np.append(beta, np.pi / 2)
+    r = np.append(r, TOP)
+    order = np.argsort(beta)
+    return beta[order], r[order]
+
+
+_FRONT, _BACK, _SIDE = _profile(FRONT), _profile(BACK), _profile(SIDE)
+_FEXP = (np.array([p[0] for p in FRONT_EXP]) * RAD, np.array([p[1] for p in FRONT_EXP]))
+
+
+def directions(alpha, beta):
+    cb = np.cos(beta)
+    return np.stack([np.sin(alpha) * cb, -np.cos(alpha) * cb, np.sin(beta)], axis=-1)
+
+
+def base_radius(alpha, beta):
+    f = pchip(*_FRONT, beta)
+    b = pchip(*_BACK, beta)
+    w = pchip(*_SIDE, beta)
+    ca, sa = np.cos(alpha), np.abs(np.sin(alpha))
+    front = ca >= 0
+    depth = np.where(front, f, b)
+    p = np.where(front, pchip(*_FEXP, beta), BACK_EXP)
+    return ((np.abs(ca) / depth) ** p + (sa / w) ** p) ** (-1.0 / p)
+
+
+NASION_DEG, TIP_DEG = 3.0, -16.5
+
+
+def nose_beta(deg, P):
+    """Elevation (radians) of a nose landmark given in degrees for the default nose length."""
+    return (NASION_DEG + (deg - NASION_DEG) * P.nose_length) * RAD
+
+
+def nose(a, b, P):
+    """Nose ridge, tip, alae and nostril pockets (radial metres)."""
+    L = P.nose_length
+    d = b / RAD  # degrees below the eyes are negative
+    tip = TIP_DEG
+    # stretch the nose about the nasion by its length
+    dn = NASION_DEG + (d - NASION_DEG) / L
+    prof_b = [-29, -27.5, -25.5, -23.5, -21, -18.5, -16.5, -15, -12, -8, -3, 1, 4]
+    prof_r = [0, 0.0008, 0.004, 0.0085, 0.0145, 0.021, 0.0235, 0.022, 0.016, 0.0105, 0.006, 0.003, 0]
+    height = pchip(prof_b, prof_r, dn) * (0.85 + 0.15 * L)
+    height = np.where((dn < -29) | (dn > 4), 0.0, height)
+    half = pchip([-27, -22, -16, -10, -3, 4], [8, 7.5, 5.6, 4.0, 3.3, 4.0], dn) * RAD
+    ridge = height * np.exp(-np.abs(a / half) ** 2.4)
+    ala = 0.0085 * bump(np.abs(a) - 8.3 * RAD, b - nose_beta(tip - 4.8, P), 3.4 * RAD, 3.6 * RAD)
+    nostril = -0.0075 * bump(np.abs(a) - 3.9 * RAD, b - nose_beta(tip - 5.2, P), 1.9 * RAD, 1.7 * RAD)
+    return ridge + ala + nostril
+
+
+def lips(a, b, P):
+    """Vermilion of both lips, the mouth corners' dimples (radial metres)."""
+    amc = mouth_corner_alpha(P)
+    x = np.clip(np.abs(a) / amc, 0, 1)
+    inside = np.sqrt(np.clip(1 - x * x, 0, 1))
+    t = P.lip_thickness
+    hu, hl = lip_heights(a, P)
+    db = b - P.mouth_beta
+    fu = np.clip(db / np.maximum(hu, 1e-9), 0, 1)
+    fl = np.clip(-db / np.maximum(hl, 1e-9), 0, 1)
+    up = np.where((db > 0) & (fu < 1), np.sin(np.pi * fu ** 0.8), 0.0) * 0.0040
+    lo = np.where((db < 0) & (fl < 1), np.sin(np.pi * fl ** 0.9), 0.0) * 0.0046
+    body = (up + lo) * t * inside ** 0.7
+    dimple = -0.0035 * bump(np.abs(a) - amc, db, 3.0 * RAD, 3.5 * RAD)
+    return body + dimple
+
+
+def lip_heights(a, P):
+    """Angular heights of the upper and lower vermilion above/below the slit (cupid's bow: the
+    upper border peaks beside the midline)."""
+    amc = mouth_corner_alpha(P)
+    x = np.clip(np.abs(a) / amc, 0, 1)
+    inside = np.sqrt(np.clip(1 - x * x, 0, 1))
+    t = P.lip_thickness
+    hu = (4.0 + 0.9 * np.exp(-((np.abs(a) / RAD - 4.0) / 2.5) ** 2)) * RAD * t * inside ** 0.6
+    hl = 5.2 * RAD * t * inside ** 0.5
+    return hu, hl
+
+
+def mouth_corner_alpha(P):
+    return np.arctan2(P.mouth_half_width, 0.086)
+
+
+def slit_fields(a, b, side, P):
+    """Roll of the lips into the slit and the opening: (radial, vertical) offsets. side is +1 for
+    the upper lip's copy of the slit row, -1 for the lower's; elsewhere the sign of beta - mouth."""
+    amc = mouth_corner_alpha(P)
+    m = np.sqrt(np.clip(1 - (a / amc) ** 2, 0, 1))
+    db = b - P.mouth_beta
+    sgn = np.where(side != 0, side, np.sign(db))
+    roll = -0.0042 * P.lip_thickness * m * np.exp(-(db / (1.6 * RAD)) ** 2)
+    lift = sgn * 0.5 * P.mouth_gap * m * np.exp(-(db / (2.6 * RAD)) ** 2)
+    return roll, lift
+
+
+def features(a, b, P):
+    """Forehead, brows, sockets, cheekbones, cheeks, chin, temples and ears (radial metres)."""
+    aa = np.abs(a)
+    ex = eye_alpha(P)
+    r = 0.0
+    r = r + 0.0035 * bump(aa - ex, b - 9 * RAD, 13 * RAD, 4.5 * RAD)  # brow ridges
+    r = r + 0.0020 * bump(a, b - 8 * RAD, 6 * RAD, 4 * RAD)  # glabella
+    r = r - 0.0085 * bump(aa - ex, b - 0.5 * RAD, 10 * RAD, 7 * RAD)  # eye sockets
+    r = r + 0.0060 * bump(aa - 40 * RAD, b + 12 * RAD, 11 * RAD, 7 * RAD)  # cheekbones
+    r = r + 0.0030 * bump(aa - 30 * RAD, b + 27 * RAD, 10 * RAD, 8 * RAD)  # cheeks
+    r = r + 0.0030 * bump(a, b + 49 * RAD, 8 * RAD, 4.5 * RAD)  # chin boss
+    r = r - 0.0030 * bump(aa - 62 * RAD, b - 14 * RAD, 12 * RAD, 10 * RAD)  # temples
+    r = r + ear(a, b)
+    return r
+
+
+EAR_ALPHA, EAR_BETA = 95 * RAD, -12 * RAD
+EAR_HALF = (10.5 * RAD, 20 * RAD)
+
+
+def ear(a, b):
+    u = np.abs(a) - EAR_ALPHA
+    v = b - EAR_BETA
+    su = EAR_HALF[0] * (1 - 0.25 * smoothstep(0, -EAR_HALF[1], v))  # narrower lobe
+    flap = 0.017 * bump(u, v, su, EAR_HALF[1], 4.0)
+    concha = -0.009 * bump(u + 2 * RAD, v + 2 * RAD, 4.5 * RAD, 7 * RAD, 2.5)
+    return flap + concha
+
+
+def eye_alpha(P):
+    return np.arctan2(P.eye_center_x, -P.eye_y)
+
+
+def face_points(alpha, beta, side, P):
+    """Skin positions before eyelids (and before the shape warp)."""
+    r = base_radius(alpha, beta)
+    r = r + nose(alpha, beta, P) + lips(alpha, beta, P) + features(alpha, beta, P)
+    roll, lift = slit_fields(alpha, beta, side, P)
+    pts = directions(alpha, beta) * (r + roll)[..., None]
+    pts[..., 2] += lift
+    return pts
+
+
+def shape_warp(pts, P):
+    """Face and jaw width: scale x on the face's front, and more so low on the jaw."""
+    y, z = pts[..., 1], pts[..., 2]
+    wf = smoothstep(0.01, -0.06, y)
+    wj = wf * smoothstep(-0.03, -0.09, z)
+    out = pts.copy()
+    out[..., 0] *= 1 + (P.face_width - 1) * wf + (P.jaw_width - 1) * wj
+    return out
