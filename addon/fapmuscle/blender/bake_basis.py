@@ -23,16 +23,16 @@ class KeySet:
 
 
 def _viseme_weights(viseme):
-    """(frames, 15) weight of each viseme: select1 gets 1 - blend/63, select2 blend/63 (the
-    convention of the rig's viseme_blend property: 0 = viseme 1 only, 63 = viseme 2 only)."""
+    """(frames, 15) weight of each viseme: select1 gets blend/63, select2 1 - blend/63 (the
+    core's convention, native/rig/high_level.h: a single Greta viseme is select1 == select2)."""
     n = len(viseme)
     w = np.zeros((n, len(VISEME_NAMES)))
     b = np.clip(viseme[:, 2] / 63.0, 0.0, 1.0)
     rows = np.arange(n)
     s1 = np.clip(viseme[:, 0].astype(int), 0, len(VISEME_NAMES) - 1)
     s2 = np.clip(viseme[:, 1].astype(int), 0, len(VISEME_NAMES) - 1)
-    np.add.at(w, (rows, s1), 1.0 - b)
-    np.add.at(w, (rows, s2), b)
+    np.add.at(w, (rows, s1), b)
+    np.add.at(w, (rows, s2), 1.0 - b)
     return w
 
 
