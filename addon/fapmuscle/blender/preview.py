@@ -63,15 +63,26 @@ def _frame_changed(scene, depsgraph=None):
             update(obj)
 
 
+@bpy.app.handlers.persistent
+def _file_loaded(*_):
+    """A new file: its rigs rebuild from their stored data on first use."""
+    rig_store._cache.clear()
+    _last_error.clear()
+
+
 CLASSES = ()
 REGISTER_ORDER = 60
+_HANDLERS = ((bpy.app.handlers.frame_change_post, _frame_changed),
+             (bpy.app.handlers.load_post, _file_loaded))
 
 
 def register_extra():
-    if _frame_changed not in bpy.app.handlers.frame_change_post:
-        bpy.app.handlers.frame_change_post.append(_frame_changed)
+    for handlers, fn in _HANDLERS:
+        if fn not in handlers:
+            handlers.append(fn)
 
 
 def unregister_extra():
-    if _frame_changed in bpy.app.handlers.frame_change_post:
-        bpy.app.handlers.frame_change_post.remove(_frame_changed)
+    for handlers, fn in _HANDLERS:
+        if fn in handlers:
+            handlers.remove(fn)

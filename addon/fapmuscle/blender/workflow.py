@@ -40,8 +40,11 @@ def detect(obj, forward="AUTO", progress=_NOOP):
     mesh_check.require_face(obj)
     verts, polys = mesh_check.world_mesh(obj)
     progress(0.1)
-    res = detect_feature_points(verts, polys, forward=None if forward == "AUTO" else forward,
-                                parts=parts_world(obj) or None)
+    try:
+        res = detect_feature_points(verts, polys, forward=None if forward == "AUTO" else forward,
+                                    parts=parts_world(obj) or None)
+    except FapmuscleError as exc:
+        raise FapmuscleError(f"'{obj.name}': {exc}") from exc
     progress(0.9)
     points = res["points"]
     if not points:

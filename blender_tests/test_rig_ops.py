@@ -1,0 +1,182 @@
+"""Rig operators one by one: failures report and leave the scene unchanged, feature points
+round-trip through JSON and .fdp, presets, animated sliders drive the preview, the face's
+orientation option, and `bin/fapmuscle rig` end to end."""
+
+import json
+import subprocess
+import tempfile
+from pathlib import Path
+
+import bpy
+import numpy as np
+
+from support import ROOT
+from test_rig_samplehead import activate, import_sample_head, key_positions, mesh_co, ok
+
+from fapmuscle.blender import fp_files, presets, rig_store, workflow  # noqa: E402
+from fapmuscle.core import _core  # noqa: E402
+
+
+def _raises(fn, *words):
+    try:
+        fn()
+    except RuntimeError as exc:  # bpy.ops turns an ERROR report into RuntimeError
+        msg = str(exc)
+        assert all(w in msg for w in words), msg
+        return msg
+    raise AssertionError(f"{fn} did not fail")
+
+
+def _sample_with_points(tmp, vertices=3000):
+    from samplehead import write_fp_json
+
+    obj, parts, _, head = import_sample_head(vertices, tmp)
+    fp = Path(tmp) / "fp.json"
+    write_fp_json(head, fp)
+    activate(obj)
+    return obj, parts, fp
+
+
+def test_failed_steps_leave_the_scene_unchanged():
+    bpy.ops.mesh.primitive_cube_add()
+    cube = bpy.context.object
+    before = mesh_co(cube).copy()
+    _raises(lambda: bpy.ops.fapmuscle.detect_points(), "Cube")
+    assert len(cube.fapmuscle.feature_points) == 0 and cube.data.shape_keys is None
+    with tempfile.TemporaryDirectory() as tmp:
+        bad = Path(tmp) / "bad.json"
+        bad.write_text('{"feature_points": {"2.1": {"vertex": 99}}}')
+        _raises(lambda: bpy.ops.fapmuscle.import_points(filepath=str(bad)), "2.1", "99")
+        bad.write_text('{"feature_points": {"2.1": ')
+        _raises(lambda: bpy.ops.fapmuscle.import_points(filepath=str(bad)), "bad.json:1")
+    assert len(cube.fapmuscle.feature_points) == 0
+    assert not bpy.ops.fapmuscle.build_rig.poll(), "build_rig must need feature points"
+    assert np.array_equal(mesh_co(cube), before)
+
+
+def test_points_roundtrip_json_and_fdp():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        first = fp_files.points_table(obj)
+        assert first["9.3"]["vertex"] >= 0 and first["9.3"]["object"] == "skin"
+        for ext in (".json", ".fdp"):
+            out = Path(tmp) / f"out{ext}"
+            ok(bpy.ops.fapmuscle.export_points(filepath=str(out)), f"export {ext}")
+            ok(bpy.ops.fapmuscle.import_points(filepath=str(out)), f"import {ext}")
+            again = fp_files.points_table(obj)
+            skin = {k for k, p in first.items() if p["object"] == "skin" and p["vertex"] >= 0}
+            assert skin <= set(again), sorted(skin - set(again))
+            for k in skin:
+                assert again[k]["vertex"] == first[k]["vertex"], k
+                assert np.allclose(again[k]["co"], first[k]["co"], atol=1e-5), k
+        assert "<fapu" in (Path(tmp) / "out.fdp").read_text()
+        fapu = workflow.fapu(obj)
+        assert fapu["MW"] > 0 and fapu["ES"] > 0
+
+
+def test_set_point_moves_it_onto_a_vertex():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.set_point(fdp="9.3", vertex=10), "set_point")
+        p = obj.fapmuscle.feature_points["9.3"]
+        assert p.vertex == 10 and np.allclose(p.co, obj.data.vertices[10].co)
+        _raises(lambda: bpy.ops.fapmuscle.set_point(fdp="9.3", vertex=10 ** 7), "out of range")
+        assert obj.fapmuscle.feature_points["9.3"].vertex == 10
+
+
+def test_presets_and_region_settings():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
+        default = _core.RigSettings().to_dict()["regions"]
+        ok(bpy.ops.fapmuscle.apply_preset(preset="firm"), "apply_preset")
+        lips = obj.fapmuscle.regions["lips"]
+        assert np.isclose(lips.k_s, 2 * default["lips"]["k_s"])
+        token = obj.fapmuscle.rig_token
+        lips.muscle_gain = 0.0
+        assert obj.fapmuscle.rig_token != token, "a region edit must invalidate the cached rig"
+        assert rig_store.rig_settings(obj).to_dict()["regions"]["lips"]["muscle_gain"] == 0.0
+        presets.user_dir = lambda: Path(tmp) / "presets"
+        ok(bpy.ops.fapmuscle.save_preset(name="mine"), "save_preset")
+        ok(bpy.ops.fapmuscle.apply_preset(preset="default"), "apply_preset")
+        assert np.isclose(obj.fapmuscle.regions["lips"].k_s, default["lips"]["k_s"])
+        ok(bpy.ops.fapmuscle.apply_preset(preset="mine"), "apply_preset")
+        assert obj.fapmuscle.regions["lips"].muscle_gain == 0.0
+
+
+def test_keyframed_faps_drive_the_preview():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
+        neutral = key_positions(obj).copy()
+        obj.keyframe_insert("fapmuscle.faps.open_jaw", frame=1)
+        obj.fapmuscle.faps.open_jaw = 600
+        obj.keyframe_insert("fapmuscle.faps.open_jaw", frame=10)
+        bpy.context.scene.frame_set(1)
+        assert np.abs(key_positions(obj) - neutral).max() < 1e-6
+        bpy.context.scene.frame_set(10)
+        assert obj.fapmuscle.faps.open_jaw == 600
+        assert np.abs(key_positions(obj) - neutral).max() > 1e-3, "the animated jaw did not move"
+
+
+def test_muscle_edit_is_kept_and_used():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
+        i = next(i for i, m in enumerate(obj.fapmuscle.muscles) if m.fap == 53)
+        obj.fapmuscle.faps.stretch_l_cornerlip_o = 300
+        moved = key_positions(obj).copy()
+        obj.fapmuscle.faps.stretch_l_cornerlip_o = 0
+        m = obj.fapmuscle.muscles[i]
+        m.gain = 0.0
+        assert m.edited
+        ok(bpy.ops.fapmuscle.build_rig(), "rebuild")
+        assert obj.fapmuscle.muscles[i].edited and obj.fapmuscle.muscles[i].gain == 0.0
+        obj.fapmuscle.faps.stretch_l_cornerlip_o = 300
+        assert not np.array_equal(key_positions(obj), moved), "the edited muscle had no effect"
+
+
+def test_orientation_option():
+    """A head turned to look along +X in the world: found by itself, or named by the user."""
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        obj.rotation_euler.z += np.pi / 2  # -Y -> +X
+        bpy.context.view_layer.update()
+        ok(bpy.ops.fapmuscle.detect_points(), "detect_points")
+        r_auto = rig_store.face_rotation(obj)
+        assert r_auto[1] @ np.array([-1.0, 0, 0]) > 0.95, r_auto  # face's -Y is world +X
+        obj.fapmuscle.forward = "+X"
+        ok(bpy.ops.fapmuscle.detect_points(), "detect_points")
+        assert np.allclose(rig_store.face_rotation(obj)[1], [-1, 0, 0], atol=1e-9)
+
+
+def _cli(*args):
+    return subprocess.run([str(ROOT / "bin" / "fapmuscle"), *map(str, args)],
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def test_cli_rig_report():
+    from samplehead import generate, write_fp_json, write_obj
+
+    with tempfile.TemporaryDirectory() as tmp:
+        head = generate(vertices=2500)
+        obj_path, fp, out, rep = (Path(tmp) / n for n in ("h.obj", "fp.json", "h.blend", "r.json"))
+        write_obj(head, obj_path)
+        write_fp_json(head, fp)
+        proc = _cli("rig", obj_path, "--out", out, "--json", rep, "--fp-file", fp)
+        assert proc.returncode == 0, proc.stderr + proc.stdout
+        report = json.loads(rep.read_text())
+        for key in ("vertices", "feature_points", "confidence", "fapu", "muscles", "warnings"):
+            assert key in report, key
+        assert report["vertices"] == len(head.skin_vertices) and report["muscles"] > 0
+        exact = head.feature_points["9.3"]
+        assert report["feature_points"]["9.3"]["vertex"] == exact["vertex"]
+        assert np.allclose(report["feature_points"]["9.3"]["co"], exact["co"], atol=1e-5)
+        assert out.exists()
+        proc = _cli("rig", Path(tmp) / "missing.obj", "--out", out)
+        assert proc.returncode == 2 and "missing.obj" in proc.stderr, proc.stderr
