@@ -28,8 +28,20 @@ struct Token {
   std::string str() const { return std::string(b, e); }
 };
 
-inline bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+// Token separators: space, tab, and the CR of CRLF (plus \v, \f). '\n' ends a line.
+struct SpaceTable {
+  bool table[256] = {};
+  constexpr SpaceTable() {
+    for (char c : {' ', '\t', '\r', '\v', '\f'}) table[static_cast<unsigned char>(c)] = true;
+  }
+};
+constexpr SpaceTable kSpace;
+inline bool is_space(char c) { return kSpace.table[static_cast<unsigned char>(c)]; }
+inline bool is_bit(char c) { return c == '0' || c == '1'; }
+inline std::uint64_t load8(const char* p) {
+  std::uint64_t w;
+  std::memcpy(&w, p, 8);
+  return w;
 }
 
 // Walks the text line by line and token by token; `#` at the start of a token comments out the
@@ -61,6 +73,63 @@ class Scanner {
     t.b = cur_;
     while (cur_ < le_ && !is_space(*cur_)) ++cur_;
     t.e = cur_;
+    return true;
+  }
+
+  /// The next token parsed as a finite number; false at the end of the line. On a token that
+  /// is no number, `bad` is set to it and `out` is untouched.
+  bool number(double& out, Token& bad) {
+    skip_space();
+    if (cur_ >= le_) return false;
+    const char* b = cur_;
+    // Fast path: a plain integer, the common case, converted while it is scanned.
+    const char* c = b;
+    bool neg = *c == '-';
+    if (neg || *c == '+') ++c;
+    const char* d = c;
+    const char* lim = le_ - d > 18 ? d + 18 : le_;  // 18 digits cannot overflow 64 bits
+    std::uint64_t v = 0;
+    for (unsigned digit; c < lim && (digit = static_cast<unsigned>(*c - '0')) < 10u; ++c)
+      v = v * 10 + digit;
+    if (c > d && (c == le_ || is_space(*c))) {
+      cur_ = c;
+      out = neg ? -static_cast<double>(v) : static_cast<double>(v);
+      return true;
+    }
+    while (c < le_ && !is_space(*c)) ++c;
+    cur_ = c;
+    if (!parse_number(b, c, out)) bad = Token{b, c};
+    return true;
+  }
+
+  /// Reads a mask line written the usual way (single 0/1 tokens, single spaces, 68 or 69 of
+  /// them, then only whitespace or a comment). False, with nothing consumed, for anything else:
+  /// the caller then takes the general path, which also explains errors.
+  bool usual_mask(std::uint8_t* mask) {
+    const char* c = cur_;
+    if (le_ - c < 2 * kNumFaps - 1) return false;
+    // Four "b " pairs per 64-bit word: every even byte '0' or '1', every odd byte ' '.
+    static const std::uint64_t kPattern = load8("0 0 0 0 "),
+                               kKeep = load8("\xFE\xFF\xFE\xFF\xFE\xFF\xFE\xFF");
+    for (int w = 0; w < kNumFaps / 4 - 1; ++w)
+      if ((load8(c + 8 * w) & kKeep) != kPattern) return false;
+    for (int i = 4 * (kNumFaps / 4 - 1); i < kNumFaps; ++i) {  // the last 4 tokens
+      if (!is_bit(c[2 * i]) || (i + 1 < kNumFaps && c[2 * i + 1] != ' ')) return false;
+    }
+    const char* rest = c + 2 * kNumFaps - 1;
+    if (rest + 1 < le_ && rest[0] == ' ' && is_bit(rest[1]) &&
+        (rest + 2 == le_ || is_space(rest[2])))
+      rest += 2;  // Greta's 69th token
+    else if (rest < le_ && !is_space(*rest))
+      return false;
+    const char* save = cur_;
+    cur_ = rest;
+    skip_space();
+    if (cur_ < le_) {
+      cur_ = save;
+      return false;
+    }
+    for (int i = 0; i < kNumFaps; ++i) mask[i] = c[2 * i] == '1';
     return true;
   }
 
@@ -130,6 +199,7 @@ Header read_header(Scanner& sc) {
 
 // Parses a mask line into mask[0..67]; a 69th token (Greta's unused slot) must be 0/1 too.
 void read_mask(Scanner& sc, std::uint8_t* mask) {
+  if (sc.usual_mask(mask)) return;
   Token t;
   int n = 0;
   while (sc.token(t)) {
@@ -145,12 +215,12 @@ void read_mask(Scanner& sc, std::uint8_t* mask) {
 
 void check_select(Scanner& sc, double v, int max, const char* what) {
   if (v != std::floor(v) || v < 0 || v > max)
-    sc.fail(std::string(what) + " is " + std::to_string(v) + ", expected a whole number 0.." +
+    sc.fail(std::string(what) + " is " + format_number(v) + ", expected a whole number 0.." +
             std::to_string(max));
 }
 
 void check_weight(Scanner& sc, double v, const char* what) {
-  if (v < 0 || v > 63) sc.fail(std::string(what) + " is " + std::to_string(v) + ", expected 0..63");
+  if (v < 0 || v > 63) sc.fail(std::string(what) + " is " + format_number(v) + ", expected 0..63");
 }
 
 }  // namespace
@@ -178,8 +248,10 @@ FapTrack decode_fap_text(std::string_view text, const std::string& name,
   double vis[kVisemeFields] = {};
   double expr[kExpressionFields] = {};
   std::uint8_t mask[kNumFaps];
-  std::vector<double> nums;  // the value line's numbers after the frame number
-  nums.reserve(kNumFaps + kVisemeTokens + kExpressionTokens);
+  // The value line's numbers after the frame number; a valid line has at most this many, a
+  // longer one is only counted (it is an error).
+  constexpr int kMaxValues = kNumFaps - 2 + kVisemeTokens + kExpressionTokens;
+  double nums[kMaxValues];
   long long frames = 0;
 
   while (sc.next_line()) {
@@ -191,19 +263,18 @@ FapTrack decode_fap_text(std::string_view text, const std::string& name,
     if (!sc.next_line())
       sc.fail_at(mask_line + 1, "mask line " + std::to_string(mask_line) + " has no value line");
 
-    Token t;
-    sc.token(t);
-    double fnum;
-    if (!parse_number(t.b, t.e, fnum) || fnum != std::floor(fnum) || std::fabs(fnum) > 9e15)
-      sc.fail("frame number " + quote(t) + " is not a whole number");
-    nums.clear();
+    Token bad;
+    double fnum = 0;
+    sc.number(fnum, bad);  // a line holding a token: there is a first one
+    if (bad.b || fnum != std::floor(fnum) || std::fabs(fnum) > 9e15)
+      sc.fail("frame number " + (bad.b ? quote(bad) : "'" + format_number(fnum) + "'") +
+              " is not a whole number");
     int count = 0;
-    while (sc.token(t)) {
-      double v;
-      if (!parse_number(t.b, t.e, v))
-        sc.fail("value " + std::to_string(count + 1) + " " + quote(t) + " is not a finite number");
-      nums.push_back(v);
-      ++count;
+    for (double v; sc.number(v, bad); ++count) {
+      if (bad.b)
+        sc.fail("value " + std::to_string(count + 1) + " " + quote(bad) +
+                " is not a finite number");
+      if (count < kMaxValues) nums[count] = v;
     }
     int low = 0;
     for (int i = 2; i < kNumFaps; ++i) low += mask[i];
@@ -233,7 +304,7 @@ FapTrack decode_fap_text(std::string_view text, const std::string& name,
               " values after the frame number, its mask (line " + std::to_string(mask_line) +
               ") asks for " + expect);
     }
-    const double* v = nums.data();
+    const double* v = nums;
     if (vis_n == 1) {
       check_select(sc, v[0], kNumVisemes - 1, "viseme");
       vis[0] = vis[1] = v[0];  // Greta's single viseme: both selects, full weight

@@ -7,21 +7,13 @@
 #include <cstring>
 
 #include "fap/fap_error.h"
+#include "fap/fap_number.h"
 #include "fap/fap_track_check.h"
 
 namespace fapmuscle {
 namespace {
 
-void put_number(std::string& out, double v) {
-  char buf[32];
-  std::to_chars_result r;
-  if (v == std::floor(v) && std::fabs(v) < 1e15) {
-    r = std::to_chars(buf, buf + sizeof buf, static_cast<long long>(v));
-  } else {
-    r = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly
-  }
-  out.append(buf, r.ptr);
-}
+void put_number(std::string& out, double v) { append_number(out, v); }
 
 // The header's NAME is one or more tokens: keep it so, as the decoder will read it.
 std::string header_name(const std::string& name) {

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 namespace fapmuscle {
 
@@ -32,6 +33,22 @@ inline bool parse_number(const char* b, const char* e, double& out) {
   if (s == e || *s == '+' || (s != b && *s == '-')) return false;
   auto r = std::from_chars(s, e, out, std::chars_format::general);
   return r.ec == std::errc() && r.ptr == e && std::isfinite(out);
+}
+
+/// Appends the shortest text that reads back as `v`: whole values as integers ("15"), others
+/// as std::to_chars gives them ("0.25", "1e+20"). Used by the encoder and in messages.
+inline void append_number(std::string& out, double v) {
+  char buf[32];
+  std::to_chars_result r = (v == std::floor(v) && std::fabs(v) < 1e15)
+                               ? std::to_chars(buf, buf + sizeof buf, static_cast<long long>(v))
+                               : std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+inline std::string format_number(double v) {
+  std::string s;
+  append_number(s, v);
+  return s;
 }
 
 }  // namespace fapmuscle

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fap/fap_number.h"
+
 namespace fapmuscle {
 namespace {
 
@@ -16,14 +18,14 @@ void expect_size(const char* field, size_t got, size_t want) {
 void expect_select(int frame, const char* field, double v, int max) {
   if (!(v == std::floor(v) && v >= 0 && v <= max))
     throw std::invalid_argument("frame " + std::to_string(frame) + ": " + field + " is " +
-                                std::to_string(v) + ", expected a whole number 0.." +
+                                format_number(v) + ", expected a whole number 0.." +
                                 std::to_string(max));
 }
 
 void expect_weight(int frame, const char* field, double v) {
   if (!(v >= 0 && v <= 63))
     throw std::invalid_argument("frame " + std::to_string(frame) + ": " + field + " is " +
-                                std::to_string(v) + ", expected 0..63");
+                                format_number(v) + ", expected 0..63");
 }
 
 }  // namespace
@@ -32,7 +34,7 @@ void check_track_shape(const FapTrack& t) {
   if (t.frames < 0) throw std::invalid_argument("FapTrack.frames is negative");
   if (!(t.fps > 0) || !std::isfinite(t.fps))
     throw std::invalid_argument("FapTrack.fps must be a positive number, not " +
-                                std::to_string(t.fps));
+                                format_number(t.fps));
   if (t.version != "2.0" && t.version != "2.1")
     throw std::invalid_argument("FapTrack.version must be \"2.0\" or \"2.1\", not \"" + t.version +
                                 "\"");

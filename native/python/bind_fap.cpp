@@ -228,8 +228,8 @@ void bind_fap(py::module_& m) {
       "OSError.");
   m.def(
       "decode_fap_text",
-      [](const std::string& text, const std::string& name, bool fill_pairs, bool fill_mirror,
-         bool strict_frames) {
+      [](std::string_view text, const std::string& name, bool fill_pairs, bool fill_mirror,
+         bool strict_frames) {  // a view: str's UTF-8 buffer is used without a copy
         py::gil_scoped_release nogil;
         return decode_fap_text(text, name, options(fill_pairs, fill_mirror, strict_frames));
       },
