@@ -38,17 +38,17 @@ def brows(view, eye):
     return pts
 
 
-def hairline(view, brow_z, eye_x):
-    """11.1 (middle), 11.2 (right), 11.3 (left): where the forehead turns back (slope past
-    45 deg) above the brows, or the top of the surface; a guess without hair geometry."""
+def hairline(view, brow_z, outer_brow_x):
+    """11.1 (middle), 11.2 (right), 11.3 (left): a guess without hair geometry, from typical
+    proportions: the hairline runs about a third of a head width above the brows, its sides
+    above the outer brows and a little lower; capped at the top of a face mask."""
     pts = {}
-    for name, x in (("11.1", 0.0), ("11.2", -eye_x), ("11.3", eye_x)):
-        zs, ys = view.column(x, brow_z + 0.05, 1.2)
-        if len(zs) < 5:
+    z_mid = brow_z + 0.32
+    for name, x, z in (("11.1", 0.0, z_mid), ("11.2", -0.85 * outer_brow_x, z_mid - 0.07),
+                       ("11.3", 0.85 * outer_brow_x, z_mid - 0.07)):
+        zs, _ = view.column(x, brow_z, z)
+        if len(zs) == 0:
             continue
-        slope = np.gradient(smooth1d(ys, 2.0), zs)
-        steep = np.flatnonzero(slope > 1.0)
-        k = int(steep[0]) if len(steep) else len(zs) - 1
-        q, v = view.surface(x, zs[k])
-        pts[name] = (q, v, 0.3)
+        q, v = view.surface(x, min(z, zs.max()))
+        pts[name] = (q, v, 0.25)
     return pts

@@ -172,7 +172,7 @@ def frame_of(surf, forward=None):
         width = float(np.ptp(q[:, 0]))
         return {"R": R, "origin": V.mean(0), "scale": width, "forward": name,
                 "confidence": 1.0}, None
-    n, d, err, _ = symmetry_plane(V, surf.areas[surf.used])
+    n, d, err, _ = symmetry_plane(V, surf.areas[surf.used], surf.normals[surf.used])
     width = float(np.ptp(V @ n))
     if width <= 0:
         raise FapmuscleError("the mesh is flat across its symmetry plane")
@@ -189,7 +189,7 @@ def frame_of(surf, forward=None):
     origin = V.mean(0)
     origin = origin - (origin @ n - d) * n
     # confidence: symmetry error, how clearly the nose sticks out, how clear the up vote was
-    c_sym = float(np.clip(1.0 - err / 0.03, 0.0, 1.0))
+    c_sym = float(np.clip(1.0 - err / 0.01, 0.0, 1.0))
     c_nose = float(np.clip(prominence / 0.2, 0.0, 1.0))
     c_up = float(abs(score) / total) if total > 0 else 0.3
     conf = round(c_sym * (0.5 + 0.5 * c_nose) * (0.4 + 0.6 * c_up), 3)

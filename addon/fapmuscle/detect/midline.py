@@ -70,11 +70,11 @@ def profile_landmarks(view, mouth_z=None):
     if i is None:
         return out
     z_ll, y_ll = zs[i], ys[i]
-    # the sulcus: deepest point under the lower lip, if the chin comes forward again below it
-    j = _argmax_in(zs, ys, z_ll - 0.2, z_ll - 0.02)
-    sulcus = None
-    if j is not None and crease_strength(zs, ys, j, above=0.1, below=0.2) > 0.002:
-        sulcus = j
+    # the sulcus: the deepest crease under the lower lip, if the chin comes forward below it
+    pits = [p for p in local_extrema(ys, "max") if z_ll - 0.22 <= zs[p] <= z_ll - 0.02]
+    strength = [crease_strength(zs, ys, p, above=0.1, below=0.2) for p in pits]
+    if pits and max(strength) > 0.002:
+        j = pits[int(np.argmax(strength))]
         z82 = z_ll + 0.3 * (zs[j] - z_ll)  # the vermilion border lies a little below the bulge
         out["lower_lip"] = (z82, float(np.interp(z82, zs, ys)), 0.6)
         out["sulcus"] = (zs[j], ys[j], 0.6)
@@ -90,11 +90,12 @@ def profile_landmarks(view, mouth_z=None):
             k = int(m[np.argmin(d2[m])])
             out["chin"] = (zs[k], ys[k], 0.4)
     z_chin = out["chin"][0] if "chin" in out else z_ll - 0.15
-    # chin bottom: where the profile turns under (slope beyond 45 deg), else its lowest point
+    # chin bottom: where the profile turns under the chin (slope beyond 60 deg), else (a mask
+    # cut at the chin) its lowest point
     below = np.flatnonzero(zs < z_chin - 0.03)
     if len(below):
         slope = np.gradient(ys, zs)
-        steep = [b for b in below[::-1] if slope[b] < -1.0]
+        steep = [b for b in below[::-1] if slope[b] < -1.8]
         k = steep[0] if steep else below[0]
         out["chin_bottom"] = (zs[k], ys[k], 0.6 if steep else 0.5)
     return out

@@ -130,8 +130,8 @@ def outer_lips(view, inner, prof):
             pts[name] = (q, v, c)
     for name, src, side in (("8.3", "2.4", 1), ("8.4", "2.5", -1)):
         q0 = inner[src][0]
-        # the outer corner sits just outside the inner one on the skin
-        q, v = view.surface(q0[0] + side * 0.025, q0[2])
+        # the outer corner sits on or just outside the inner one on the skin
+        q, v = view.surface(q0[0] + side * 0.015, q0[2])
         pts[name] = (q, v, inner[src][2] * 0.9)
     if "8.1" in pts and "8.2" in pts:
         zc = 0.5 * (pts["8.3"][0][2] + pts["8.4"][0][2])

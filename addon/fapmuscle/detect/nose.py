@@ -18,8 +18,9 @@ def tip(view):
 
 
 def nostrils(view, z_base):
-    """9.1/9.2: the lateral ends of the nose half way between tip and base: where the nose's
-    side meets the cheek, the row's most concave point (the alar groove)."""
+    """9.1/9.2: the lateral ends of the nose half way between tip and base: the knee of the
+    row's depth profile where the nose's steep side wall flattens onto the cheek, taken a
+    little inside it (on the ala's wall)."""
     z = 0.5 * z_base
     pts = {}
     for side, name in ((1, "9.1"), (-1, "9.2")):
@@ -29,11 +30,10 @@ def nostrils(view, z_base):
             pts[name] = (q, v, 0.2)
             continue
         order = np.argsort(side * xs)
-        xs, ys = side * xs[order], smooth1d(ys[order], 1.5)
+        xs, ys = side * xs[order], smooth1d(ys[order], 2.5)
         d2 = np.gradient(np.gradient(ys, xs), xs)
-        m = np.flatnonzero((xs > 0.04) & (xs < 0.2))
-        k = m[np.argmin(d2[m])] if len(m) else int(np.argmin(np.abs(xs - 0.1)))
-        # the ala's outer wall lies just inside its groove
-        q, v = view.surface(side * max(xs[k] - 0.01, 0.03), z)
+        m = np.flatnonzero((xs > 0.07) & (xs < 0.22))
+        k = m[np.argmin(d2[m])] if len(m) else int(np.argmin(np.abs(xs - 0.12)))
+        q, v = view.surface(side * max(xs[k] - 0.02, 0.03), z)
         pts[name] = (q, v, 0.5)
     return pts

@@ -83,14 +83,14 @@ def detect_in_view(view, parts=None):
     eye = {s: _eye_summary(pts, s) for s in (1, -1)}
     pts.update(brows.brows(view, eye))
     brow_z = max(pts["4.3"][0][2], pts["4.4"][0][2])
-    pts.update(brows.hairline(view, brow_z, eye[1][1][0]))
+    pts.update(brows.hairline(view, brow_z, pts["4.5"][0][0]))
     # cheeks, ears, head centre
     pts.update(sides.cheeks(view, {1: pts["8.3"][0], -1: pts["8.4"][0]}, eye))
     ear = sides.ears(view, ops["outer"])
     pts.update(ear)
     if not ear:
         warnings.append("no ears found (10.1, 10.2 left out)")
-    pts["7.1"] = sides.head_centre(view, pts["2.1"][0][2] if "2.1" in pts else -0.5, ear)
+    pts["7.1"] = sides.head_centre(view, 0.5 * (pts["3.5"][0][2] + pts["3.6"][0][2]), ear)
     for loop in ops["other"]:
         warnings.append(f"unexpected hole: a boundary loop of {len(loop)} edges around vertex "
                         f"{loop[0]} (not mouth, eyes or the outer rim)")

@@ -46,13 +46,13 @@ def ears(view, outer_loop):
     return pts
 
 
-def head_centre(view, chin_bottom_z, ears_pts):
-    """7.1, off the surface: on the midline between the ears if there are ears, else behind
-    the jaw at a typical depth (0.6 head widths behind the nose tip), at mouth height."""
+def head_centre(view, pupil_z, ears_pts):
+    """7.1, off the surface, on the midline: a third of a head width below the pupils (the top
+    of the spine, behind the jaw), as deep as the ears or, for a mask, 0.65 widths behind the
+    nose tip."""
+    y = 0.65
+    conf = 0.2
     if "10.1" in ears_pts and "10.2" in ears_pts:
-        a, b = ears_pts["10.1"][0], ears_pts["10.2"][0]
-        q = 0.5 * (a + b)
-        q[0] = 0.0
-        q[2] -= 0.12
-        return q, -1, 0.4
-    return np.array([0.0, 0.6, 0.45 * chin_bottom_z]), -1, 0.2
+        y = 0.5 * (ears_pts["10.1"][0][1] + ears_pts["10.2"][0][1]) + 0.05
+        conf = 0.4
+    return np.array([0.0, y, pupil_z - 0.33]), -1, conf

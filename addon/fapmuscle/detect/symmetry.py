@@ -22,47 +22,63 @@ def reflect(P, n, d):
     return P - 2.0 * (P @ n - d)[:, None] * n
 
 
-def refine_plane(P, n, d, iters=30):
-    """Reflection ICP: pair each point with the nearest point to its mirror image, then refit
-    the plane (normal = main direction of the pair differences, offset = their midpoints).
-    Returns (n, d, residual): residual is the median pair distance, the symmetry error."""
+def refine_plane(P, T, Tn, n, d, iters=30, tol=1e-6):
+    """Point-to-plane reflection ICP. Each query point P is mirrored, paired with the nearest
+    target vertex T, and the plane (n, d) is updated by the linearised least-squares step that
+    moves the mirror images onto the targets' tangent planes (normals Tn). Point-to-point
+    pairing would not do: a roughly round head mirrored about a slightly turned plane still
+    lies on itself, so only the tangent-plane residuals of the face's features steer it.
+    Returns (n, d, residual): the median point-to-plane distance after the last step."""
+    c = P.mean(0)
+    X, Y = P - c, T - c
     n = n / np.linalg.norm(n)
-    resid = np.inf
+    d = d - n @ c
+    scale = np.ptp(X @ n) + 1e-300
     for _ in range(iters):
-        idx, dist = nearest(P, reflect(P, n, d))
-        keep = dist <= np.percentile(dist, 80)  # trim: asymmetric detail, open borders
-        Q = P[idx[keep]]
-        D = P[keep] - Q
-        w, U = np.linalg.eigh(D.T @ D)
-        n_new = U[:, 2] * (1.0 if U[:, 2] @ n >= 0 else -1.0)
-        d_new = float(np.median(((P[keep] + Q) * 0.5) @ n_new))
-        moved = np.linalg.norm(n_new - n) + abs(d_new - d) / (np.ptp(P @ n_new) + 1e-300)
-        n, d = n_new, d_new
-        resid = float(np.median(dist))
-        if moved < 1e-6:
+        R = reflect(X, n, d)
+        idx, dist = nearest(Y, R)
+        q, m = Y[idx], Tn[idx]
+        r = np.einsum("ij,ij->i", R - q, m)
+        s = X @ n - d
+        e1 = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        mn = m @ n
+        J = np.column_stack([-2 * mn * (X @ e1) - 2 * s * (m @ e1),
+                             -2 * mn * (X @ e2) - 2 * s * (m @ e2), 2 * mn / scale])
+        sig = 0.05 * scale  # down-weight pairs that are far apart (open borders, asymmetry)
+        wt = 1.0 / (1.0 + (dist / sig) ** 2)
+        A = J * wt[:, None]
+        x, *_ = np.linalg.lstsq(A.T @ J + 1e-9 * np.eye(3), -(A.T @ r), rcond=None)
+        n = n + x[0] * e1 + x[1] * e2
+        n /= np.linalg.norm(n)
+        d = d + x[2] / scale
+        if np.abs(x).max() < tol:
             break
-    idx, dist = nearest(P, reflect(P, n, d))
-    return n, d, float(np.median(dist))
+    R = reflect(X, n, d)
+    idx, _ = nearest(Y, R)
+    resid = np.abs(np.einsum("ij,ij->i", R - Y[idx], Tn[idx]))
+    return n, float(d + n @ c), float(np.median(resid))
 
 
-def symmetry_plane(V, weights, count=2500):
+def symmetry_plane(V, weights, normals, count=500, targets=3000):
     """Best mirror plane of the vertices: (normal, offset, relative error, PCA axes).
 
     Tries each PCA axis as the plane normal (the symmetry normal of a face is one of them,
-    roughly), refines each by reflection ICP, and keeps the one with the smallest error
+    roughly), refines each by reflection ICP and keeps the one with the smallest error
     relative to the extent across the plane."""
-    idx = sample(V, weights, count)
-    P = V[idx]
-    w = np.asarray(weights)[idx] + 1e-300
-    c = (P * w[:, None]).sum(0) / w.sum()
-    C = ((P - c) * w[:, None]).T @ (P - c) / w.sum()
+    ti = sample(V, weights, targets, seed=2)
+    T, Tn = V[ti], normals[ti]
+    P = V[sample(V, weights, count, seed=1)]
+    w = np.asarray(weights)[ti] + 1e-300
+    c = (T * w[:, None]).sum(0) / w.sum()
+    C = ((T - c) * w[:, None]).T @ (T - c) / w.sum()
     _, axes = np.linalg.eigh(C)
     best = None
     for k in range(3):
         n0 = axes[:, k]
-        n, d, r = refine_plane(P, n0, float(n0 @ c))
-        width = np.ptp(P @ n)
-        err = r / (width + 1e-300)
+        n, d, r = refine_plane(P, T, Tn, n0, float(n0 @ c), iters=30)
+        err = r / (np.ptp(T @ n) + 1e-300)
         if best is None or err < best[2]:
             best = (n, d, err)
     return best[0], best[1], best[2], axes

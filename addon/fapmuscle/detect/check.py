@@ -1,0 +1,114 @@
+"""check_mesh: what is wrong with a face mesh for rigging, in plain words (numpy only)."""
+
+import numpy as np
+
+from ..errors import FapmuscleError
+from . import mesh, openings
+from .frame import Surface, frame_of
+
+
+def _problem(code, message, elements):
+    return {"code": code, "message": message, "elements": elements}
+
+
+def _edges_with(polys, counts_wanted):
+    e, counts = mesh.undirected_edges(polys)
+    return e[counts_wanted(counts)]
+
+
+def check_mesh(vertices, polygons):
+    """List of problems {"code", "message", "elements"}; empty when the mesh is fine.
+
+    codes and their elements: "loose_parts" (vertices of every part but the largest),
+    "unused_vertices" (vertices), "non_manifold_edges" and "zero_length_edges" ([a, b] vertex
+    pairs), "degenerate_polygons" (polygon indices), "inconsistent_winding" (polygon indices
+    flipped against their neighbours), "holes" (one vertex loop per hole that is not mouth,
+    eyes or the outer rim), "no_mouth_opening" ([]: the lips are joined), "orientation" ([]:
+    the face does not look along -Y), "no_face" ([]: orientation could not be found)."""
+    V, polys = mesh.as_arrays(vertices, polygons)
+    out = []
+    if not polys:
+        return [_problem("no_polygons", "the mesh has no polygons", [])]
+    scale = float(np.ptp(V, axis=0).max()) or 1.0
+    labels, count = mesh.components(len(V), polys)
+    if count > 1:
+        sizes = np.bincount(labels[labels >= 0])
+        order = np.argsort(-sizes)
+        listed = ", ".join(str(int(s)) for s in sizes[order][:8]) + (" ..." if count > 8 else "")
+        small = np.flatnonzero((labels >= 0) & (labels != order[0]))
+        out.append(_problem("loose_parts", f"the mesh has {count} loose parts ({listed} vertices); "
+                            "separate eyeballs, teeth and tongue into their own objects",
+                            small.tolist()))
+    unused = np.flatnonzero(labels < 0)
+    if len(unused):
+        out.append(_problem("unused_vertices", f"{len(unused)} vertices belong to no polygon "
+                            f"(first: {int(unused[0])}); delete loose vertices", unused.tolist()))
+    nm = _edges_with(polys, lambda c: c > 2)
+    if len(nm):
+        out.append(_problem("non_manifold_edges", f"{len(nm)} edges are shared by more than two "
+                            f"polygons (first: vertices {nm[0][0]}-{nm[0][1]})", nm.tolist()))
+    e, _ = mesh.undirected_edges(polys)
+    zl = e[np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1) <= 1e-9 * scale]
+    if len(zl):
+        out.append(_problem("zero_length_edges", f"{len(zl)} edges have zero length (first: "
+                            f"vertices {zl[0][0]}-{zl[0][1]}); merge by distance", zl.tolist()))
+    degen = []
+    for i, p in enumerate(polys):
+        if len(set(p)) < len(p):
+            degen.append(i)
+            continue
+        P = V[p]
+        a = np.linalg.norm(np.cross(P[1:-1] - P[0], P[2:] - P[0]), axis=1).sum()
+        if a <= 1e-12 * scale * scale:
+            degen.append(i)
+    if degen:
+        out.append(_problem("degenerate_polygons", f"{len(degen)} polygons have no area or repeat "
+                            f"a vertex (first: polygon {degen[0]})", degen))
+    flipped = _flipped(polys, len(V))
+    if flipped:
+        out.append(_problem("inconsistent_winding", f"{len(flipped)} polygons face the other way "
+                            f"from their neighbours (first: polygon {flipped[0]}); recalculate "
+                            "normals", flipped))
+    out.extend(_openings(V, polys))
+    return out
+
+
+def _flipped(polys, n):
+    """Polygons whose winding orient_polygons had to reverse (the smaller set per component)."""
+    fixed = mesh.orient_polygons(polys)
+    changed = [i for i, (a, b) in enumerate(zip(polys, fixed)) if a != b]
+    if not changed:
+        return []
+    labels, count = mesh.components(n, polys)
+    poly_label = np.array([labels[p[0]] for p in polys])
+    out = []
+    ch = np.zeros(len(polys), dtype=bool)
+    ch[changed] = True
+    for k in range(count):
+        m = poly_label == k
+        sel = np.flatnonzero(m & ch) if (m & ch).sum() <= (m & ~ch).sum() else np.flatnonzero(m & ~ch)
+        out.extend(int(i) for i in sel)
+    return sorted(out)
+
+
+def _openings(V, polys):
+    """Orientation, mouth and stray holes: needs the face frame."""
+    try:
+        surf = Surface(V, polys)
+        frame, tip = frame_of(surf)
+    except FapmuscleError as exc:
+        return [_problem("no_face", f"could not find the face's orientation: {exc}", [])]
+    out = []
+    if frame["forward"] != "-Y":
+        out.append(_problem("orientation", f"the face looks along {frame['forward']}, not -Y: set "
+                            f"the orientation option to {frame['forward']} or rotate the mesh "
+                            "(confidence %.2f)" % frame["confidence"], []))
+    Q = (surf.V - tip) @ frame["R"].T / frame["scale"]
+    ops = openings.classify(Q, surf.loops)
+    if ops["mouth"] is None:
+        out.append(_problem("no_mouth_opening", "the lips are joined (no mouth opening): the lips "
+                            "cannot part; use the cut mouth step", []))
+    for loop in ops["other"]:
+        out.append(_problem("holes", f"a hole of {len(loop)} edges near vertex {loop[0]} is not "
+                            "the mouth, an eye or the outer rim; fill it", [int(v) for v in loop]))
+    return out
