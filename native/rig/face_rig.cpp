@@ -1,0 +1,388 @@
+#include "rig/face_rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "rig/high_level.h"
+#include "rig/region_labels.h"
+#include "rig/virtual_threads.h"
+
+namespace fapmuscle {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("FaceRig: " + what); }
+
+void check_polys(const std::vector<std::vector<int>>& polys, int n, const std::string& who) {
+  for (size_t p = 0; p < polys.size(); ++p) {
+    if (polys[p].size() < 3)
+      fail(who + " polygon " + std::to_string(p) + " has " + std::to_string(polys[p].size()) +
+           " corners, expected 3 or more");
+    for (int v : polys[p])
+      if (v < 0 || v >= n)
+        fail(who + " polygon " + std::to_string(p) + " uses vertex " + std::to_string(v) +
+             ", expected 0.." + std::to_string(n - 1));
+  }
+}
+
+void check_finite(const MatX3& v, const std::string& who) {
+  for (int i = 0; i < v.rows(); ++i)
+    if (!v.row(i).allFinite()) fail(who + " vertex " + std::to_string(i) + " is not finite");
+}
+
+/// Points that are never snapped to the skin: pupils, tongue, skull base.
+bool off_skin_point(const std::string& id) {
+  return id == "3.5" || id == "3.6" || id == "7.1" || id.rfind("6.", 0) == 0;
+}
+
+}  // namespace
+
+const std::vector<std::string>& part_names() {
+  static const std::vector<std::string> names = {"eyeball_l", "eyeball_r", "teeth_upper",
+                                                 "teeth_lower", "tongue"};
+  return names;
+}
+
+FaceRig::~FaceRig() = default;
+
+FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
+                 const std::map<std::string, FeaturePointInput>& feature_points,
+                 const Eigen::VectorXi& regions, std::vector<RigPart> parts,
+                 const RigSettings& settings)
+    : settings_(settings), rest_(vertices), polys_(std::move(polygons)), parts_(std::move(parts)) {
+  settings_.validate();
+  const int n = static_cast<int>(rest_.rows());
+  if (n < 3) fail("the skin needs at least 3 vertices, got " + std::to_string(n));
+  check_finite(rest_, "skin");
+  if (polys_.empty()) fail("the skin has no polygons");
+  check_polys(polys_, n, "skin");
+  topology_ = std::make_unique<MeshTopology>(SkinMesh{rest_, polys_});
+  normals_ = vertex_normals(rest_, polys_);
+
+  // Parts.
+  for (size_t i = 0; i < parts_.size(); ++i) {
+    const RigPart& p = parts_[i];
+    if (std::find(part_names().begin(), part_names().end(), p.name) == part_names().end())
+      fail("unknown part '" + p.name + "' (parts: eyeball_l, eyeball_r, teeth_upper, " +
+           "teeth_lower, tongue)");
+    for (size_t j = 0; j < i; ++j)
+      if (parts_[j].name == p.name) fail("part '" + p.name + "' is given twice");
+    if (p.rest.rows() == 0) fail("part '" + p.name + "' has no vertices");
+    check_finite(p.rest, "part '" + p.name + "'");
+    check_polys(p.polys, static_cast<int>(p.rest.rows()), "part '" + p.name + "'");
+  }
+
+  // Feature points: vertex indices as given; positions on the skin snap to their vertex.
+  const double diag = (rest_.colwise().maxCoeff() - rest_.colwise().minCoeff()).norm();
+  std::map<std::string, FeaturePoint> points;
+  for (const auto& [id, in] : feature_points) {
+    FeaturePoint fp;
+    if (in.vertex >= 0) {
+      if (in.vertex >= n)
+        fail("feature point " + id + ": vertex " + std::to_string(in.vertex) +
+             " is out of range (the skin has " + std::to_string(n) + " vertices)");
+      fp.vertex = in.vertex;
+      fp.co = rest_.row(in.vertex).transpose();
+    } else if (in.co) {
+      fp.co = *in.co;
+      if (!fp.co.allFinite()) fail("feature point " + id + ": coordinates are not finite");
+      if (!off_skin_point(id)) {
+        Eigen::Index best;
+        const double d2 =
+            (rest_.rowwise() - fp.co.transpose()).rowwise().squaredNorm().minCoeff(&best);
+        if (std::sqrt(d2) <= 0.005 * diag) fp.vertex = static_cast<int>(best);
+      }
+    } else {
+      fail("feature point " + id + " has neither a vertex nor a position");
+    }
+    points[id] = fp;
+  }
+  marks_ = FaceLandmarks(std::move(points));
+
+  // Regions.
+  if (regions.size() == 0) {
+    region_ = derive_regions(rest_, marks_);
+  } else {
+    if (regions.size() != n)
+      fail(std::to_string(regions.size()) + " region ids for " + std::to_string(n) + " vertices");
+    for (int v = 0; v < n; ++v)
+      if (regions[v] < 0 || regions[v] >= kNumRegions)
+        fail("vertex " + std::to_string(v) + " has region id " + std::to_string(regions[v]) +
+             ", expected 0.." + std::to_string(kNumRegions - 1));
+    region_ = regions;
+  }
+
+  // Muscles.
+  PlacementInput in{topology_.get(), &rest_, &normals_, &region_, &marks_, &settings_};
+  for (int fap = 3; fap <= kNumFaps; ++fap) {
+    if (!is_muscle_fap(fap)) continue;
+    try {
+      fields_.push_back(place_fap_muscles(in, fap));
+    } catch (const std::invalid_argument& e) {
+      unsupported_[fap] = e.what();
+    }
+  }
+
+  // DPA.
+  for (int s = 0; s < 2; ++s) {
+    ball_part_[s] = part_index(s == 0 ? "eyeball_l" : "eyeball_r");
+    if (ball_part_[s] >= 0)
+      ball_[s] = eyeball_shape(parts_[ball_part_[s]].rest, parts_[ball_part_[s]].polys);
+    eye_[s] = EyeDpa(s == 0 ? 1 : -1, rest_, *topology_, marks_,
+                     ball_part_[s] >= 0 ? &ball_[s] : nullptr, settings_.dpa);
+  }
+  jaw_ = JawDpa(rest_, marks_, settings_.dpa);
+  head_ = HeadDpa(rest_, marks_, settings_.dpa);
+  const int tongue = part_index("tongue");
+  if (tongue >= 0) tongue_ = TongueDpa(parts_[tongue].rest, marks_);
+
+  auto unsupported = [&](int fap, const std::string& why) {
+    if (!unsupported_.count(fap))
+      unsupported_[fap] = "FAP " + std::to_string(fap) + " (" + fap_info(fap).name + "): " + why;
+  };
+  for (int fap : {3, 14, 15})
+    if (!jaw_.ok()) unsupported(fap, jaw_.problem());
+  if (!(marks_.unit(Fapu::MW) > 0)) unsupported(15, marks_.unit_problem(Fapu::MW));
+  for (int s = 0; s < 2; ++s) {
+    const char* part = s == 0 ? "eyeball_l" : "eyeball_r";
+    if (!eye_[s].lids_ok()) {
+      unsupported(19 + s, eye_[s].lid_problem());
+      unsupported(21 + s, eye_[s].lid_problem());
+    }
+    if (ball_part_[s] < 0) {
+      for (int fap : {23, 25, 27, 29}) unsupported(fap + s, std::string("no ") + part + " part");
+    } else {
+      if (!(marks_.unit(Fapu::ES) > 0)) unsupported(27 + s, marks_.unit_problem(Fapu::ES));
+      if (!ball_[s].has_iris)
+        unsupported(29 + s, std::string("no iris/pupil found on the ") + part + " part");
+      if (!(marks_.unit(Fapu::IRISD) > 0)) unsupported(29 + s, marks_.unit_problem(Fapu::IRISD));
+    }
+  }
+  for (int fap = 43; fap <= 47; ++fap) {
+    if (tongue < 0) unsupported(fap, "no tongue part");
+    const Fapu u = fap_info(fap).unit;
+    if (u != Fapu::AU && !(marks_.unit(u) > 0)) unsupported(fap, marks_.unit_problem(u));
+  }
+  for (int fap = 3; fap <= kNumFaps; ++fap) active_[fap - 1] = !unsupported_.count(fap);
+
+  // Pinned: every feature point on the skin (FAP points land exactly; the others anchor).
+  for (const auto& [id, p] : marks_.points())
+    if (p.vertex >= 0) pinned_.push_back(p.vertex);
+  std::sort(pinned_.begin(), pinned_.end());
+  pinned_.erase(std::unique(pinned_.begin(), pinned_.end()), pinned_.end());
+
+  base_ = rest_;
+  target_ = rest_;
+  x_ = rest_;
+  skin_out_ = rest_;
+  for (const RigPart& p : parts_) part_out_.push_back(p.rest);
+  build_solver();
+}
+
+int FaceRig::part_index(const std::string& name) const {
+  for (size_t i = 0; i < parts_.size(); ++i)
+    if (parts_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+void FaceRig::build_solver() {
+  solver_dirty_ = false;
+  if (!settings_.skin_solve) {
+    solver_.reset();
+    return;
+  }
+  const int n = vertex_count();
+  // Data weight: how strongly a muscle or the DPA drives each vertex (its reach, 0..1).
+  Eigen::VectorXd reach = Eigen::VectorXd::Zero(n);
+  MatX3 direction = MatX3::Zero(n, 3);
+  for (const FapField& f : fields_)
+    for (size_t j = 0; j < f.vertex.size(); ++j) {
+      const int v = f.vertex[j];
+      if (f.reach[j] > reach[v]) {
+        reach[v] = f.reach[j];
+        direction.row(v) = Eigen::RowVector3d(f.disp[3 * j], f.disp[3 * j + 1], f.disp[3 * j + 2]);
+      }
+    }
+  auto add_set = [&](const WeightedSet& s, const Vec3& dir) {
+    for (size_t j = 0; j < s.vertex.size(); ++j) {
+      const int v = s.vertex[j];
+      if (s.weight[j] > reach[v]) {
+        reach[v] = s.weight[j];
+        direction.row(v) = dir.transpose();
+      }
+    }
+  };
+  if (jaw_.ok()) add_set(jaw_.weights(), Vec3(0, 0, -1));
+  for (const EyeDpa& e : eye_) {
+    add_set(e.upper(), Vec3(0, 0, -1));
+    add_set(e.lower(), Vec3(0, 0, 1));
+  }
+  const Eigen::VectorXd weight = settings_.data_weight * reach;
+  const std::vector<Thread> threads = virtual_threads(*topology_, rest_, direction);
+  solver_ = std::make_unique<SkinSolver>(SkinMesh{rest_, polys_}, region_, weight, pinned_, threads,
+                                         settings_.skin_settings());
+}
+
+void FaceRig::check_faps(const double* faps) const {
+  for (int i = 2; i < kNumFaps; ++i)
+    if (!std::isfinite(faps[i]))
+      throw std::invalid_argument("FAP " + std::to_string(i + 1) + " (" + fap_info(i + 1).name +
+                                  ") value is not finite");
+}
+
+void FaceRig::evaluate(const double* faps_in, const double* viseme, const double* expression) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  check_faps(faps_in);
+  double f[kNumFaps];
+  std::copy(faps_in, faps_in + kNumFaps, f);
+  f[0] = f[1] = 0.0;
+  add_high_level(viseme, expression, f);
+  bool any = false;
+  for (int i = 0; i < kNumFaps; ++i) {
+    if (!active_[i]) f[i] = 0.0;
+    any = any || f[i] != 0.0;
+  }
+  if (solver_dirty_) build_solver();
+
+  if (!any) {  // the neutral face, exactly
+    x_ = rest_;
+    skin_out_ = rest_;
+    for (size_t i = 0; i < parts_.size(); ++i) part_out_[i] = parts_[i].rest;
+    report_ = SolveReport{};
+    return;
+  }
+
+  base_ = rest_;
+  const RigidMotion jaw = jaw_.motion(f[2], f[13], f[14]);
+  jaw_.apply(rest_, jaw, base_);
+  eye_[0].apply_lids(f[18], f[20], rest_, base_);
+  eye_[1].apply_lids(f[19], f[21], rest_, base_);
+
+  target_ = base_;
+  double* t = target_.data();
+  for (const FapField& field : fields_) {
+    const double value = f[field.fap - 1];
+    if (value == 0.0) continue;
+    const int* v = field.vertex.data();
+    const double* d = field.disp.data();
+    const size_t m = field.vertex.size();
+    for (size_t j = 0; j < m; ++j) {
+      double* row = t + 3 * static_cast<size_t>(v[j]);
+      row[0] += value * d[3 * j];
+      row[1] += value * d[3 * j + 1];
+      row[2] += value * d[3 * j + 2];
+    }
+  }
+
+  if (solver_) {
+    report_ = solver_->solve(target_, x_);
+  } else {
+    x_ = target_;
+    report_ = SolveReport{};
+  }
+  skin_out_ = x_;
+  const Mat3 head = head_.rotation(f[47], f[48], f[49]);
+  head_.apply_skin(head, skin_out_);
+
+  for (size_t i = 0; i < parts_.size(); ++i) {
+    MatX3& out = part_out_[i];
+    const RigPart& part = parts_[i];
+    out = part.rest;
+    const std::string& name = part.name;
+    if (name == "eyeball_l" || name == "eyeball_r") {
+      const int s = name == "eyeball_l" ? 0 : 1;
+      const double dilate = f[28 + s];
+      if (dilate != 0.0)
+        dilate_pupil(ball_[s], ball_[s].pupil_radius + 0.5 * dilate * marks_.unit(Fapu::IRISD),
+                     part.rest, out);
+      const RigidMotion m = eye_[s].ball_motion(f[22 + s], f[24 + s], f[26 + s]);
+      if (!m.identity())
+        for (int r = 0; r < out.rows(); ++r)
+          out.row(r) = m.apply(out.row(r).transpose()).transpose();
+    } else if (name == "teeth_lower" || name == "tongue") {
+      if (!jaw.identity())
+        for (int r = 0; r < out.rows(); ++r)
+          out.row(r) = jaw.apply(out.row(r).transpose()).transpose();
+      if (name == "tongue") tongue_.apply(f, part.rest, out);
+    }
+    head_.apply_part(head, out);
+  }
+}
+
+void FaceRig::evaluate_track(const FapTrack& track, double* skin_out,
+                             const std::vector<double*>& parts_out) {
+  const size_t n3 = 3 * static_cast<size_t>(vertex_count());
+  for (int fr = 0; fr < track.frames; ++fr) {
+    const double* vis = track.viseme.size() >= static_cast<size_t>(kVisemeFields) * (fr + 1)
+                            ? &track.viseme[static_cast<size_t>(fr) * kVisemeFields]
+                            : nullptr;
+    const double* expr =
+        track.expression.size() >= static_cast<size_t>(kExpressionFields) * (fr + 1)
+            ? &track.expression[static_cast<size_t>(fr) * kExpressionFields]
+            : nullptr;
+    evaluate(&track.values[static_cast<size_t>(fr) * kNumFaps], vis, expr);
+    if (skin_out) std::copy(skin_out_.data(), skin_out_.data() + n3, skin_out + fr * n3);
+    for (size_t i = 0; i < parts_out.size() && i < parts_.size(); ++i)
+      if (parts_out[i]) {
+        const size_t m3 = 3 * static_cast<size_t>(part_out_[i].rows());
+        std::copy(part_out_[i].data(), part_out_[i].data() + m3, parts_out[i] + fr * m3);
+      }
+  }
+}
+
+std::vector<Muscle> FaceRig::muscles() const {
+  std::vector<Muscle> out;
+  for (const FapField& f : fields_) out.insert(out.end(), f.muscles.begin(), f.muscles.end());
+  return out;
+}
+
+void FaceRig::set_muscles(const std::vector<Muscle>& muscles) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  size_t total = 0;
+  for (const FapField& f : fields_) total += f.muscles.size();
+  if (muscles.size() != total)
+    fail("set_muscles: got " + std::to_string(muscles.size()) + " muscles, the rig has " +
+         std::to_string(total) + " (edit the list muscles returns)");
+  PlacementInput in{topology_.get(), &rest_, &normals_, &region_, &marks_, &settings_};
+  std::vector<FapField> fields = fields_;
+  size_t k = 0;
+  for (FapField& f : fields) {
+    bool changed = false;
+    for (Muscle& m : f.muscles) {
+      const Muscle& e = muscles[k];
+      if (e.fap != m.fap)
+        fail("set_muscles: muscle " + std::to_string(k) + " belongs to FAP " +
+             std::to_string(m.fap) + ", got FAP " + std::to_string(e.fap));
+      try {
+        check_muscle(e);
+      } catch (const std::invalid_argument& err) {
+        fail("set_muscles: muscle " + std::to_string(k) + ": " + err.what());
+      }
+      changed = changed || e.v1 != m.v1 || e.v2 != m.v2 || e.phi != m.phi || e.rs != m.rs ||
+                e.rf != m.rf || e.gain != m.gain;
+      m.v1 = e.v1, m.v2 = e.v2, m.phi = e.phi, m.rs = e.rs, m.rf = e.rf, m.gain = e.gain;
+      ++k;
+    }
+    if (changed) compute_fap_field(in, f);
+  }
+  fields_ = std::move(fields);
+  solver_dirty_ = true;
+}
+
+void FaceRig::set_jaw_pivot(const Vec3& pivot) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!pivot.allFinite()) fail("jaw_pivot must be finite");
+  if (!jaw_.ok()) fail("this rig has no jaw: " + jaw_.problem());
+  jaw_.set_pivot(rest_, pivot);
+  solver_dirty_ = true;
+}
+
+std::map<std::string, Vec3> FaceRig::eye_centers() const {
+  std::map<std::string, Vec3> out;
+  for (int s = 0; s < 2; ++s)
+    if (eye_[s].radius() > 0) out[s == 0 ? "eyeball_l" : "eyeball_r"] = eye_[s].centre();
+  return out;
+}
+
+}  // namespace fapmuscle

@@ -1,0 +1,123 @@
+// FaceRig: built once from a face (skin, feature points, optional parts, regions, settings),
+// then evaluated per frame: FAP values -> positions of the skin and every part.
+//
+// A frame: high-level FAPs expand to low-level ones (high_level.h); the DPA moves the jaw and the
+// eyelids (the base); each muscle FAP adds value x its precomputed sparse field
+// (muscle_placement.h) to make the skin's targets; the skin solver (skin_solver.h, factored here
+// once) minimises the skin energy with feature points pinned, warm-started from the previous frame;
+// the head rotation turns everything last. Evaluation is allocation-free and serialised per rig by
+// a mutex, so several rigs may be evaluated from several threads at once.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fap/fap_track.h"
+#include "rig/dpa_eyes.h"
+#include "rig/dpa_head.h"
+#include "rig/dpa_jaw.h"
+#include "rig/dpa_tongue.h"
+#include "rig/face_landmarks.h"
+#include "rig/mesh_topology.h"
+#include "rig/muscle_placement.h"
+#include "rig/rig_settings.h"
+#include "rig/skin_solver.h"
+
+namespace fapmuscle {
+
+/// A feature point as given: a skin vertex index, or a position off the skin.
+struct FeaturePointInput {
+  int vertex = -1;
+  std::optional<Vec3> co;
+};
+
+/// A separate part: eyeball_l, eyeball_r, teeth_upper, teeth_lower or tongue.
+struct RigPart {
+  std::string name;
+  MatX3 rest;                           ///< #M by 3
+  std::vector<std::vector<int>> polys;  ///< may be empty
+};
+
+/// The names a part may have, in output order after "skin".
+const std::vector<std::string>& part_names();
+
+class FaceRig {
+ public:
+  /// vertices: #V by 3 (Blender axes); polygons: 3+ vertex indices each. regions: #V ids or
+  /// empty (derived). Throws std::invalid_argument naming the element at fault.
+  FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
+          const std::map<std::string, FeaturePointInput>& feature_points,
+          const Eigen::VectorXi& regions, std::vector<RigPart> parts, const RigSettings& settings);
+  ~FaceRig();
+
+  /// faps: 68 values, index i = FAP i+1, in FAPU. viseme: 3 fields or nullptr, expression: 4 or
+  /// nullptr (high_level.h). Results in skin() and part(i) until the next call.
+  void evaluate(const double* faps, const double* viseme = nullptr,
+                const double* expression = nullptr);
+  /// Every frame in order, warm-started frame to frame; skin_out: frames * #V * 3 (may be null),
+  /// parts_out[i]: frames * #M_i * 3 per part (may be empty). Values a frame does not transmit
+  /// hold the track's (decoded) values, which already carry the last transmitted value.
+  void evaluate_track(const FapTrack& track, double* skin_out,
+                      const std::vector<double*>& parts_out);
+
+  const MatX3& skin() const { return skin_out_; }
+  int part_count() const { return static_cast<int>(parts_.size()); }
+  const std::string& part_name(int i) const { return parts_[i].name; }
+  const MatX3& part(int i) const { return part_out_[i]; }
+  int vertex_count() const { return static_cast<int>(rest_.rows()); }
+
+  const FapuValues& fapu() const { return marks_.fapu(); }
+  const std::map<int, std::string>& unsupported() const { return unsupported_; }
+  SolveReport last_report() const { return report_; }
+  const FaceLandmarks& landmarks() const { return marks_; }
+  const Eigen::VectorXi& regions() const { return region_; }
+
+  /// All muscle vectors, FAP by FAP.
+  std::vector<Muscle> muscles() const;
+  /// Replaces muscles (same count and order as muscles(); fap, v1, v2, phi, rs, rf, gain are read,
+  /// k is recomputed). Throws std::invalid_argument naming the muscle at fault.
+  void set_muscles(const std::vector<Muscle>& muscles);
+
+  Vec3 jaw_pivot() const { return jaw_.pivot(); }
+  void set_jaw_pivot(const Vec3& pivot);
+  /// Eye centres by part name (eyeball_l / eyeball_r) where known.
+  std::map<std::string, Vec3> eye_centers() const;
+
+ private:
+  void build_solver();
+  void check_faps(const double* faps) const;
+  int part_index(const std::string& name) const;
+
+  RigSettings settings_;
+  MatX3 rest_;
+  std::vector<std::vector<int>> polys_;
+  std::unique_ptr<MeshTopology> topology_;
+  MatX3 normals_;
+  Eigen::VectorXi region_;
+  FaceLandmarks marks_;
+  std::vector<FapField> fields_;
+  std::map<int, std::string> unsupported_;
+  std::array<char, kNumFaps> active_{};  // FAP i+1 is supported
+  JawDpa jaw_;
+  EyeDpa eye_[2];  // 0 left, 1 right
+  EyeballShape ball_[2];
+  int ball_part_[2] = {-1, -1};
+  HeadDpa head_;
+  TongueDpa tongue_;
+  std::vector<RigPart> parts_;
+  std::unique_ptr<SkinSolver> solver_;
+  std::vector<int> pinned_;
+  bool solver_dirty_ = true;
+
+  // Per-frame buffers (no allocation while evaluating).
+  MatX3 base_, target_, x_, skin_out_;
+  std::vector<MatX3> part_out_;
+  SolveReport report_;
+  std::mutex mutex_;
+};
+
+}  // namespace fapmuscle

@@ -1,0 +1,249 @@
+#include "rig/muscle_placement.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "rig/surface_distance.h"
+
+namespace fapmuscle {
+
+namespace {
+
+unsigned bits(std::initializer_list<int> regions) {
+  unsigned m = 0;
+  for (int r : regions) m |= 1u << r;
+  return m;
+}
+const unsigned kAll = (1u << kNumRegions) - 1;
+
+enum class Group { None, Lips, Chin, Brows, Cheeks, Nose, Ears };
+
+Group group_of(int fap) {
+  if ((fap >= 4 && fap <= 13) || fap == 16 || fap == 17 || (fap >= 51 && fap <= 60))
+    return Group::Lips;
+  if (fap == 18) return Group::Chin;
+  if (fap >= 31 && fap <= 38) return Group::Brows;
+  if (fap >= 39 && fap <= 42) return Group::Cheeks;
+  if (fap >= 61 && fap <= 64) return Group::Nose;
+  if (fap >= 65 && fap <= 68) return Group::Ears;
+  return Group::None;
+}
+
+double smoothstep(double e0, double e1, double x) {
+  if (e1 == e0) return x < e0 ? 0.0 : 1.0;
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+
+double fapu_length(const FaceLandmarks& m, Fapu u) { return 1024.0 * m.unit(u); }
+
+}  // namespace
+
+bool is_muscle_fap(int fap) { return group_of(fap) != Group::None; }
+
+MuscleZone muscle_zone(const FaceLandmarks& marks, int fap) {
+  const FapInfo& info = fap_info(fap);
+  MuscleZone z;
+  switch (group_of(fap)) {
+    case Group::Lips:
+      z.lip_side = FaceLandmarks::lip_side(info.fdp);
+      z.region_mask = kAll & ~bits({kEyelids, kBrows, kForehead, kNeck});
+      break;
+    case Group::Chin:
+      z.lip_side = -1;
+      z.region_mask = kAll & ~bits({kEyelids, kBrows, kForehead, kNose});
+      break;
+    case Group::Brows: {
+      z.region_mask = kAll & ~bits({kLips, kChin, kJaw, kNeck, kCheeks});
+      const char* eye =
+          marks.has(info.fdp) && marks.at(info.fdp).co.x() > marks.midline_x() ? "3.5" : "3.6";
+      if (marks.has(eye)) z.below_z = marks.at(eye).co.z();
+      break;
+    }
+    case Group::Cheeks:
+      z.region_mask = kAll & ~bits({kBrows, kForehead, kNeck});
+      break;
+    case Group::Nose:
+      z.region_mask = kAll & ~bits({kLips, kChin, kJaw, kNeck, kEyelids, kBrows});
+      break;
+    case Group::Ears:
+      z.region_mask = bits({kOther});
+      break;
+    case Group::None:
+      z.region_mask = 0;
+      break;
+  }
+  if (info.mirror != 0 && marks.has(info.fdp))
+    z.face_side = marks.at(info.fdp).co.x() >= marks.midline_x() ? 1 : -1;
+  return z;
+}
+
+MatX3 vertex_normals(const MatX3& rest, const std::vector<std::vector<int>>& polys) {
+  MatX3 n = MatX3::Zero(rest.rows(), 3);
+  for (const auto& poly : polys) {
+    Vec3 a = Vec3::Zero();  // Newell's normal: twice the area vector, fine for any polygon
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const Vec3 p = rest.row(poly[i]).transpose();
+      const Vec3 q = rest.row(poly[(i + 1) % poly.size()]).transpose();
+      a += p.cross(q);
+    }
+    for (int v : poly) n.row(v) += a.transpose();
+  }
+  for (int i = 0; i < n.rows(); ++i) {
+    const double len = n.row(i).norm();
+    if (len > 0) n.row(i) /= len;
+  }
+  return n;
+}
+
+FapField place_fap_muscles(const PlacementInput& in, int fap) {
+  const FapInfo& info = fap_info(fap);
+  const FaceLandmarks& marks = *in.marks;
+  const MuscleSettings& ms = in.settings->muscles;
+  const Group group = group_of(fap);
+  const std::string who = "FAP " + std::to_string(fap) + " (" + info.name + "): ";
+  if (group == Group::None) throw std::invalid_argument(who + "is not moved by muscles");
+  if (!marks.has(info.fdp))
+    throw std::invalid_argument(who + "needs feature point " + std::string(info.fdp));
+  const FeaturePoint& fp = marks.at(info.fdp);
+  if (fp.vertex < 0)
+    throw std::invalid_argument(who + "feature point " + info.fdp + " is not on the skin");
+  FapField f;
+  f.fap = fap;
+  f.fp_vertex = fp.vertex;
+  f.unit = marks.unit(info.unit);
+  if (!(f.unit > 0)) throw std::invalid_argument(who + marks.unit_problem(info.unit));
+  f.direction = Vec3::Zero();
+  f.direction[info.axis] = info.sign;
+
+  double radius = 0;
+  switch (group) {
+    case Group::Lips:
+      radius = ms.lip_radius * fapu_length(marks, Fapu::MW);
+      break;
+    case Group::Chin:
+      radius = ms.chin_radius * fapu_length(marks, Fapu::MW);
+      break;
+    case Group::Brows:
+      radius = ms.brow_radius * fapu_length(marks, Fapu::ES);
+      break;
+    case Group::Cheeks:
+      radius = ms.cheek_radius * fapu_length(marks, Fapu::ES);
+      break;
+    case Group::Nose:
+      radius = ms.nose_radius * fapu_length(marks, Fapu::ENS);
+      break;
+    case Group::Ears:
+      radius = ms.ear_radius * fapu_length(marks, Fapu::ENS);
+      break;
+    case Group::None:
+      break;
+  }
+  if (!(radius > 0)) {
+    const Fapu u = group == Group::Lips || group == Group::Chin   ? Fapu::MW
+                   : group == Group::Nose || group == Group::Ears ? Fapu::ENS
+                                                                  : Fapu::ES;
+    throw std::invalid_argument(who + "its muscle radius is measured in " + fapu_name(u) + ": " +
+                                marks.unit_problem(u));
+  }
+  f.radius = radius;
+
+  // Tangent frame at the point: t1 along the FAP direction projected on the skin.
+  const Vec3 p0 = in.rest->row(fp.vertex).transpose();
+  const Vec3 n = in.normals->row(fp.vertex).transpose();
+  Vec3 t1 = f.direction - f.direction.dot(n) * n;
+  if (t1.norm() < 0.3) t1 = n.unitOrthogonal();
+  t1.normalize();
+  const Vec3 t2 = n.cross(t1).normalized();
+
+  const double lever = ms.lever * radius;
+  auto add = [&](const Vec3& v2) {
+    Muscle m;
+    m.fap = fap;
+    m.v2 = v2;
+    m.v1 = v2 + lever * f.direction;  // contraction pulls toward v1: the FAP's direction
+    m.phi = ms.zone_angle;
+    m.rs = lever;  // r peaks at the insertion
+    m.rf = lever + radius;
+    m.gain = 1.0;
+    f.muscles.push_back(m);
+  };
+  add(p0);
+  for (int j = 0; j < ms.ring; ++j) {
+    const double a = 2.0 * M_PI * j / ms.ring;
+    add(p0 + ms.spread * radius * (std::cos(a) * t1 + std::sin(a) * t2));
+  }
+  compute_fap_field(in, f);
+  return f;
+}
+
+void compute_fap_field(const PlacementInput& in, FapField& f) {
+  const FapInfo& info = fap_info(f.fap);
+  const FaceLandmarks& marks = *in.marks;
+  const MatX3& rest = *in.rest;
+  const RigSettings& settings = *in.settings;
+  for (const Muscle& m : f.muscles) check_muscle(m);
+
+  // How far along the skin the set may reach: the farthest insertion plus its radial falloff.
+  const Vec3 p0 = rest.row(f.fp_vertex).transpose();
+  double gate = 0;
+  for (const Muscle& m : f.muscles) gate = std::max(gate, (m.v2 - p0).norm() + (m.rf - m.rs));
+  SurfaceDistanceOptions opt;
+  opt.max_distance = gate;
+  auto reached = surface_distance_sparse(*in.topology, rest, {{f.fp_vertex, 0.0}}, opt);
+  std::sort(reached.begin(), reached.end());
+
+  const MuscleZone zone = muscle_zone(marks, f.fap);
+  const double band = settings.muscles.midline_band * 1024.0 * marks.unit(Fapu::ES);
+  const double xm = marks.midline_x();
+  auto raw_at = [&](int v, double geo) -> Vec3 {
+    const Vec3 p = rest.row(v).transpose();
+    double mask = 1.0 - smoothstep(0.75 * gate, gate, geo);
+    if (v != f.fp_vertex) {
+      if (zone.lip_side != 0 && marks.has_mouth() && marks.mouth_side(p) != zone.lip_side)
+        return Vec3::Zero();
+      if (p.z() < zone.below_z) return Vec3::Zero();
+      if (zone.face_side > 0) mask *= smoothstep(xm - band, xm, p.x());
+      if (zone.face_side < 0) mask *= 1.0 - smoothstep(xm, xm + band, p.x());
+    }
+    if (mask <= 0) return Vec3::Zero();
+    Vec3 sum = Vec3::Zero();
+    for (const Muscle& m : f.muscles) {
+      Vec3 pull;
+      const double s = muscle_influence(m, p, &pull);
+      if (s > 0) sum += (m.gain * s) * pull;
+    }
+    return mask * sum;
+  };
+
+  const double at_fp = raw_at(f.fp_vertex, 0.0).dot(f.direction);
+  if (!(at_fp > 0))
+    throw std::invalid_argument("FAP " + std::to_string(f.fap) + " (" + info.name +
+                                "): its muscles do not pull its feature point " + info.fdp +
+                                " the FAP's way (check phi, rs, rf and gains)");
+  const double k = f.unit / at_fp;  // one unit value moves the point exactly one FAPU
+  for (Muscle& m : f.muscles) m.k = k * m.gain;
+
+  f.vertex.clear();
+  f.disp.clear();
+  f.reach.clear();
+  const Eigen::VectorXi& region = *in.region;
+  for (const auto& [v, geo] : reached) {
+    const int r = region[v];
+    if (v != f.fp_vertex && !(zone.region_mask & (1u << r))) continue;
+    Vec3 d;
+    if (v == f.fp_vertex) {
+      d = f.unit * f.direction;  // exact, whatever the cone's sideways residue
+    } else {
+      d = k * settings.regions[r].muscle_gain * raw_at(v, geo);
+      if (d.squaredNorm() == 0) continue;
+    }
+    f.vertex.push_back(v);
+    f.disp.insert(f.disp.end(), {d.x(), d.y(), d.z()});
+    f.reach.push_back(std::min(1.0, d.norm() / f.unit));
+  }
+}
+
+}  // namespace fapmuscle

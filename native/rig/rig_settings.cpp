@@ -1,0 +1,61 @@
+#include "rig/rig_settings.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace fapmuscle {
+
+int RigSettings::region_index(const std::string& name) {
+  for (int i = 0; i < kNumRegions; ++i)
+    if (name == kRegionNames[i]) return i;
+  std::string known;
+  for (const char* n : kRegionNames) known += std::string(known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown region '" + name + "' (regions: " + known + ")");
+}
+
+SkinSettings RigSettings::skin_settings() const {
+  SkinSettings s;
+  for (int i = 0; i < kNumRegions; ++i) s.regions[i] = regions[i];
+  s.data_weight = data_weight;
+  s.max_iterations = max_iterations;
+  s.tolerance = tolerance;
+  s.free_radius = free_radius;
+  return s;
+}
+
+namespace {
+void check(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("RigSettings: " + what);
+}
+}  // namespace
+
+void RigSettings::validate() const {
+  for (int i = 0; i < kNumRegions; ++i) {
+    const RegionSettings& r = regions[i];
+    const std::string n = std::string("region '") + kRegionNames[i] + "': ";
+    check(std::isfinite(r.k_s) && r.k_s >= 0, n + "k_s must be >= 0");
+    check(std::isfinite(r.k_d) && r.k_d >= 0, n + "k_d must be >= 0");
+    check(std::isfinite(r.k_b) && r.k_b >= 0, n + "k_b must be >= 0");
+    check(std::isfinite(r.rest_scale) && r.rest_scale > 0, n + "rest_scale must be > 0");
+    check(std::isfinite(r.muscle_gain) && r.muscle_gain >= 0, n + "muscle_gain must be >= 0");
+  }
+  const MuscleSettings& m = muscles;
+  check(m.zone_angle > 0 && m.zone_angle < 2 * M_PI, "muscles.zone_angle must be in (0, 2 pi)");
+  check(m.lever > 0, "muscles.lever must be > 0");
+  check(m.spread >= 0 && m.spread < 1, "muscles.spread must be in [0, 1)");
+  check(m.ring >= 0 && m.ring <= 16, "muscles.ring must be in 0..16");
+  for (double r :
+       {m.lip_radius, m.chin_radius, m.brow_radius, m.cheek_radius, m.nose_radius, m.ear_radius})
+    check(r > 0 && std::isfinite(r), "muscle radii must be > 0");
+  check(m.midline_band >= 0, "muscles.midline_band must be >= 0");
+  check(dpa.jaw_cheek_falloff > 0 && dpa.jaw_neck_falloff > 0 && dpa.neck_falloff > 0,
+        "dpa falloffs must be > 0");
+  check(dpa.eyelid_reach > 1, "dpa.eyelid_reach must be > 1");
+  check(data_weight > 0 && std::isfinite(data_weight), "data_weight must be > 0");
+  check(free_weight >= 0 && std::isfinite(free_weight), "free_weight must be >= 0");
+  check(max_iterations >= 1, "max_iterations must be >= 1");
+  check(tolerance > 0, "tolerance must be > 0");
+  check(free_radius >= 0 && std::isfinite(free_radius), "free_radius must be >= 0");
+}
+
+}  // namespace fapmuscle

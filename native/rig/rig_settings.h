@@ -1,0 +1,71 @@
+// Everything a user can tune on a FaceRig: per-region skin and muscle gain, muscle shapes, solver.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <string>
+
+#include "rig/regions.h"
+#include "rig/skin_solver.h"
+
+namespace fapmuscle {
+
+/// One face region: the skin springs (eq. 4-6) plus how strongly muscles pull its skin.
+struct RegionSettings : RegionSkin {
+  /// Scales every muscle's pull on vertices of this region, relative to the muscle's own feature
+  /// point (which always lands where the FAP puts it). 0 keeps muscles out of the region.
+  double muscle_gain = 1.0;
+};
+
+/// The shape of the subdivided muscle vectors placed around each FAP's feature point.
+/// Radii are fractions of the FAPU distance named (MW0 = mouth width, ES0 = eye separation, ...).
+struct MuscleSettings {
+  double zone_angle = 1.5707963267948966;  ///< phi (eq. 3), the whole cone angle, radians
+  double lever = 2.0;         ///< |v1 - v2| = lever * R: a longer lever pulls more in parallel
+  double spread = 0.4;        ///< the surrounding vectors' insertions sit spread * R from the point
+  int ring = 4;               ///< surrounding vectors per FAP (0: one vector at the point only)
+  double lip_radius = 0.3;    ///< R of lip and lip-corner FAPs, in MW0
+  double chin_radius = 0.45;  ///< R of depress_chin, in MW0
+  double brow_radius = 0.3;   ///< R of eyebrow FAPs, in ES0
+  double cheek_radius = 0.4;  ///< R of cheek FAPs, in ES0
+  double nose_radius = 0.35;  ///< R of nose FAPs, in ENS0
+  double ear_radius = 0.6;    ///< R of ear FAPs, in ENS0
+  double midline_band = 0.08;  ///< a one-sided FAP fades to 0 this far past the midline, in ES0
+};
+
+/// Direct parameterized approach: jaw, eyelids, head.
+struct DpaSettings {
+  /// Jaw pivot in mesh coordinates; NaN components = estimated from the feature points.
+  std::array<double, 3> jaw_pivot{std::numeric_limits<double>::quiet_NaN(),
+                                  std::numeric_limits<double>::quiet_NaN(),
+                                  std::numeric_limits<double>::quiet_NaN()};
+  double jaw_cheek_falloff = 0.6;  ///< past the mouth corners the jaw weight fades over this, MW0
+  double jaw_neck_falloff = 1.0;   ///< below the chin the jaw weight fades over this, in MNS0
+  double eyelid_reach = 2.2;       ///< lid skin within reach * eyeball radius follows the lid
+  double neck_falloff = 1.5;       ///< head rotation fades to 0 over this below 7.1's chin, MNS0
+};
+
+struct RigSettings {
+  std::array<RegionSettings, kNumRegions> regions{};
+  MuscleSettings muscles;
+  DpaSettings dpa;
+  /// Skin solve (eq. 4-6). data_weight: pull of muscle-driven skin toward the muscles' target;
+  /// free_weight: the (small) pull of skin no muscle reaches toward its DPA position.
+  double data_weight = 1.0;
+  double free_weight = 0.05;
+  int max_iterations = 10;
+  double tolerance = 1e-4;
+  /// Solve only skin within this surface distance (x the mesh's bounding-box diagonal) of skin a
+  /// muscle or DPA drives; farther skin is held at its DPA position. 0: solve every vertex.
+  double free_radius = 0.1;
+  bool skin_solve = true;  ///< false: muscle + DPA targets as they are, no energy minimisation
+
+  /// Region index by name; throws std::invalid_argument naming the unknown region.
+  static int region_index(const std::string& name);
+  /// The skin solver's view of these settings.
+  SkinSettings skin_settings() const;
+  /// Throws std::invalid_argument naming the first out-of-range parameter.
+  void validate() const;
+};
+
+}  // namespace fapmuscle
