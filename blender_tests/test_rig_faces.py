@@ -11,7 +11,7 @@ import bpy
 import numpy as np
 
 from support import Skip, shared_file
-from test_rig_samplehead import activate, rig_workflow, save_reopen_remove
+from test_rig_samplehead import activate, report_accuracy, rig_workflow, save_reopen_remove
 
 from fapmuscle.blender import compat, rig_store  # noqa: E402
 from fapmuscle.core import _core  # noqa: E402
@@ -35,10 +35,9 @@ def test_mediapipe_canonical_face():
     world = rig_store.transform(rig_store.neutral_positions(obj), np.array(obj.matrix_world))
     known = {fdp: tuple(world[i]) for fdp, i in MEDIAPIPE.items()}
     with tempfile.TemporaryDirectory() as tmp:
-        errors = rig_workflow(obj, known=known, cut_mouth=True)
-        print(f"  MediaPipe: worst point {max(errors.values()):.3f} of the head width "
-              f"({max(errors, key=errors.get)})")
+        errors = rig_workflow(obj, known=known, cut_mouth=True, only_fap_points=False)
         save_reopen_remove(Path(tmp) / "mediapipe.blend", obj.name, [])
+    report_accuracy("MediaPipe", *errors)
 
 
 def read_wfm(path):
@@ -86,7 +85,7 @@ def test_candide3():
 
     findings, _ = mesh_check.check(obj)
     with tempfile.TemporaryDirectory() as tmp:
-        errors = rig_workflow(obj, known=known, cut_mouth=mesh_check.needs_mouth_cut(findings))
-        print(f"  Candide-3: worst point {max(errors.values()):.3f} of the head width "
-              f"({max(errors, key=errors.get)})")
+        errors = rig_workflow(obj, known=known, cut_mouth=mesh_check.needs_mouth_cut(findings),
+                              only_fap_points=False)
         save_reopen_remove(Path(tmp) / "candide.blend", obj.name, [])
+    report_accuracy("Candide-3", *errors)

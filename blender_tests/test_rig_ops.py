@@ -60,6 +60,8 @@ def test_points_roundtrip_json_and_fdp():
         ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
         first = fp_files.points_table(obj)
         assert first["9.3"]["vertex"] >= 0 and first["9.3"]["object"] == "skin"
+        fapu = workflow.fapu(obj)
+        assert fapu["MW"] > 0 and fapu["ES"] > 0 and fapu["IRISD"] > 0
         for ext in (".json", ".fdp"):
             out = Path(tmp) / f"out{ext}"
             ok(bpy.ops.fapmuscle.export_points(filepath=str(out)), f"export {ext}")
@@ -71,8 +73,6 @@ def test_points_roundtrip_json_and_fdp():
                 assert again[k]["vertex"] == first[k]["vertex"], k
                 assert np.allclose(again[k]["co"], first[k]["co"], atol=1e-5), k
         assert "<fapu" in (Path(tmp) / "out.fdp").read_text()
-        fapu = workflow.fapu(obj)
-        assert fapu["MW"] > 0 and fapu["ES"] > 0
 
 
 def test_set_point_moves_it_onto_a_vertex():

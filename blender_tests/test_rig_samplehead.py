@@ -50,17 +50,30 @@ def world_width(obj):
     return float(np.ptp(q[:, 0]))
 
 
-def compare_points(obj, known, tolerance=TOLERANCE):
-    """known {fdp: world (x, y, z)}: every detected point within tolerance x head width.
-    Returns {fdp: distance / width}."""
+def fap_points():
+    """The FDP ids some FAP moves (the points detection must find)."""
+    out = set()
+    for f in rig_store._core.fap_table():
+        out.update(t.strip() for t in str(f["fdp"] or "").split(",") if t.strip())
+    return out
+
+
+def point_errors(obj, known, only_fap_points=True):
+    """({fdp: distance to the known world position / head width}, [known points not found]);
+    by default only the points some FAP moves (the ones detection must find)."""
     width = world_width(obj)
     found = rig_store.feature_points_world(obj)
-    missing = sorted(set(known) - set(found))
-    assert not missing, f"detection left out {missing}"
-    errors = {k: float(np.linalg.norm(np.subtract(found[k], known[k]))) / width for k in known}
-    bad = {k: round(e, 3) for k, e in errors.items() if e > tolerance}
-    assert not bad, f"points farther than {tolerance:.0%} of the head width: {bad}"
-    return errors
+    wanted = {k: v for k, v in known.items() if k in fap_points() or not only_fap_points}
+    missing = sorted(set(wanted) - set(found))
+    errors = {k: float(np.linalg.norm(np.subtract(found[k], wanted[k]))) / width
+              for k in wanted if k in found}
+    return errors, missing
+
+
+def assert_accuracy(errors, missing, tolerance=TOLERANCE):
+    bad = {k: round(e, 3) for k, e in sorted(errors.items()) if e > tolerance}
+    assert not missing and not bad, (f"detection left out {missing}; points farther than "
+                                     f"{tolerance:.0%} of the head width: {bad}")
 
 
 def check_every_fap_deforms(obj):
@@ -85,8 +98,9 @@ def check_every_fap_deforms(obj):
     return len(LOW_LEVEL_FAPS) - len(unsupported)
 
 
-def rig_workflow(obj, others=(), known=None, cut_mouth=False):
-    """Drive the operators on `obj`; returns the point errors (fraction of head width)."""
+def rig_workflow(obj, others=(), known=None, cut_mouth=False, only_fap_points=True):
+    """Drive the operators on `obj`; returns point_errors() of the detection (checked by the
+    caller at the end, so that the rest of the workflow is tested whatever detection does)."""
     activate(obj)
     original = {ob.name: mesh_co(ob).copy() for ob in [obj, *others]}
     ok(bpy.ops.fapmuscle.check_mesh(), "check_mesh")
@@ -100,7 +114,7 @@ def rig_workflow(obj, others=(), known=None, cut_mouth=False):
     if others:
         ok(bpy.ops.fapmuscle.find_parts(), "find_parts")
     ok(bpy.ops.fapmuscle.detect_points(), "detect_points")
-    errors = compare_points(obj, known) if known else {}
+    errors = point_errors(obj, known, only_fap_points) if known else ({}, [])
     ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
     assert obj.fapmuscle.is_rig and len(obj.fapmuscle.muscles) > 0
     assert len(obj.fapmuscle.regions) == len(rig_store._core.REGIONS)
@@ -154,10 +168,16 @@ def _sample_head(vertices):
         obj, parts, known, _ = import_sample_head(vertices, tmp)
         errors = rig_workflow(obj, parts, known)
         assert {n: getattr(obj.fapmuscle, n) for n in PART_NAMES} == \
-            {p.name: p for p in parts}, "find_parts did not find every part"
-        print(f"  {len(obj.data.vertices)} vertices: worst point {max(errors.values()):.3f} "
-              f"of the head width ({max(errors, key=errors.get)})")
+            {n: p for n, p in zip(PART_NAMES, parts)}, "find_parts did not find every part"
         save_reopen_remove(Path(tmp) / "rig.blend", obj.name, [p.name for p in parts])
+    report_accuracy(f"sample head, {vertices} vertices", *errors)
+
+
+def report_accuracy(what, errors, missing):
+    worst = max(errors, key=errors.get)
+    print(f"  {what}: {len(errors)} points, worst {worst} at {errors[worst]:.3f} of the head "
+          f"width, median {np.median(list(errors.values())):.3f}")
+    assert_accuracy(errors, missing)
 
 
 def test_sample_head_coarse():

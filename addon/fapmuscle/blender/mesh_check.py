@@ -31,7 +31,7 @@ def finding(code, message, fix="", severity="warning"):
 
 
 def check(obj, forward="AUTO"):
-    """Findings about `obj` as a list of {code, message, fix, severity} plus the face frame."""
+    """(findings [{code, message, fix, severity}], the frame of the user's axis or None)."""
     from ..detect import check_mesh, find_face_frame
 
     require_face(obj)
@@ -47,32 +47,37 @@ def check(obj, forward="AUTO"):
                            "make it single-user (Object > Relations > Make Single User)"))
     verts, polys = world_mesh(obj)
     for item in check_mesh(verts, polys):
+        if item["code"] == "orientation" and forward != "AUTO":
+            continue  # the user named the axis
         out.append(_as_finding(item))
     frame = None
-    try:
-        frame = find_face_frame(verts, polys, None if forward == "AUTO" else forward)
-    except FapmuscleError as exc:
-        out.append(finding("orientation", f"the face's orientation could not be found: {exc}",
-                           "set 'Face looks along' to the axis the face looks along",
-                           "error"))
-    if frame is not None and forward == "AUTO" and frame["forward"] != "-Y":
-        out.append(finding("orientation", f"the face looks along {frame['forward']}, not -Y "
-                           "(Blender's front view)", f"nothing to do: the rig uses the face's own "
-                           f"axes; set 'Face looks along' to {frame['forward']} to make it explicit",
-                           "info"))
+    if forward != "AUTO":  # check_mesh found the frame by itself; validate the user's axis
+        try:
+            frame = find_face_frame(verts, polys, forward)
+        except FapmuscleError as exc:
+            out.append(finding("no_face", f"no face found looking along {forward}: {exc}",
+                               "set 'Face looks along' to Auto or to another axis", "error"))
     return out, frame
 
 
+_SEVERITY = {"orientation": "info", "no_face": "error", "no_polygons": "error"}
+_FIXES = {"orientation": "the rig uses the face's own axes: nothing to do, or set 'Face looks "
+                         "along' to name the axis", "no_mouth_opening": "run Cut Mouth Open",
+          "loose_parts": "separate them (Edit Mode > P > By Loose Parts)",
+          "inconsistent_winding": "Edit Mode > Mesh > Normals > Recalculate Outside",
+          "zero_length_edges": "Edit Mode > Mesh > Clean Up > Merge by Distance"}
+
+
 def _as_finding(item):
-    """detect.check_mesh items -> findings (it may give dicts or plain strings)."""
-    if isinstance(item, str):
-        return finding("mesh", item)
-    return finding(item.get("code", "mesh"), item.get("message", str(item)), item.get("fix", ""),
-                   item.get("severity", "warning"))
+    """A detect.check_mesh problem {code, message, elements} as a finding (without the element
+    lists, which can be long; the message names the first)."""
+    code = item.get("code", "mesh")
+    return finding(code, item.get("message", str(item)), _FIXES.get(code, ""),
+                   _SEVERITY.get(code, "warning"))
 
 
 def needs_mouth_cut(findings):
-    return any(f["code"] in ("no_mouth_opening", "mouth_closed", "no_mouth") for f in findings)
+    return any(f["code"] == "no_mouth_opening" for f in findings)
 
 
 # ---------------------------------------------------------------- parts by name and position

@@ -37,6 +37,11 @@ def touch(obj):
     _cache.pop(obj.name_full, None)
 
 
+def remember(obj, face):
+    """Cache a FaceRig just built from the stored rig (saves building it twice)."""
+    _cache[obj.name_full] = (_cache_key(obj), face)
+
+
 def forget(obj):
     _cache.pop(obj.name_full, None)
 

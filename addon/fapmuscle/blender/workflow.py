@@ -146,18 +146,22 @@ def build(obj, forward=None, reset_regions=False, progress=_NOOP):
     # nothing below can fail on bad input: write the rig into the scene
     if fresh:
         rig.had_shape_keys = obj.data.shape_keys is not None
-        owned = {"empties": [], "part_keys": [p.name for p in rig_store.rig_parts(obj).values()
-                                              if p.type == "MESH" and p.data.shape_keys is None]}
-        rig.owned_objects = json.dumps(owned)
+    owned = json.loads(rig.owned_objects or "{}")
+    keys = set(owned.get("part_keys", []))
+    keys |= {p.name for p in rig_store.rig_parts(obj).values()
+             if p.type == "MESH" and p.data.shape_keys is None}
+    owned["part_keys"] = sorted(keys)  # parts whose Basis the rig adds (and remove() drops)
+    rig.owned_objects = json.dumps(owned)
     if not rig.regions:
         rig_store.store_settings(obj, _core.RigSettings())
-    if reset_regions or not rig_store.has_region_groups(obj):
+    if (reset_regions or not rig_store.has_region_groups(obj)) and hasattr(face, "regions"):
         rig_store.write_region_groups(obj, np.asarray(face.regions))
     store_muscles(obj, face.muscles)
     _ensure_pivots(obj, face, bpy)
     rig.vertex_count = len(obj.data.vertices)
     rig.is_rig = True
     rig_store.touch(obj)
+    rig_store.remember(obj, face)
     for ob in [obj] + [p for p in rig_store.rig_parts(obj).values() if p.type == "MESH"]:
         rig_store.ensure_preview_key(ob)
     rig_store.reset_preview(obj)
