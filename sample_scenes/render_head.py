@@ -53,7 +53,7 @@ def setup(size, samples, view):
     scene.world = world
     yaw, pitch = (math.radians(v) for v in VIEWS[view])
     target = Vector((0.0, -0.04, -0.035))
-    dist = 0.75
+    dist = 0.62
     cam_data = bpy.data.cameras.new("camera")
     cam_data.lens = 85
     cam = bpy.data.objects.new("camera", cam_data)
@@ -62,9 +62,9 @@ def setup(size, samples, view):
                                            math.sin(pitch)))
     look_at(cam, target)
     scene.camera = cam
-    add_light("key", "AREA", (0.45, -0.55, 0.35), 60, 0.4)
-    add_light("fill", "AREA", (-0.55, -0.45, 0.05), 18, 0.6, (0.85, 0.9, 1.0))
-    add_light("rim", "AREA", (0.0, 0.6, 0.4), 30, 0.4)
+    add_light("key", "AREA", (0.40, -0.45, 0.45), 16, 0.35)
+    add_light("fill", "AREA", (-0.6, -0.45, 0.0), 4, 0.8, (0.85, 0.9, 1.0))
+    add_light("rim", "AREA", (-0.3, 0.5, 0.4), 10, 0.3)
 
 
 def main(argv):

@@ -12,9 +12,9 @@ from mathutils import Matrix
 
 OBJECTS = ["skin", "eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue"]
 # material name -> (roughness, subsurface weight)
-SURFACE = {"skin": (0.55, 0.08), "lips": (0.45, 0.08), "brows": (0.9, 0.0), "mouth": (0.6, 0.0),
+SURFACE = {"skin": (0.55, 0.0), "lips": (0.45, 0.0), "hair": (0.85, 0.0), "brows": (0.9, 0.0), "mouth": (0.6, 0.0),
            "sclera": (0.25, 0.0), "iris": (0.3, 0.0), "pupil": (0.2, 0.0), "teeth": (0.35, 0.0),
-           "tongue": (0.4, 0.05)}
+           "tongue": (0.4, 0.0)}
 
 
 def import_head(obj_path):

@@ -97,8 +97,8 @@ def apply_lids(pts, alpha, beta, P, holes, centers):
         yaw, pitch = margin_angles(P, cn, sn, r)
         grow = np.maximum(r - 1, 0.0)
         # lid thickness grows away from the margin; a shallow crease above the upper lid
-        dist = P.eye_radius + P.lid_gap + 0.0016 * np.sqrt(grow) + 0.0005 * grow
-        dist = dist - 0.0012 * np.exp(-((r - 1.9) / 0.3) ** 2) * (sn > 0.3)
+        dist = P.eye_radius + P.lid_gap + 0.0022 * np.sqrt(grow) + 0.0006 * grow
+        dist = dist - 0.0018 * np.exp(-((r - 2.0) / 0.3) ** 2) * np.clip(sn, 0, 1) ** 2
         lid = c + dist[:, None] * lid_direction(P, hole.side, yaw, pitch)
         w = (1 - smoothstep(1.0, LID_REACH, r))[:, None]
         out[near] = w * lid + (1 - w) * out[near]

@@ -7,7 +7,7 @@ the grid vertex nearest to a fixed (alpha, beta). Odd numbers are the face's lef
 import numpy as np
 
 from .params import RAD
-from .surface import EAR_ALPHA, EAR_BETA, EAR_HALF, lip_heights, mouth_corner_alpha, nose_beta
+from .surface import CHIN_BETA, MENTON_BETA, EAR_ALPHA, EAR_BETA, EAR_HALF, lip_heights, mouth_corner_alpha, nose_beta
 
 D = RAD  # degrees -> radians
 
@@ -70,9 +70,8 @@ def skin_points(P, lay, verts):
     fp["2.6"], fp["2.7"] = upper(amc / 2), upper(-amc / 2)
     fp["2.8"], fp["2.9"] = lower(amc / 2), lower(-amc / 2)
     col0 = _col(lay, 0.0)
-    chin_rows = np.nonzero((lay.betas < -43 * D) & (lay.betas > -56 * D))[0]
-    fp["2.10"] = int(lay.ids[chin_rows[np.argmin(verts[lay.ids[chin_rows, col0], 1])], col0])
-    fp["2.1"] = _nearest(lay, 0.0, -57.5 * D)
+    fp["2.10"] = int(lay.ids[_row(lay, CHIN_BETA), col0])
+    fp["2.1"] = int(lay.ids[_row(lay, MENTON_BETA), col0])
     fp["2.11"], fp["2.12"] = _nearest(lay, 9 * D, -53 * D), _nearest(lay, -9 * D, -53 * D)
     fp["2.13"], fp["2.14"] = _nearest(lay, 84 * D, -60 * D), _nearest(lay, -84 * D, -60 * D)
     # group 3: eyelids and eye corners (3.5, 3.6 are on the eyeballs)

@@ -1,18 +1,18 @@
 """generate(): the skin grid, the openings, the mouth cavity and the parts, assembled."""
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from . import grid, materials, mouth, parts
 from .eyes import apply_lids, eye_holes, round_rings
 from .params import RAD, proportions
-from .surface import directions, face_points, mouth_corner_alpha, shape_warp
+from .surface import (CHIN_BETA, MENTON_BETA, TIP_DEG, face_points, lip_heights, mouth_corner_alpha, neck_radius,
+                      nose_beta, shape_warp)
 
 REGION_NAMES = ["other", "lips", "cheeks", "forehead", "brows", "eyelids", "nose", "jaw", "chin", "neck"]
 BETA_SWITCH = -70 * RAD  # below this elevation the neck is lofted straight down
 NECK_BOTTOM = -0.20
-NECK_HALF = (0.053, 0.056)  # half width, half depth of the neck's cut
 MIN_VERTICES, MAX_VERTICES = 500, 2_000_000
 
 
@@ -50,8 +50,10 @@ class Layout:
 
 
 def _alpha_breaks(P, holes):
+    """Grid columns that must exist: the back seam, midline, mouth corners and the lips'
+    midpoints, the eye holes' edges and middles."""
     amc = mouth_corner_alpha(P)
-    b = [-np.pi, 0.0, amc, -amc, np.pi]
+    b = [-np.pi, 0.0, amc, -amc, amc / 2, -amc / 2, np.pi]
     for h in holes:
         a0, a1 = h.alpha_range
         b += [a0, a1, h.side * h.alpha]
@@ -59,8 +61,13 @@ def _alpha_breaks(P, holes):
 
 
 def _beta_breaks(P, holes):
+    """Grid rows that must exist: the eye holes, the mouth slit, and the rows of the midline's
+    feature points (brows, nose tip and base, lip borders, chin, bottom of the chin)."""
     h = holes[0]
-    b = [BETA_SWITCH, P.mouth_beta, h.beta, h.beta - h.half_beta, h.beta + h.half_beta, np.pi / 2]
+    hu, hl = lip_heights(np.array(0.0), P)
+    b = [BETA_SWITCH, P.mouth_beta, h.beta, h.beta - h.half_beta, h.beta + h.half_beta, np.pi / 2,
+         nose_beta(TIP_DEG, P), nose_beta(-27.5, P), P.mouth_beta + float(hu), P.mouth_beta - float(hl),
+         CHIN_BETA, MENTON_BETA, 12.0 * RAD, 47.0 * RAD]
     return np.unique(np.round(b, 12))
 
 
@@ -117,10 +124,13 @@ def generate(vertices=20000, shape=None):
     betas = betas[::-1]  # row 0 is the pole
     n_neck = max(2, int(round(0.055 / spacing)))
     lay = _layout(P, holes, alphas, betas, n_neck, spacing)
+    # a coarse lid's straight edges cut chords into the eyeball: lift the lids by the sagitta
+    R = P.eye_radius
+    P = replace(P, lid_gap=min(0.004, P.lid_gap + 1.3 * spacing ** 2 / (8 * R)))
     verts = _positions(P, lay)
     polys = _faces(lay)
     from .features import feature_points
-    from .regions import skin_regions
+    from .regions import hair_vertices, skin_regions
 
     part_v, part_p, info, anchors = _parts(P, verts, lay, vertices)
     fps = feature_points(P, lay, verts, part_v, anchors)
@@ -129,7 +139,8 @@ def generate(vertices=20000, shape=None):
     cavity = np.zeros(len(verts), bool)
     cavity[lay.cavity_ids[1:].ravel()] = True
     cavity[lay.cavity_cap] = True
-    mats = {"skin": materials.skin_materials([np.asarray(p) for p in polys_arr], regions, cavity)}
+    hair = hair_vertices(lay, regions)
+    mats = {"skin": materials.skin_materials([np.asarray(p) for p in polys_arr], regions, cavity, hair)}
     for k in part_v:
         mats[k] = materials.part_materials(k, part_p[k], info[k])
     return Head(verts, polys, {k: (part_v[k], part_p[k]) for k in part_v}, info, fps, regions,
@@ -223,7 +234,7 @@ def _positions(P, lay):
     Rh = len(lay.betas)
     top = verts[lay.ids[Rh - 1]]
     al = lay.alphas
-    re = 1 / np.sqrt((np.sin(al) / NECK_HALF[0]) ** 2 + (np.cos(al) / NECK_HALF[1]) ** 2)
+    re = neck_radius(al) * 1.04  # the neck widens a little toward the shoulders
     bottom = np.stack([re * np.sin(al), -re * np.cos(al), np.full_like(al, NECK_BOTTOM)], -1)
     for k in range(1, lay.n_neck + 1):
         t = k / lay.n_neck

@@ -8,19 +8,22 @@ from .regions import BROWS, LIPS
 
 # name -> diffuse colour (linear RGB)
 COLORS = {
-    "skin": (0.80, 0.52, 0.40), "lips": (0.62, 0.24, 0.22), "brows": (0.16, 0.09, 0.05),
+    "skin": (0.80, 0.52, 0.40), "hair": (0.06, 0.035, 0.02), "lips": (0.62, 0.24, 0.22), "brows": (0.16, 0.09, 0.05),
     "mouth": (0.30, 0.06, 0.06), "sclera": (0.85, 0.83, 0.80), "iris": (0.10, 0.22, 0.32),
     "pupil": (0.01, 0.01, 0.01), "teeth": (0.85, 0.82, 0.72), "tongue": (0.60, 0.22, 0.24),
 }
 
 
-def skin_materials(polys, regions, cavity_vertex):
-    """Per skin polygon: mouth inside the cavity, lips or brows where all corners are, else skin."""
+def skin_materials(polys, regions, cavity_vertex, hair_vertex):
+    """Per skin polygon: mouth inside the cavity, lips, brows or short hair where (nearly) all
+    corners are, else skin."""
     out = []
     for p in polys:
         r = regions[p]
         if cavity_vertex[p].any():
             out.append("mouth")
+        elif hair_vertex[p].all():
+            out.append("hair")
         elif (r == LIPS).all():
             out.append("lips")
         elif (r == BROWS).sum() >= len(p) - 1:

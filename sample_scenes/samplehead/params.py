@@ -26,11 +26,11 @@ class Proportions:
     eye_x: float = 0.0315
     eye_y: float = -0.071
     eye_z: float = 0.0
-    eye_radius: float = 0.0122
+    eye_radius: float = 0.0125
     iris_radius: float = 0.0058
     pupil_radius: float = 0.0022
     lid_gap: float = 0.0009  # margin of the lids above the eyeball surface
-    corner_yaw: float = 62.0 * RAD  # eye corners, seen from the eyeball centre
+    corner_yaw: float = 66.0 * RAD  # eye corners, seen from the eyeball centre
     upper_pitch: float = 24.0 * RAD  # upper lid margin above the eye's axis
     lower_pitch: float = 19.0 * RAD
     canthal_tilt: float = 4.0 * RAD  # outer corner higher than the inner one

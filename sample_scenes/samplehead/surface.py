@@ -12,18 +12,24 @@ from .params import RAD
 # back midline and side (ear line). They become ray distance as a function of elevation.
 FRONT = [(0.040, 0.118), (0.068, 0.100), (0.080, 0.082), (0.090, 0.055), (0.095, 0.030),
          (0.097, 0.016), (0.092, 0.006), (0.091, -0.005), (0.093, -0.020), (0.095, -0.040),
-         (0.096, -0.050), (0.097, -0.060), (0.095, -0.067), (0.094, -0.076), (0.088, -0.089),
-         (0.091, -0.103), (0.085, -0.115), (0.072, -0.125), (0.058, -0.130), (0.050, -0.135),
-         (0.048, -0.150), (0.048, -0.250)]
+         (0.096, -0.050), (0.097, -0.060), (0.095, -0.067), (0.094, -0.075), (0.089, -0.086),
+         (0.093, -0.098), (0.089, -0.111), (0.080, -0.130), (0.070, -0.160), (0.050, -0.250)]
 BACK = [(0.040, 0.118), (0.075, 0.095), (0.097, 0.060), (0.106, 0.025), (0.104, -0.005),
-        (0.095, -0.030), (0.078, -0.050), (0.062, -0.070), (0.056, -0.100), (0.055, -0.260)]
-SIDE = [(0.045, 0.118), (0.066, 0.090), (0.074, 0.050), (0.0755, 0.020), (0.075, 0.000),
-        (0.072, -0.025), (0.066, -0.050), (0.060, -0.070), (0.055, -0.090), (0.054, -0.120),
+        (0.097, -0.030), (0.088, -0.055), (0.080, -0.080), (0.070, -0.120), (0.060, -0.260)]
+SIDE = [(0.056, 0.113), (0.074, 0.088), (0.078, 0.050), (0.0775, 0.020), (0.076, 0.000),
+        (0.072, -0.025), (0.065, -0.050), (0.060, -0.070), (0.057, -0.090), (0.055, -0.120),
         (0.054, -0.260)]
 TOP = 0.124
-# superellipse exponent of the front half by elevation (flatter face, rounder chin)
-FRONT_EXP = [(-90, 2.0), (-60, 2.0), (-45, 2.1), (-20, 2.4), (20, 2.4), (60, 2.1), (90, 2.0)]
+# superellipse exponent of the front half by elevation (flatter forehead, rounder lower face)
+FRONT_EXP = [(-90, 1.8), (-60, 1.8), (-45, 1.9), (-25, 2.1), (0, 2.3), (20, 2.3), (60, 2.1), (90, 2.0)]
 BACK_EXP = 2.1
+# Under the jaw and the skull: a floor at this height (by |azimuth|, degrees) meets the neck, an
+# elliptic column about the origin; the face is cut by it, which makes the jaw line.
+FLOOR = ([0, 20, 45, 70, 85, 100, 120, 150, 180],
+         [-0.118, -0.115, -0.108, -0.099, -0.094, -0.088, -0.078, -0.072, -0.074])
+NECK_HALF = (0.050, 0.049)
+NECK_CENTER_Y = 0.010
+JAW_SMOOTH = 0.005
 
 
 def _profile(points):
@@ -45,6 +51,22 @@ def directions(alpha, beta):
     return np.stack([np.sin(alpha) * cb, -np.cos(alpha) * cb, np.sin(beta)], axis=-1)
 
 
+def neck_radius(alpha):
+    """Horizontal distance from the origin to the neck's surface at azimuth alpha (the neck's
+    axis is a little behind the origin)."""
+    ux, uy = np.sin(alpha), -np.cos(alpha)
+    ax, ay, cy = NECK_HALF[0], NECK_HALF[1], NECK_CENTER_Y
+    qa = (ux / ax) ** 2 + (uy / ay) ** 2
+    qb = -2 * uy * cy / ay ** 2
+    qc = (cy / ay) ** 2 - 1
+    return (-qb + np.sqrt(qb * qb - 4 * qa * qc)) / (2 * qa)
+
+
+def _smin(a, b, k):
+    h = np.clip(0.5 + 0.5 * (b - a) / k, 0, 1)
+    return b + (a - b) * h - k * h * (1 - h)
+
+
 def base_radius(alpha, beta):
     f = pchip(*_FRONT, beta)
     b = pchip(*_BACK, beta)
@@ -53,10 +75,17 @@ def base_radius(alpha, beta):
     front = ca >= 0
     depth = np.where(front, f, b)
     p = np.where(front, pchip(*_FEXP, beta), BACK_EXP)
-    return ((np.abs(ca) / depth) ** p + (sa / w) ** p) ** (-1.0 / p)
+    head = ((np.abs(ca) / depth) ** p + (sa / w) ** p) ** (-1.0 / p)
+    # below the floor only the neck remains: the ray leaves through the floor or the neck's side
+    sb = np.minimum(np.sin(beta), -1e-6)
+    floor = pchip(FLOOR[0], FLOOR[1], np.abs(alpha) / RAD) / sb
+    floor = np.where(beta < 0, floor, 10.0)
+    neck = neck_radius(alpha) / np.maximum(np.cos(beta), 1e-6)
+    return _smin(head, np.maximum(floor, neck), JAW_SMOOTH)
 
 
 NASION_DEG, TIP_DEG = 3.0, -16.5
+CHIN_BETA, MENTON_BETA = -49.0 * RAD, -57.5 * RAD  # chin boss (2.10), bottom of the chin (2.1)
 
 
 def nose_beta(deg, P):
@@ -72,7 +101,7 @@ def nose(a, b, P):
     # stretch the nose about the nasion by its length
     dn = NASION_DEG + (d - NASION_DEG) / L
     prof_b = [-29, -27.5, -25.5, -23.5, -21, -18.5, -16.5, -15, -12, -8, -3, 1, 4]
-    prof_r = [0, 0.0008, 0.004, 0.0085, 0.0145, 0.021, 0.0235, 0.022, 0.016, 0.0105, 0.006, 0.003, 0]
+    prof_r = [0, 0.001, 0.0045, 0.009, 0.016, 0.024, 0.027, 0.0255, 0.019, 0.013, 0.008, 0.004, 0]
     height = pchip(prof_b, prof_r, dn) * (0.85 + 0.15 * L)
     height = np.where((dn < -29) | (dn > 4), 0.0, height)
     half = pchip([-27, -22, -16, -10, -3, 4], [8, 7.5, 5.6, 4.0, 3.3, 4.0], dn) * RAD
@@ -136,9 +165,9 @@ def features(a, b, P):
     r = r + 0.0020 * bump(a, b - 8 * RAD, 6 * RAD, 4 * RAD)  # glabella
     r = r - 0.0085 * bump(aa - ex, b - 0.5 * RAD, 10 * RAD, 7 * RAD)  # eye sockets
     r = r + 0.0060 * bump(aa - 40 * RAD, b + 12 * RAD, 11 * RAD, 7 * RAD)  # cheekbones
-    r = r + 0.0030 * bump(aa - 30 * RAD, b + 27 * RAD, 10 * RAD, 8 * RAD)  # cheeks
+    r = r + 0.0055 * bump(aa - 32 * RAD, b + 28 * RAD, 11 * RAD, 9 * RAD)  # cheeks
     r = r + 0.0030 * bump(a, b + 49 * RAD, 8 * RAD, 4.5 * RAD)  # chin boss
-    r = r - 0.0030 * bump(aa - 62 * RAD, b - 14 * RAD, 12 * RAD, 10 * RAD)  # temples
+    r = r - 0.0020 * bump(aa - 62 * RAD, b - 14 * RAD, 12 * RAD, 10 * RAD)  # temples
     r = r + ear(a, b)
     return r
 
