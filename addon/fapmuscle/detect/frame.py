@@ -65,7 +65,9 @@ class Surface:
 
 
 def _nose_tip(surf, n, d, width):
-    """Most convex midline point: (point, normal, convexity, slice points, slice normals)."""
+    """Most convex midline point: (point, mean normal of the profile around it, convexity,
+    slice points, slice normals). The normal is averaged over the nose tip's cap because the
+    normal at one profile point swings by tens of degrees with the mesh's sampling."""
     pts, _, _, nrm = slice_plane(surf.V, surf.polys, n, d, surf.normals)
     if len(pts) < 5:
         raise FapmuscleError("the mesh does not cross its symmetry plane: is it a whole face?")
@@ -74,7 +76,11 @@ def _nose_tip(surf, n, d, width):
         cand = cand[:: int(np.ceil(len(cand) / 600))]
     conv = convexity(pts[cand], nrm[cand], surf.V, surf.areas, 0.15 * width)
     k = cand[int(np.argmax(conv))]
-    return pts[k], nrm[k], float(conv.max()), pts, nrm
+    cap = np.linalg.norm(pts - pts[k], axis=1) < 0.06 * width
+    cap &= nrm @ nrm[k] > 0.3  # the same side of the surface
+    mean_n = nrm[cap].sum(0)
+    mean_n /= np.linalg.norm(mean_n)
+    return pts[k], mean_n, float(conv.max()), pts, nrm
 
 
 def _loop_stats(surf, n, d, width):
@@ -141,6 +147,24 @@ def _up_votes(surf, n, d, width, tip, f, up0, prof):
     return score, total
 
 
+def _forward_guess(V, w, n, tip, tip_n):
+    """Forward direction in the symmetry plane: the minor axis of the area-weighted spread of
+    the mesh projected onto the plane (a head with its neck, or a face mask, is taller than it
+    is deep), signed toward the nose tip. The nose's own normal is a poor guide: it swings by
+    tens of degrees with the nose's shape and the mesh's sampling."""
+    c = (V * w[:, None]).sum(0) / w.sum()
+    X = V - c
+    X = X - np.outer(X @ n, n)
+    C = (X * w[:, None]).T @ X / w.sum()
+    vals, vecs = np.linalg.eigh(C)
+    f = vecs[:, 1]  # eigenvalues ascending: 0 ~ across the plane, 1 minor, 2 major in-plane
+    if vals[2] < 1.3 * vals[1]:  # no clear long axis: fall back on the nose's normal
+        f = tip_n - (tip_n @ n) * n
+    f = f - (f @ n) * n
+    f /= np.linalg.norm(f)
+    return f if (tip - c) @ f > 0 else -f
+
+
 def _level_pitch(prof, tip, f, u, n, width):
     """Forward turned about X so the forehead-chin line (the two most forward profile points
     well above and well below the nose tip) is vertical; unchanged if either is missing."""
@@ -155,7 +179,7 @@ def _level_pitch(prof, tip, f, u, n, width):
     up = a - b
     up -= (up @ n) * n
     up /= np.linalg.norm(up)
-    if up @ u < np.cos(np.radians(25)):
+    if up @ u < np.cos(np.radians(40)):
         return f, u
     newf = np.cross(up, n) if np.cross(up, n) @ f > 0 else -np.cross(up, n)
     return newf / np.linalg.norm(newf), up
@@ -177,10 +201,7 @@ def frame_of(surf, forward=None):
     if width <= 0:
         raise FapmuscleError("the mesh is flat across its symmetry plane")
     tip, tip_n, prominence, prof, _ = _nose_tip(surf, n, d, width)
-    f = tip_n - (tip_n @ n) * n
-    if np.linalg.norm(f) < 1e-9:
-        raise FapmuscleError("no nose tip found on the midline profile")
-    f /= np.linalg.norm(f)
+    f = _forward_guess(V, surf.areas[surf.used], n, tip, tip_n)
     up0 = np.cross(n, f)
     score, total = _up_votes(surf, n, d, width, tip, f, up0, prof)
     u = up0 if score >= 0 else -up0

@@ -2,19 +2,46 @@
 
 import numpy as np
 
+from .profile import convexity
+
+
+def _bump(view, x0, x1, z0, z1, radius=0.08):
+    """Most convex front vertex in a window (x0 < x < x1, z0 < z < z1, not far behind the
+    nose tip), or None."""
+    Q = view.Q
+    lo, hi = min(x0, x1), max(x0, x1)
+    m = view.front & (Q[:, 1] < 0.35) & (Q[:, 0] > lo) & (Q[:, 0] < hi)
+    m &= (Q[:, 2] > z0) & (Q[:, 2] < z1)
+    idx = np.flatnonzero(m)
+    if not len(idx):
+        return None
+    if len(idx) > 400:
+        idx = idx[:: int(np.ceil(len(idx) / 400))]
+    s = view.surf
+    cv = convexity(s.V[idx], s.normals[idx], s.V, s.areas, radius * view.w)
+    return int(idx[np.argmax(cv)])
+
 
 def cheeks(view, mouth_corner, eye):
-    """5.1/5.2 cheeks: beside the mouth corners at their height; 5.3/5.4 cheekbones: below
-    the eye between its centre and outer corner, a third of the way down to the nose tip."""
+    """5.1/5.2 cheeks: the most convex point of the cheek beside the mouth corner, at about
+    its height (as Candide-3 places them for MPEG-4); 5.3/5.4 cheekbones: the most convex
+    point below the eye, between its centre and a little beyond its outer corner."""
     pts = {}
     for side, (cheek, bone) in ((1, ("5.1", "5.3")), (-1, ("5.2", "5.4"))):
         mc = mouth_corner[side]
-        q, v = view.surface(mc[0] + side * 0.12, mc[2])
-        pts[cheek] = (q, v, 0.4)
+        v = _bump(view, mc[0] + side * 0.06, mc[0] + side * 0.22, mc[2] - 0.03, mc[2] + 0.08)
+        if v is None:
+            q, v = view.surface(mc[0] + side * 0.12, mc[2])
+            pts[cheek] = (q, v, 0.2)
+        else:
+            pts[cheek] = (view.Q[v].copy(), v, 0.4)
         _, centre, outer, _ = eye[side]
-        x = 0.5 * (centre[0] + outer[0])
-        q, v = view.surface(x, 0.4 * centre[2])
-        pts[bone] = (q, v, 0.4)
+        v = _bump(view, centre[0], outer[0] + side * 0.12, -0.05, 0.6 * centre[2])
+        if v is None:
+            q, v = view.surface(0.5 * (centre[0] + outer[0]), 0.4 * centre[2])
+            pts[bone] = (q, v, 0.2)
+        else:
+            pts[bone] = (view.Q[v].copy(), v, 0.4)
     return pts
 
 
