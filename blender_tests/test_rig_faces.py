@@ -84,6 +84,17 @@ def test_candide3():
     from fapmuscle.blender import mesh_check
 
     findings, _ = mesh_check.check(obj)
+    if any(f["code"] == "inconsistent_winding" for f in findings):
+        # Candide's triangles are wound both ways: apply the fix the check gives
+        import bmesh
+
+        bm = bmesh.new()
+        bm.from_mesh(mesh)
+        bmesh.ops.recalc_face_normals(bm, faces=bm.faces)
+        bm.to_mesh(mesh)
+        bm.free()
+        findings, _ = mesh_check.check(obj)
+        assert not any(f["code"] == "inconsistent_winding" for f in findings), findings
     with tempfile.TemporaryDirectory() as tmp:
         errors = rig_workflow(obj, known=known, cut_mouth=mesh_check.needs_mouth_cut(findings),
                               only_fap_points=False)
