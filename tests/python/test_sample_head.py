@@ -5,7 +5,7 @@ import json
 
 import numpy as np
 import pytest
-from sample_head_checks import (boundary_loops, components, edges, euler_characteristic, point_in_polygon,
+from test_sample_head_checks import (boundary_loops, components, edges, euler_characteristic, point_in_polygon,
                                 single_fans)
 
 from samplehead import REGION_NAMES, generate, write_fp_json, write_obj

@@ -1,4 +1,4 @@
-"""Mesh checks shared by the sample-head tests (plain numpy, no project code)."""
+"""Mesh checks shared by the sample-head tests (plain numpy, no project code; no tests here)."""
 
 from collections import defaultdict
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from sample_head_checks import boundary_loops, edges
+from test_sample_head_checks import boundary_loops, edges
 
 from samplehead import generate
 
