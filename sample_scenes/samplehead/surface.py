@@ -19,7 +19,7 @@ BACK = [(0.040, 0.118), (0.075, 0.095), (0.097, 0.060), (0.106, 0.025), (0.104, 
 SIDE = [(0.056, 0.113), (0.074, 0.088), (0.078, 0.050), (0.0775, 0.020), (0.076, 0.000),
         (0.072, -0.025), (0.065, -0.050), (0.060, -0.070), (0.057, -0.090), (0.055, -0.120),
         (0.054, -0.260)]
-TOP = 0.124
+TOP = 0.1275
 # superellipse exponent of the front half by elevation (flatter forehead, rounder lower face)
 FRONT_EXP = [(-90, 1.8), (-60, 1.8), (-45, 1.9), (-25, 2.1), (0, 2.3), (20, 2.3), (60, 2.1), (90, 2.0)]
 BACK_EXP = 2.1
@@ -75,6 +75,7 @@ def base_radius(alpha, beta):
     front = ca >= 0
     depth = np.where(front, f, b)
     p = np.where(front, pchip(*_FEXP, beta), BACK_EXP)
+    p = 2 + (p - 2) * (1 - smoothstep(60 * RAD, 88 * RAD, beta))  # round about the crown
     head = ((np.abs(ca) / depth) ** p + (sa / w) ** p) ** (-1.0 / p)
     # below the floor only the neck remains: the ray leaves through the floor or the neck's side
     sb = np.minimum(np.sin(beta), -1e-6)

@@ -156,6 +156,7 @@ def test_feature_points_are_where_their_names_say(n):
     assert 0.042 < c["8.3"][0] - c["8.4"][0] < 0.058
     assert 0.035 < z["3.5"] - z["9.15"] < 0.06
     assert 0.01 < z["9.15"] - z["2.2"] < 0.03
+    assert z["11.4"] == h.skin_vertices[:, 2].max(), "11.4 is the top of the skull"
     # ear to ear about 0.15 m
     width = np.ptp(h.skin_vertices[:, 0])
     assert 0.14 < width < 0.2
