@@ -1,8 +1,10 @@
 #include "bake/svd_basis.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -13,47 +15,51 @@ namespace {
 
 // Columns per block: a multiple of 3 so a block never splits a vertex.
 constexpr Eigen::Index kBlock = 3 * 1024;
+constexpr int kFirstSketch = 8;      // columns of the first random sketch; then the rank doubles
+constexpr int kTruncationSteps = 6;  // measurements spent looking for a smaller rank
 
-// Gram matrix D D^T in double, accumulated over column blocks (the input stays float).
-Eigen::MatrixXd gram(const Eigen::Ref<const RowMatrixXf>& d) {
-  const Eigen::Index f = d.rows();
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(f, f);
-  for (Eigen::Index c0 = 0; c0 < d.cols(); c0 += kBlock) {
-    const Eigen::Index w = std::min(kBlock, d.cols() - c0);
-    Eigen::MatrixXd block = d.middleCols(c0, w).cast<double>();
-    g.selfadjointView<Eigen::Lower>().rankUpdate(block);
-  }
-  return g.selfadjointView<Eigen::Lower>();
-}
+// D is float; the products that touch all of it run in float (the bound is ~1e-4 of the head,
+// float keeps ~1e-7), the small frame-space algebra in double.
+using MatXf = Eigen::MatrixXf;
 
-// basis = V_k^T D (k by 3N): the projection of the frames onto the top k frame-space directions.
-RowMatrixXd project(const Eigen::Ref<const RowMatrixXf>& d, const Eigen::MatrixXd& v, int k) {
-  RowMatrixXd basis(k, d.cols());
-  const Eigen::MatrixXd vt = v.leftCols(k).transpose();
-  for (Eigen::Index c0 = 0; c0 < d.cols(); c0 += kBlock) {
-    const Eigen::Index w = std::min(kBlock, d.cols() - c0);
-    basis.middleCols(c0, w).noalias() = vt * d.middleCols(c0, w).cast<double>();
-  }
-  return basis;
-}
-
-// Vertex error of the rank-k reconstruction V_k (V_k^T D).
-VertexError measure(const Eigen::Ref<const RowMatrixXf>& d, const Eigen::MatrixXd& v,
-                    const RowMatrixXd& basis, int k) {
+// Vertex error of D - V B (V: #F by k, B: #k by 3N), block by block, in Scalar arithmetic.
+template <typename Scalar>
+VertexError measure(
+    const Eigen::Ref<const RowMatrixXf>& d,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& v,
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& b) {
+  using Rows = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   VertexError total;
   total.frames = static_cast<int>(d.rows());
   total.vertices = static_cast<int>(d.cols() / 3);
   total.frame_max = Eigen::VectorXd::Zero(d.rows());
+  const Eigen::Index k = v.cols();
   for (Eigen::Index c0 = 0; c0 < d.cols(); c0 += kBlock) {
     const Eigen::Index w = std::min(kBlock, d.cols() - c0);
-    RowMatrixXd r = d.middleCols(c0, w).cast<double>();
-    if (k > 0) r.noalias() -= v.leftCols(k) * basis.block(0, c0, k, w);
-    const VertexError part = residual_error(r);
+    Rows r = d.middleCols(c0, w).template cast<Scalar>();
+    if (k > 0) r.noalias() -= v * b.middleCols(c0, w);
+    const VertexError part = residual_error(r.template cast<double>());
     total.frame_max = total.frame_max.cwiseMax(part.frame_max);
     total.max = std::max(total.max, part.max);
     total.sum += part.sum;
   }
   return total;
+}
+
+// Orthonormal columns spanning what `y` adds to span(q) (both #F rows): two passes of
+// projection (classical Gram-Schmidt twice), then a QR; directions lost to round-off are dropped.
+Eigen::MatrixXd extend_basis(const Eigen::MatrixXd& q, Eigen::MatrixXd y) {
+  const double scale = y.colwise().norm().maxCoeff();
+  if (!(scale > 0)) return Eigen::MatrixXd(y.rows(), 0);
+  for (int pass = 0; pass < 2; ++pass)
+    if (q.cols()) y -= q * (q.transpose() * y);
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(y);
+  qr.setThreshold(1e-10);
+  const Eigen::Index r = qr.rank();
+  Eigen::MatrixXd out = qr.householderQ() * Eigen::MatrixXd::Identity(y.rows(), r);
+  if (q.cols()) out -= q * (q.transpose() * out);  // the QR's round-off, once more
+  for (Eigen::Index j = 0; j < out.cols(); ++j) out.col(j).normalize();
+  return out;
 }
 
 }  // namespace
@@ -67,54 +73,89 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
                                 " columns is not 3 per vertex");
   if (!(bound >= 0)) throw std::invalid_argument("svd_basis: the error bound must be >= 0");
   if (max_rank < 1) throw std::invalid_argument("svd_basis: max_rank must be >= 1");
+  const Eigen::Index f = d.rows(), m = d.cols();
+  const int limit = static_cast<int>(std::min<Eigen::Index>({max_rank, f, m}));
 
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gram(d));
-  if (eig.info() != Eigen::Success)
-    throw std::runtime_error("svd_basis: the eigen-decomposition did not converge");
-  const Eigen::Index f = d.rows();
-  // Largest first.
-  const Eigen::MatrixXd v = eig.eigenvectors().rowwise().reverse();
-  const Eigen::VectorXd lambda = eig.eigenvalues().reverse();
-  const Eigen::Index n_sv = std::min<Eigen::Index>(f, d.cols());
+  // 1. Adaptive randomized range finder in frame space: sketch Y = D * Omega, grow the
+  //    orthonormal Q until projecting D onto it keeps every vertex within the bound (measured).
+  Eigen::MatrixXd q(f, 0);
+  RowMatrixXf b(0, m);  // Q^T D
+  VertexError err = measure<float>(d, MatXf(f, 0), b);
+  std::mt19937 rng(0x5eed);  // deterministic: the same frames give the same basis
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  int want = kFirstSketch;
+  while (err.max > bound && q.cols() < limit) {
+    const Eigen::Index p = std::min<Eigen::Index>(want, limit - q.cols());
+    MatXf omega(m, p);
+    for (Eigen::Index i = 0; i < omega.size(); ++i) omega.data()[i] = gauss(rng);
+    const MatXf y = d * omega;
+    const Eigen::MatrixXd add = extend_basis(q, y.cast<double>());
+    if (add.cols() == 0) break;  // D lies in span(Q): nothing left to add
+    RowMatrixXf b_add = add.transpose().cast<float>() * d;
+    Eigen::MatrixXd q2(f, q.cols() + add.cols());
+    q2 << q, add;
+    q.swap(q2);
+    RowMatrixXf b2(b.rows() + b_add.rows(), m);
+    b2 << b, b_add;
+    b.swap(b2);
+    err = measure<float>(d, q.cast<float>(), b);
+    want = static_cast<int>(q.cols());  // double the rank each round
+  }
 
+  // 2. Rotate to singular directions: B = U S W^T from the small Gram matrix B B^T.
+  const Eigen::Index l = q.cols();
   SvdBasis out;
-  out.singular_values = lambda.head(n_sv).cwiseMax(0.0).cwiseSqrt();
-  // Any single vertex error is at most the residual frame norm <= sigma_{k+1}.
-  int k_guarantee = 0;
-  while (k_guarantee < n_sv && out.singular_values[k_guarantee] > bound) ++k_guarantee;
-  const int k_limit = static_cast<int>(std::min<Eigen::Index>(max_rank, n_sv));
-  int k_hi = std::min(k_guarantee, k_limit);
-
-  RowMatrixXd basis = project(d, v, k_hi);
-  VertexError err = measure(d, v, basis, k_hi);
-  if (err.max > bound && k_hi < k_limit) {
-    // The Gram matrix's small eigenvalues are only good to ~eps * lambda_1: grow until it holds.
-    basis = project(d, v, k_limit);
-    while (k_hi < k_limit && err.max > bound) err = measure(d, v, basis, ++k_hi);
+  Eigen::MatrixXd v(f, 0);
+  RowMatrixXf basis(0, m);
+  if (l > 0) {
+    const Eigen::MatrixXd bd = b.cast<double>();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(bd * bd.transpose());
+    if (eig.info() != Eigen::Success)
+      throw std::runtime_error("svd_basis: the eigen-decomposition did not converge");
+    const Eigen::MatrixXd u = eig.eigenvectors().rowwise().reverse();
+    out.singular_values = eig.eigenvalues().reverse().cwiseMax(0.0).cwiseSqrt();
+    v = q * u;
+    basis = (u.transpose() * bd).cast<float>();
+  } else {
+    out.singular_values = Eigen::VectorXd(0);
   }
   out.bound_met = err.max <= bound;
-  if (out.bound_met) {
-    // Smallest k the measurement accepts; k_hi only ever holds an accepted rank.
-    int lo = 0;
-    while (lo < k_hi) {
-      const int mid = (lo + k_hi) / 2;
-      VertexError e = measure(d, v, basis, mid);
+
+  // 3. Truncate: the smallest rank the measurement accepts, searched in a few steps.
+  Eigen::Index k = l;
+  if (out.bound_met && l > 1) {
+    Eigen::Index lo = 0;  // rank 0 failed (or l would be 0)
+    for (int step = 0; step < kTruncationSteps && lo + 1 < k; ++step) {
+      const Eigen::Index mid = (lo + k) / 2;
+      VertexError e = measure<float>(d, v.leftCols(mid).cast<float>(), basis.topRows(mid));
       if (e.max <= bound) {
-        k_hi = mid;
+        k = mid;
         err = std::move(e);
       } else {
-        lo = mid + 1;
+        lo = mid;
       }
     }
   }
-  const int k = k_hi;
-  out.basis = basis.topRows(k);
+  // The float measurements steer; the reported error is measured once more in double (and a
+  // rank the float arithmetic let through by a hair grows until the double measurement agrees).
+  RowMatrixXd basis_d = basis.cast<double>();
+  err = measure<double>(d, v.leftCols(k), basis_d.topRows(k));
+  {
+    while (out.bound_met && err.max > bound && k < l) {
+      ++k;
+      err = measure<double>(d, v.leftCols(k), basis_d.topRows(k));
+    }
+  }
+  out.bound_met = err.max <= bound;
+  out.basis = basis_d.topRows(k);
   out.coeffs = v.leftCols(k);
-  out.guaranteed_bound = k < n_sv ? out.singular_values[k] : 0.0;
+  // Outside span(Q) nothing is known without a full SVD: the bound is the measured one then.
+  out.guaranteed_bound = k < out.singular_values.size() ? out.singular_values[k] : err.max;
+  out.guaranteed_bound = std::max(out.guaranteed_bound, err.max);
   out.max_error = err.max;
   out.mean_error = err.mean();
   // Scale each pair so its coefficient peaks at +1: shape keys read like poses, values in [-1, 1].
-  for (int i = 0; i < k; ++i) {
+  for (Eigen::Index i = 0; i < k; ++i) {
     Eigen::Index at;
     out.coeffs.col(i).cwiseAbs().maxCoeff(&at);
     const double s = out.coeffs(at, i);

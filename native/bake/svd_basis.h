@@ -9,24 +9,28 @@ namespace fapmuscle {
 using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-/// The truncated SVD of #F by 3N displacements D (row f = frame f, vertex v at columns 3v..3v+2):
+/// A truncated SVD of #F by 3N displacements D (row f = frame f, vertex v at columns 3v..3v+2):
 /// D ~= coeffs * basis.
 struct SvdBasis {
   RowMatrixXd basis;                ///< #K by 3N: one shape (displacement) per row
   RowMatrixXd coeffs;               ///< #F by K: each column scaled so its largest |value| is 1
-  Eigen::VectorXd singular_values;  ///< all min(F, 3N) singular values, largest first
-  double guaranteed_bound = 0;  ///< sigma_{K+1}: no vertex of any frame is further off than this
-  double max_error = 0;         ///< measured: largest vertex distance |D - coeffs*basis| (f, v)
-  double mean_error = 0;        ///< measured: mean vertex distance over all frames and vertices
-  bool bound_met = true;        ///< false when max_rank stopped the basis short of `bound`
+  Eigen::VectorXd singular_values;  ///< of D inside the sketched frame space, largest first
+  /// max(sigma_{K+1} inside the sketched space, max_error): an upper bound on any vertex error
+  /// when the sketch captured D, else the measured error.
+  double guaranteed_bound = 0;
+  double max_error = 0;   ///< measured (double): largest |D - coeffs*basis| vertex distance
+  double mean_error = 0;  ///< measured: mean vertex distance over all frames and vertices
+  bool bound_met = true;  ///< false when max_rank stopped the basis short of `bound`
 };
 
-/// Finds the smallest K (<= max_rank) such that the largest vertex error of the rank-K
-/// reconstruction is at most `bound` (in mesh units). The left singular vectors come from the
-/// eigen-decomposition of the #F by #F Gram matrix D D^T (accumulated in double), so the cost is
-/// F^2 * 3N and the memory F * 3N floats (the input). K = 0 when D is within `bound` of zero.
-/// Throws std::invalid_argument on empty input, a column count not a multiple of 3, a negative
-/// bound or max_rank < 1.
+/// Finds a small K (<= max_rank) such that the rank-K reconstruction puts no vertex of any
+/// frame further than `bound` (mesh units) from D, measured, not estimated. Method: an adaptive
+/// randomized range finder in frame space (Gaussian sketches of 8, then doubling columns, with
+/// two passes of Gram-Schmidt) grown until the projection meets the bound, the small SVD of the
+/// projected rows, then a bisection for the smallest rank the measurement accepts. The cost is
+/// O(F * 3N * K) (no #F by #F Gram matrix), memory the input plus K rows. Deterministic.
+/// K = 0 when D is within `bound` of zero. Throws std::invalid_argument on empty input, a column
+/// count not a multiple of 3, a negative bound or max_rank < 1.
 SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& displacements, double bound, int max_rank);
 
 }  // namespace fapmuscle
