@@ -75,3 +75,22 @@ def blf_size(font, size):
         blf.size(font, size, 72)
     else:
         blf.size(font, size)
+
+
+def import_gltf(filepath):
+    """glTF import. Blender 3.4's importer uses np.bool, which numpy 1.24 removed (Debian 12
+    pairs the two): give numpy the alias for the import only."""
+    import numpy as np
+
+    patched = "bool" not in np.__dict__
+    if patched:
+        np.bool = bool
+    try:
+        return bpy.ops.import_scene.gltf(filepath=filepath)
+    finally:
+        if patched:
+            del np.bool
+
+
+def import_fbx(filepath):
+    return bpy.ops.import_scene.fbx(filepath=filepath)

@@ -43,13 +43,5 @@ def _largest(meshes, path):
     return max(meshes, key=lambda o: len(o.data.vertices))
 
 
-def _gltf(p):
-    bpy.ops.import_scene.gltf(filepath=p)
-
-
-def _fbx(p):
-    bpy.ops.import_scene.fbx(filepath=p)
-
-
-_IMPORTERS = {".obj": compat.import_obj, ".ply": compat.import_ply, ".glb": _gltf,
-              ".gltf": _gltf, ".fbx": _fbx}
+_IMPORTERS = {".obj": compat.import_obj, ".ply": compat.import_ply, ".glb": compat.import_gltf,
+              ".gltf": compat.import_gltf, ".fbx": compat.import_fbx}

@@ -42,7 +42,7 @@ def report(obj, face_rig, parts, warnings):
     return {
         "object": obj.name,
         "vertices": len(obj.data.vertices),
-        "forward": obj.fapmuscle.forward,
+        "forward": _forward_name(obj),
         "feature_points": {k: {"co": p["co"], "vertex": p["vertex"], "object": p["object"]}
                            for k, p in table.items()},
         "confidence": {k: p["confidence"] for k, p in table.items()},
@@ -52,6 +52,13 @@ def report(obj, face_rig, parts, warnings):
         "unsupported_faps": {str(k): v for k, v in dict(face_rig.unsupported_faps).items()},
         "warnings": warnings,
     }
+
+
+def _forward_name(obj):
+    """The world axis the face looks along (nearest), e.g. '-Y'."""
+    from ...detect.frame import axis_name
+
+    return axis_name(-rig_store.face_rotation(obj)[1])
 
 
 def main(face, out, json_out=None, fp_file=None, forward=None):
