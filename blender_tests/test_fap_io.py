@@ -7,7 +7,6 @@ from pathlib import Path
 import bpy
 import numpy as np
 
-
 from test_bake import rigged_head, shared_tracks, xface
 
 TMP = Path(tempfile.mkdtemp(prefix="fapmuscle_io_test_"))
