@@ -7,7 +7,7 @@ that says how it was found (an opening's vertex ~0.9, a profile extremum ~0.6, a
 
 import numpy as np
 
-from . import brows, eyes, midline, mouth, nose, openings, sides
+from . import brows, eyes, midline, mouth, nose, openings, sides, tongue
 from .frame import Surface, frame_of
 from .view import FaceView
 
@@ -33,6 +33,7 @@ def _eye_summary(pts, side):
 def detect_in_view(view, parts=None):
     """All points in the normalised frame: {fdp: (q, vertex, confidence)}, warnings, extras."""
     warnings = []
+    on_part = {}
     ops = openings.classify(view.Q, view.surf.loops)
     pts = {}
     # lips
@@ -77,6 +78,12 @@ def detect_in_view(view, parts=None):
             verts = parts[name][0] if isinstance(parts[name], (tuple, list)) else parts[name]
             q, k = eyes.pupil_from_part(view, verts, side)
             pts[fdp] = (q, -1, 0.9)
+            on_part[fdp] = (name, k)
+    if parts and "tongue" in parts:
+        tv = parts["tongue"][0] if isinstance(parts["tongue"], (tuple, list)) else parts["tongue"]
+        for fdp, (q, k) in tongue.tongue_points(view, tv).items():
+            pts[fdp] = (q, -1, 0.8)
+            on_part[fdp] = ("tongue", k)
     if not parts or "eyeball_l" not in parts:
         warnings.append("no eyeball parts given: pupils (3.5, 3.6) are estimated behind the eye "
                         "openings")
@@ -94,7 +101,8 @@ def detect_in_view(view, parts=None):
     for loop in ops["other"]:
         warnings.append(f"unexpected hole: a boundary loop of {len(loop)} edges around vertex "
                         f"{loop[0]} (not mouth, eyes or the outer rim)")
-    return pts, warnings, {"openings": ops, "lipline": lipline, "profile": prof}
+    return pts, warnings, {"openings": ops, "lipline": lipline, "profile": prof,
+                           "on_part": on_part}
 
 
 def detect_feature_points(vertices, polygons, forward=None, parts=None):
@@ -104,18 +112,23 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None):
     "+Z", ...) overrides the detected orientation; parts {"eyeball_l": (verts, polys), ...}
     gives the pupils. Returns {"frame": find_face_frame's dict, "points": {fdp: {"vertex":
     skin vertex or -1 (off the skin), "co": [x, y, z] in the input's coordinates,
-    "confidence": 0..1}}, "warnings": [plain-word strings]}."""
+    "confidence": 0..1, "object": "skin" or the part it lies on (then also "part_vertex")}},
+    "warnings": [plain-word strings]}; "frame" is JSON-ready (lists, not arrays)."""
     surf = Surface(vertices, polygons)
     frame, tip = frame_of(surf, forward)
     if tip is None:
         tip = _nose_tip_in(surf, frame["R"])
     view = FaceView(surf, frame, tip)
-    pts, warnings, _ = detect_in_view(view, parts)
+    pts, warnings, extra = detect_in_view(view, parts)
     out = {}
     for fdp, (q, v, c) in pts.items():
-        co = surf.V[v] if v is not None and v >= 0 else view.to_input(q)
-        out[fdp] = {"vertex": int(v) if v is not None and v >= 0 else -1,
-                    "co": [float(t) for t in co], "confidence": round(float(c) * frame_conf(frame), 3)}
+        on_skin = v is not None and v >= 0
+        co = surf.V[v] if on_skin else view.to_input(q)
+        out[fdp] = {"vertex": int(v) if on_skin else -1, "co": [float(t) for t in co],
+                    "confidence": round(float(c) * frame_conf(frame), 3), "object": "skin"}
+        if fdp in extra.get("on_part", {}):
+            name, k = extra["on_part"][fdp]
+            out[fdp]["object"], out[fdp]["part_vertex"] = name, int(k)
     return {"frame": _plain(frame), "points": out, "warnings": warnings}
 
 
