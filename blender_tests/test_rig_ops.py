@@ -180,3 +180,26 @@ def test_cli_rig_report():
         assert out.exists()
         proc = _cli("rig", Path(tmp) / "missing.obj", "--out", out)
         assert proc.returncode == 2 and "missing.obj" in proc.stderr, proc.stderr
+
+
+def test_moving_the_head_keeps_the_rig():
+    """The rig lives in the object's own space: moving the object (and its parts with it)
+    neither rebuilds the rig nor changes the deformation in local coordinates."""
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, parts, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.find_parts(), "find_parts")
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
+        face = rig_store.face_rig(obj)
+        obj.fapmuscle.faps.open_jaw = 500
+        moved = key_positions(obj).copy()
+        for p in parts:
+            p.parent = obj
+            p.matrix_parent_inverse = obj.matrix_world.inverted()
+        obj.location = (1.0, 2.0, 3.0)
+        obj.rotation_euler.z += 0.7
+        bpy.context.view_layer.update()
+        assert rig_store.face_rig(obj) is face, "moving the head rebuilt the rig"
+        obj.fapmuscle.faps.open_jaw = 0
+        obj.fapmuscle.faps.open_jaw = 500
+        assert np.allclose(key_positions(obj), moved, atol=1e-6)

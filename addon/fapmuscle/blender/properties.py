@@ -6,6 +6,7 @@ one animatable FloatProperty per low-level FAP, generated from _core.fap_table()
 read, not retyped: keyframe `fapmuscle.faps.open_jaw` on the object to animate FAP 3."""
 
 import bpy
+import numpy as np
 from bpy.props import (
     BoolProperty,
     CollectionProperty,
@@ -156,6 +157,10 @@ def _rig_annotations():
         # world -> face axes rotation (row-major 3x3) found at detection or build time
         "face_rotation": FloatVectorProperty(size=9, default=(1, 0, 0, 0, 1, 0, 0, 0, 1),
                                              update=_touch),
+        # object local -> face axes (row-major 4x4), fixed when the face rotation is set
+        "rig_matrix": FloatVectorProperty(size=16, default=tuple(np.eye(4).ravel()),
+                                          update=_touch),
+        "rig_matrix_set": BoolProperty(default=False),
         "feature_points": CollectionProperty(type=FAPMUSCLE_PG_feature_point),
         "active_point": IntProperty(default=0),
         "regions": CollectionProperty(type=FAPMUSCLE_PG_region),

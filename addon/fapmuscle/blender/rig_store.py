@@ -59,12 +59,42 @@ def rig_pivots(obj):
 
 # ---------------------------------------------------------------- spaces
 def face_rotation(obj):
+    """(3,3) world -> face rotation found when the points were placed (rows: face x, y, z)."""
     return np.array(obj.fapmuscle.face_rotation, dtype=np.float64).reshape(3, 3)
+
+
+def set_face_rotation(obj, rotation):
+    """Store the world -> face rotation and fix the rig's frame to the object as it is now: the
+    rig then works in the object's own space, so moving the object later moves the face with it
+    without a rebuild."""
+    rig = obj.fapmuscle
+    rig.face_rotation = np.asarray(rotation, dtype=np.float64).ravel()
+    r4 = np.eye(4)
+    r4[:3, :3] = face_rotation(obj)
+    rig.rig_matrix = (r4 @ np.array(obj.matrix_world, dtype=np.float64)).ravel()
+    rig.rig_matrix_set = True
+
+
+def rig_matrix(obj):
+    """4x4 from the object's local coordinates to the rig's face axes."""
+    rig = obj.fapmuscle
+    if rig.rig_matrix_set:
+        return np.array(rig.rig_matrix, dtype=np.float64).reshape(4, 4)
+    r4 = np.eye(4)  # not fixed yet (points imported, no build): follow the object
+    r4[:3, :3] = face_rotation(obj)
+    return r4 @ np.array(obj.matrix_world, dtype=np.float64)
+
+
+def world_matrix(obj):
+    """4x4 from world coordinates to the rig's face axes (as the object stands now)."""
+    return rig_matrix(obj) @ np.linalg.inv(np.array(obj.matrix_world, dtype=np.float64))
 
 
 def face_matrix(obj, other=None):
     """4x4 mapping local coordinates of `other` (default obj) to the rig's face axes."""
-    return _r4(obj) @ np.array((other or obj).matrix_world, dtype=np.float64)
+    if other is None or other == obj:
+        return rig_matrix(obj)
+    return world_matrix(obj) @ np.array(other.matrix_world, dtype=np.float64)
 
 
 def transform(points, m):
@@ -79,18 +109,12 @@ def face_to_local(obj, points, other=None):
     return transform(points, np.linalg.inv(face_matrix(obj, other)))
 
 
-def _r4(obj):
-    r4 = np.eye(4)
-    r4[:3, :3] = face_rotation(obj)
-    return r4
-
-
 def world_to_face(obj, points):
-    return transform(points, _r4(obj))
+    return transform(points, world_matrix(obj))
 
 
 def face_to_world(obj, points):
-    return transform(points, _r4(obj).T)  # a rotation: the inverse is the transpose
+    return transform(points, np.linalg.inv(world_matrix(obj)))
 
 
 # ---------------------------------------------------------------- mesh arrays
@@ -269,10 +293,18 @@ def muscle_overrides(obj):
 
 
 def _cache_key(obj):
-    mats = [tuple(map(tuple, obj.matrix_world))]
-    for o in list(rig_parts(obj).values()) + list(rig_pivots(obj).values()):
-        mats.append((o.name, tuple(map(tuple, o.matrix_world))))
-    return (obj.fapmuscle.rig_token, len(obj.data.vertices), tuple(mats))
+    """What the built rig depends on besides the stored data: parts and pivots relative to the
+    face object (moving the whole head changes nothing)."""
+    inv = np.linalg.inv(np.array(obj.matrix_world, dtype=np.float64))
+    others = list(rig_parts(obj).values()) + list(rig_pivots(obj).values())
+    rel = np.array([inv @ np.array(o.matrix_world, dtype=np.float64) for o in others])
+    return (obj.fapmuscle.rig_token, len(obj.data.vertices), tuple(o.name for o in others)), rel
+
+
+def _same_key(a, b):
+    """Equal stored state, and relative transforms equal up to float32 noise."""
+    return a[0] == b[0] and a[1].shape == b[1].shape and np.allclose(a[1], b[1], rtol=0,
+                                                                      atol=1e-5)
 
 
 def face_rig(obj):
@@ -282,7 +314,7 @@ def face_rig(obj):
         raise FapmuscleError(f"'{obj.name}' has no FAP Muscle rig: build one first")
     key = _cache_key(obj)
     hit = _cache.get(obj.name_full)
-    if hit is not None and hit[0] == key:
+    if hit is not None and _same_key(hit[0], key):
         return hit[1]
     try:
         rig = make_rig(obj)

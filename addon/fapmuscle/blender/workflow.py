@@ -51,7 +51,7 @@ def detect(obj, forward="AUTO", progress=_NOOP):
         raise FapmuscleError(f"no feature points were found on '{obj.name}'")
     store_points(obj, {k: dict(v, object=v.get("object", "skin")) for k, v in points.items()},
                  world=True)
-    obj.fapmuscle.face_rotation = np.asarray(res["frame"]["R"], dtype=np.float64).ravel()
+    rig_store.set_face_rotation(obj, res["frame"]["R"])
     obj.fapmuscle.forward = forward
     rig_store.touch(obj)
     progress(1.0)
@@ -133,9 +133,10 @@ def build(obj, forward=None, reset_regions=False, progress=_NOOP):
         raise FapmuscleError(f"'{obj.name}' has no feature points: detect or import them first")
     fresh = not rig.is_rig
     if forward is not None and forward != rig.forward:
-        rot = face_rotation_for(obj, forward)
-        rig.face_rotation = rot.ravel()
+        rig_store.set_face_rotation(obj, face_rotation_for(obj, forward))
         rig.forward = forward
+    elif not rig.rig_matrix_set:
+        rig_store.set_face_rotation(obj, rig_store.face_rotation(obj))
     progress(0.1)
     overrides = {"regions": None} if reset_regions else {}
     try:

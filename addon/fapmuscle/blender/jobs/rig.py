@@ -26,7 +26,7 @@ def rig_face(face, fp_file=None, forward=None):
                  for f in findings if f["severity"] != "info"]
     if fp_file:
         fp_files.import_points(obj, fp_file)
-        obj.fapmuscle.face_rotation = workflow.face_rotation_for(obj, forward).ravel()
+        rig_store.set_face_rotation(obj, workflow.face_rotation_for(obj, forward))
         obj.fapmuscle.forward = forward
     elif obj.fapmuscle.is_rig and len(obj.fapmuscle.feature_points):
         pass  # a rigged .blend: keep its (possibly hand-placed) points and rebuild
