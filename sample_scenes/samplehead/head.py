@@ -12,7 +12,7 @@ from .surface import (CHIN_BETA, MENTON_BETA, TIP_DEG, face_points, lip_heights,
 
 REGION_NAMES = ["other", "lips", "cheeks", "forehead", "brows", "eyelids", "nose", "jaw", "chin", "neck"]
 BETA_SWITCH = -70 * RAD  # below this elevation the neck is lofted straight down
-NECK_BOTTOM = -0.20
+NECK_BOTTOM = -0.19
 MIN_VERTICES, MAX_VERTICES = 500, 2_000_000
 
 

@@ -31,12 +31,12 @@ class Proportions:
     pupil_radius: float = 0.0022
     lid_gap: float = 0.0009  # margin of the lids above the eyeball surface
     corner_yaw: float = 66.0 * RAD  # eye corners, seen from the eyeball centre
-    upper_pitch: float = 24.0 * RAD  # upper lid margin above the eye's axis
-    lower_pitch: float = 19.0 * RAD
+    upper_pitch: float = 20.0 * RAD  # upper lid margin above the eye's axis
+    lower_pitch: float = 21.0 * RAD
     canthal_tilt: float = 4.0 * RAD  # outer corner higher than the inner one
     # mouth
     mouth_beta: float = -35.5 * RAD  # the slit's row
-    mouth_half_width: float = 0.0245
+    mouth_half_width: float = 0.025
     mouth_gap: float = 0.0035  # the slit is open this much in the middle
 
     @property

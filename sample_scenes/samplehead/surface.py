@@ -21,13 +21,13 @@ SIDE = [(0.056, 0.113), (0.074, 0.088), (0.078, 0.050), (0.0775, 0.020), (0.076,
         (0.054, -0.260)]
 TOP = 0.1275
 # superellipse exponent of the front half by elevation (flatter forehead, rounder lower face)
-FRONT_EXP = [(-90, 1.8), (-60, 1.8), (-45, 1.9), (-25, 2.1), (0, 2.3), (20, 2.3), (60, 2.1), (90, 2.0)]
+FRONT_EXP = [(-90, 2.0), (-60, 2.0), (-45, 2.3), (-25, 2.5), (0, 2.5), (20, 2.4), (60, 2.1), (90, 2.0)]
 BACK_EXP = 2.1
 # Under the jaw and the skull: a floor at this height (by |azimuth|, degrees) meets the neck, an
 # elliptic column about the origin; the face is cut by it, which makes the jaw line.
 FLOOR = ([0, 20, 45, 70, 85, 100, 120, 150, 180],
          [-0.118, -0.115, -0.108, -0.099, -0.094, -0.088, -0.078, -0.072, -0.074])
-NECK_HALF = (0.050, 0.049)
+NECK_HALF = (0.054, 0.051)
 NECK_CENTER_Y = 0.010
 JAW_SMOOTH = 0.005
 
@@ -102,7 +102,7 @@ def nose(a, b, P):
     # stretch the nose about the nasion by its length
     dn = NASION_DEG + (d - NASION_DEG) / L
     prof_b = [-29, -27.5, -25.5, -23.5, -21, -18.5, -16.5, -15, -12, -8, -3, 1, 4]
-    prof_r = [0, 0.001, 0.0045, 0.009, 0.016, 0.024, 0.027, 0.0255, 0.019, 0.013, 0.008, 0.004, 0]
+    prof_r = [0, 0.0012, 0.0055, 0.0105, 0.0175, 0.025, 0.028, 0.0265, 0.0195, 0.0135, 0.0085, 0.0045, 0]
     height = pchip(prof_b, prof_r, dn) * (0.85 + 0.15 * L)
     height = np.where((dn < -29) | (dn > 4), 0.0, height)
     half = pchip([-27, -22, -16, -10, -3, 4], [8, 7.5, 5.6, 4.0, 3.3, 4.0], dn) * RAD
@@ -122,10 +122,10 @@ def lips(a, b, P):
     db = b - P.mouth_beta
     fu = np.clip(db / np.maximum(hu, 1e-9), 0, 1)
     fl = np.clip(-db / np.maximum(hl, 1e-9), 0, 1)
-    up = np.where((db > 0) & (fu < 1), np.sin(np.pi * fu ** 0.8), 0.0) * 0.0040
-    lo = np.where((db < 0) & (fl < 1), np.sin(np.pi * fl ** 0.9), 0.0) * 0.0046
+    up = np.where((db > 0) & (fu < 1), np.sin(np.pi * fu ** 0.8), 0.0) * 0.0033
+    lo = np.where((db < 0) & (fl < 1), np.sin(np.pi * fl ** 0.9), 0.0) * 0.0040
     body = (up + lo) * t * inside ** 0.7
-    dimple = -0.0035 * bump(np.abs(a) - amc, db, 3.0 * RAD, 3.5 * RAD)
+    dimple = -0.0022 * bump(np.abs(a) - amc, db, 3.0 * RAD, 3.5 * RAD)
     return body + dimple
 
 
@@ -165,8 +165,9 @@ def features(a, b, P):
     r = r + 0.0035 * bump(aa - ex, b - 9 * RAD, 13 * RAD, 4.5 * RAD)  # brow ridges
     r = r + 0.0020 * bump(a, b - 8 * RAD, 6 * RAD, 4 * RAD)  # glabella
     r = r - 0.0085 * bump(aa - ex, b - 0.5 * RAD, 10 * RAD, 7 * RAD)  # eye sockets
-    r = r + 0.0060 * bump(aa - 40 * RAD, b + 12 * RAD, 11 * RAD, 7 * RAD)  # cheekbones
-    r = r + 0.0055 * bump(aa - 32 * RAD, b + 28 * RAD, 11 * RAD, 9 * RAD)  # cheeks
+    r = r + 0.0035 * bump(aa - 42 * RAD, b + 11 * RAD, 12 * RAD, 7 * RAD)  # cheekbones
+    r = r + 0.0042 * bump(aa - 37 * RAD, b + 22 * RAD, 14 * RAD, 12 * RAD)  # cheeks
+    r = r + 0.0030 * bump(a, b + 33 * RAD, 24 * RAD, 9 * RAD)  # the teeth's arch under the lips
     r = r + 0.0030 * bump(a, b + 49 * RAD, 8 * RAD, 4.5 * RAD)  # chin boss
     r = r - 0.0020 * bump(aa - 62 * RAD, b - 14 * RAD, 12 * RAD, 10 * RAD)  # temples
     r = r + ear(a, b)
