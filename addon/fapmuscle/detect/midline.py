@@ -90,12 +90,50 @@ def profile_landmarks(view, mouth_z=None):
             k = int(m[np.argmin(d2[m])])
             out["chin"] = (zs[k], ys[k], 0.4)
     z_chin = out["chin"][0] if "chin" in out else z_ll - 0.15
-    # chin bottom: where the profile turns under the chin (slope beyond 60 deg), else (a mask
-    # cut at the chin) its lowest point
-    below = np.flatnonzero(zs < z_chin - 0.03)
-    if len(below):
-        slope = np.gradient(ys, zs)
-        steep = [b for b in below[::-1] if slope[b] < -1.8]
-        k = steep[0] if steep else below[0]
-        out["chin_bottom"] = (zs[k], ys[k], 0.6 if steep else 0.5)
+    bottom = chin_bottom(view, zs, ys, z_chin)
+    if bottom is not None:
+        out["chin_bottom"] = bottom
+        if "sulcus" in out:
+            out["chin"] = chin_boss(zs, ys, out["sulcus"], bottom) or out.get("chin")
     return out
+
+
+def chin_bottom(view, zs, ys, z_chin):
+    """2.1, the lowest point of the chin: where the front silhouette ends (the profile jumps
+    back to the neck), the midline vertex on the chin's underside just behind that edge; for
+    a mask cut at the chin, the profile's lowest point."""
+    below = np.flatnonzero(zs < z_chin - 0.02)[::-1]  # going down
+    if not len(below):
+        return None
+    end = below[-1]
+    for a, b in zip(below[:-1], below[1:]):
+        if ys[b] - ys[a] > 0.05:
+            end = a
+            break
+    z0, y0 = zs[end], ys[end]
+    if end == below[-1]:
+        return (z0, y0, 0.5)
+    Q = view.Q
+    m = view.surf.used & (np.abs(Q[:, 0]) < 0.015) & (Q[:, 2] > z0 - 0.1) & (Q[:, 2] < z0 + 0.02)
+    m &= (Q[:, 1] > y0 - 0.02) & (Q[:, 1] < y0 + 0.08)
+    idx = np.flatnonzero(m)
+    if not len(idx):
+        return (z0, y0, 0.5)
+    v = idx[np.argmin((Q[idx, 1] - y0 - 0.03) ** 2 + (Q[idx, 2] - z0 + 0.005) ** 2)]
+    return (float(Q[v, 2]), float(Q[v, 1]), 0.6, int(v))
+
+
+def chin_boss(zs, ys, sulcus, bottom):
+    """2.10, the chin boss: half way between the chin's most forward point and its point
+    furthest ahead of the chord from the mentolabial sulcus to the chin bottom (the two agree
+    on a pointed chin and bracket the middle of a flat one)."""
+    (za, ya), (zb, yb) = sulcus[:2], bottom[:2]
+    m = np.flatnonzero((zs < za) & (zs > zb))
+    if len(m) < 3:
+        return None
+    t = (zs[m] - za) / (zb - za)
+    ahead = (ya + t * (yb - ya)) - ys[m]
+    k = m[int(np.argmax(ahead))]
+    f = m[int(np.argmin(ys[m]))]
+    z = 0.5 * (zs[k] + zs[f])
+    return (z, float(np.interp(z, zs, ys)), 0.6)

@@ -55,9 +55,11 @@ def detect_in_view(view, parts=None):
     # midline landmarks
     for fdp, key in (("2.10", "chin"), ("2.1", "chin_bottom"), ("9.15", "subnasale")):
         if key in prof:
-            z, _, c = prof[key]
-            q, v = view.surface(0.0, z)
-            pts[fdp] = (q, v, c)
+            z, c = prof[key][0], prof[key][2]
+            if len(prof[key]) > 3:  # a vertex found off the front surface (under the chin)
+                pts[fdp] = view.vertex(prof[key][3]) + (c,)
+            else:
+                pts[fdp] = view.surface(0.0, z) + (c,)
     pts["9.3"] = nose.tip(view)
     pts.update(nose.nostrils(view, pts["9.15"][0][2] if "9.15" in pts else -0.07))
     # eyes
@@ -93,7 +95,7 @@ def detect_in_view(view, parts=None):
     pts.update(brows.hairline(view, brow_z, pts["4.5"][0][0]))
     # cheeks, ears, head centre
     pts.update(sides.cheeks(view, {1: pts["8.3"][0], -1: pts["8.4"][0]}, eye))
-    ear = sides.ears(view, ops["outer"])
+    ear = sides.ears(view)
     pts.update(ear)
     if not ear:
         warnings.append("no ears found (10.1, 10.2 left out)")

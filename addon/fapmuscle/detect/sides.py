@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from .depthmap import DepthMap
 from .profile import convexity
 
 
@@ -45,32 +46,60 @@ def cheeks(view, mouth_corner, eye):
     return pts
 
 
-def ears(view, outer_loop):
-    """10.1/10.2 (upper ear): the top of a lateral protrusion behind the face that is not the
-    mesh's rim; nothing for a face mask."""
+def _blur(a, sigma):
+    """Gaussian blur of a 2-D map with holes (inf), holes left out of the average."""
+    fin = np.isfinite(a)
+    v, m = np.where(fin, a, 0.0), fin.astype(np.float64)
+    r = int(np.ceil(3 * sigma))
+    k = np.exp(-0.5 * (np.arange(-r, r + 1) / sigma) ** 2)
+    for axis in (0, 1):
+        v = np.apply_along_axis(np.convolve, axis, v, k, "same")
+        m = np.apply_along_axis(np.convolve, axis, m, k, "same")
+    return np.where(m > 1e-6, v / np.maximum(m, 1e-12), np.inf)
+
+
+def ears(view):
+    """10.1/10.2 (top of the ear): seen from the side, an ear is the one big flap sticking out
+    of the head behind the face; its top is the highest point of that flap. A face mask has
+    no such flap, and gets no ear points."""
     Q = view.Q
-    rim = np.zeros(len(Q), dtype=bool)
-    if outer_loop is not None:
-        rim[outer_loop] = True
     pts = {}
     for side, name in ((1, "10.1"), (-1, "10.2")):
-        band = view.surf.used & (Q[:, 2] > -0.35) & (Q[:, 2] < 0.45) & (Q[:, 1] > 0.3)
-        idx = np.flatnonzero(band & (side * Q[:, 0] > 0))
-        if not len(idx):
+        # look at the head from this side: horizontal = y, vertical = z, depth = -side * x
+        S = np.column_stack([Q[:, 1], -side * Q[:, 0], Q[:, 2]])
+        facing = (view.surf.normals @ view.R.T)[view.tris].sum(axis=1)[:, 0] * side > 0
+        D = DepthMap(S, view.tris[facing], cell=0.006, x_range=(0.15, 1.2), z_range=(-0.5, 0.6))
+        smooth = _blur(D.depth, 0.08 / D.cell)
+        seen = np.isfinite(D.depth) & np.isfinite(smooth)
+        hp = np.full(D.depth.shape, -np.inf)
+        hp[seen] = smooth[seen] - D.depth[seen]  # > 0 where something sticks out
+        j, i = np.unravel_index(int(np.argmax(hp)), hp.shape)
+        if not np.isfinite(hp[j, i]) or hp[j, i] < 0.03:
             continue
-        k = idx[np.argmax(side * Q[idx, 0])]
-        if rim[k]:
+        flap = _component(hp > 0.3 * hp[j, i], j, i)
+        rows = np.flatnonzero(flap.any(axis=1))
+        top = rows.max()
+        cols = np.flatnonzero(flap[top])
+        y = D.x0 + cols.mean() * D.cell
+        z = D.z0 + top * D.cell
+        v = D.vertex_at(y, z)
+        if v < 0:
             continue
-        # the ear: everything within 0.06 of the outermost extent near k
-        near = idx[(side * Q[idx, 0] > side * Q[k, 0] - 0.06)
-                   & (np.linalg.norm(Q[idx] - Q[k], axis=1) < 0.25)]
-        # an ear sticks out of the skull: the head is much narrower just above and below it
-        above = idx[(Q[idx, 2] > Q[near, 2].max() + 0.05) & (Q[idx, 2] < Q[near, 2].max() + 0.12)]
-        if len(above) and np.max(side * Q[above, 0]) > side * Q[k, 0] - 0.03:
-            continue
-        top = int(near[np.argmax(Q[near, 2])])
-        pts[name] = (Q[top].copy(), top, 0.5)
+        pts[name] = (Q[v].copy(), int(v), 0.5)
     return pts
+
+
+def _component(mask, j, i):
+    """The 4-connected region of mask containing (j, i)."""
+    out = np.zeros_like(mask)
+    stack = [(j, i)]
+    while stack:
+        a, b = stack.pop()
+        if a < 0 or b < 0 or a >= mask.shape[0] or b >= mask.shape[1] or out[a, b] or not mask[a, b]:
+            continue
+        out[a, b] = True
+        stack.extend(((a + 1, b), (a - 1, b), (a, b + 1), (a, b - 1)))
+    return out
 
 
 def head_centre(view, pupil_z, ears_pts):
@@ -80,6 +109,6 @@ def head_centre(view, pupil_z, ears_pts):
     y = 0.65
     conf = 0.2
     if "10.1" in ears_pts and "10.2" in ears_pts:
-        y = 0.5 * (ears_pts["10.1"][0][1] + ears_pts["10.2"][0][1]) + 0.05
+        y = 0.5 * (ears_pts["10.1"][0][1] + ears_pts["10.2"][0][1]) + 0.02
         conf = 0.4
     return np.array([0.0, y, pupil_z - 0.33]), -1, conf
