@@ -44,6 +44,36 @@ inline std::uint64_t load8(const char* p) {
   return w;
 }
 
+// Counts the digits at the start of the 8 bytes at p and, when fewer than 8, converts them into
+// `value` without a loop (SWAR: the bytes of one 64-bit word as eight lanes). Returns 8 (and
+// leaves `value`) when all 8 bytes are digits or the machine is not little-endian.
+inline int leading_digits8(const char* p, std::uint64_t& value) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  const std::uint64_t w = load8(p);
+  std::uint64_t x = w - 0x3030303030303030ull;  // each lane minus '0'
+  // A lane's top bit is set when it is below '0' (the subtraction wrapped) or above '9' (adding
+  // 0x46 carries it past 0x7F). Borrows and carries only run upward from a non-digit lane, so
+  // the lowest flagged lane is exactly the first non-digit.
+  const std::uint64_t flags = (x | (w + 0x4646464646464646ull)) & 0x8080808080808080ull;
+  if (flags == 0) return 8;
+  const int n = __builtin_ctzll(flags) >> 3;
+  if (n == 0) return 0;
+  // Keep the n digit lanes as the low-order digits of an 8-digit number (leading zeros), then
+  // combine lanes pairwise: 8 x 1 digit -> 4 x 2 -> 2 x 4 -> one 8-digit value.
+  x <<= 8 * (8 - n);
+  x = x * 10 + (x >> 8);
+  x = (((x & 0x000000FF000000FFull) * 0x000F424000000064ull) +
+       (((x >> 16) & 0x000000FF000000FFull) * 0x0000271000000001ull)) >>
+      32;
+  value = static_cast<std::uint32_t>(x);
+  return n;
+#else
+  (void)p;
+  (void)value;
+  return 8;
+#endif
+}
+
 // Walks the text line by line and token by token; `#` at the start of a token comments out the
 // rest of its line.
 class Scanner {
@@ -87,10 +117,15 @@ class Scanner {
     bool neg = *c == '-';
     if (neg || *c == '+') ++c;
     const char* d = c;
-    const char* lim = le_ - d > 18 ? d + 18 : le_;  // 18 digits cannot overflow 64 bits
     std::uint64_t v = 0;
-    for (unsigned digit; c < lim && (digit = static_cast<unsigned>(*c - '0')) < 10u; ++c)
-      v = v * 10 + digit;
+    int n = end_ - d >= 8 ? leading_digits8(d, v) : 8;
+    if (n < 8) {
+      c = d + n;
+    } else {  // near the end of the text, or 8+ digits: one digit at a time
+      const char* lim = le_ - d > 18 ? d + 18 : le_;  // 18 digits cannot overflow 64 bits
+      for (unsigned digit; c < lim && (digit = static_cast<unsigned>(*c - '0')) < 10u; ++c)
+        v = v * 10 + digit;
+    }
     if (c > d && (c == le_ || is_space(*c))) {
       cur_ = c;
       out = neg ? -static_cast<double>(v) : static_cast<double>(v);

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "fap_test_util.h"
@@ -68,6 +70,29 @@ TEST(FapDecode, DecimalAndSignedValues) {
   EXPECT_EQ(t.value(0, 4), -0.25);
   EXPECT_EQ(t.value(0, 5), 7);
   EXPECT_EQ(t.value(0, 6), 100);
+}
+
+TEST(FapDecode, NumbersOfEveryLengthMatchStrtod) {
+  // The integer fast path converts up to 7 digits at once: check it against strtod on numbers
+  // of 1..19 digits, signs, leading zeros, tabs, decimals, and a value at the very end.
+  std::mt19937_64 rng(7);
+  std::string all = mask_line({});
+  for (int i = 3; i <= 68; ++i) all[2 * (i - 1)] = '1';
+  for (int round = 0; round < 300; ++round) {
+    std::string text = "2.1 x 25 1\n" + all + "\n0";
+    std::vector<double> want;
+    for (int i = 0; i < 66; ++i) {
+      std::string digits = std::to_string(rng() % 10);
+      for (int n = static_cast<int>(rng() % 19); n > 0; --n) digits += char('0' + rng() % 10);
+      std::string tok = (rng() % 3 == 0 ? "-" : rng() % 5 == 0 ? "+" : "") + digits;
+      if (rng() % 6 == 0) tok += "." + std::to_string(rng() % 1000);
+      text += (rng() % 3 ? " " : "\t") + tok;
+      want.push_back(std::strtod(tok.c_str(), nullptr));
+    }
+    if (round % 2) text += "\n";
+    FapTrack t = decode_fap_text(text);
+    for (int i = 0; i < 66; ++i) ASSERT_EQ(t.values[2 + i], want[i]) << "round " << round;
+  }
 }
 
 TEST(FapDecode, NameWithSpacesAndVersionTwoZeroKeptAsWritten) {
