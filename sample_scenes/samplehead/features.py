@@ -7,7 +7,7 @@ the grid vertex nearest to a fixed (alpha, beta). Odd numbers are the face's lef
 import numpy as np
 
 from .params import RAD
-from .surface import CHIN_BETA, MENTON_BETA, EAR_ALPHA, EAR_BETA, EAR_HALF, lip_heights, mouth_corner_alpha, nose_beta
+from .surface import CHIN_BETA, CUPID_ALPHA, MENTON_BETA, EAR_ALPHA, EAR_BETA, EAR_HALF, lip_heights, mouth_corner_alpha, nose_beta
 
 D = RAD  # degrees -> radians
 
@@ -104,7 +104,8 @@ def skin_points(P, lay, verts):
     fp["8.6"] = _nearest(lay, -amc / 2, border_up(-amc / 2), ex)
     fp["8.7"] = _nearest(lay, amc / 2, border_lo(amc / 2), ex)
     fp["8.8"] = _nearest(lay, -amc / 2, border_lo(-amc / 2), ex)
-    fp["8.9"], fp["8.10"] = _nearest(lay, -4 * D, border_up(4 * D), ex), _nearest(lay, 4 * D, border_up(4 * D), ex)
+    cb = border_up(CUPID_ALPHA)
+    fp["8.9"], fp["8.10"] = _nearest(lay, -CUPID_ALPHA, cb, ex), _nearest(lay, CUPID_ALPHA, cb, ex)
     # group 9: nose (the tip is the most forward skin point; 9.15 the base between the nostrils)
     fp["9.3"] = int(np.argmin(np.where(np.isfinite(lay.vert_beta), verts[:, 1], np.inf)))
     fp["9.1"], fp["9.2"] = _nearest(lay, 10 * D, nose_beta(-21.0, P)), _nearest(lay, -10 * D, nose_beta(-21.0, P))

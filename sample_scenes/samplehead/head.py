@@ -7,7 +7,7 @@ import numpy as np
 from . import grid, materials, mouth, parts
 from .eyes import apply_lids, eye_holes, round_rings
 from .params import RAD, proportions
-from .surface import (CHIN_BETA, MENTON_BETA, TIP_DEG, face_points, lip_heights, mouth_corner_alpha, neck_radius,
+from .surface import (CHIN_BETA, CUPID_ALPHA, MENTON_BETA, TIP_DEG, face_points, lip_heights, mouth_corner_alpha, neck_radius,
                       nose_beta, shape_warp)
 
 REGION_NAMES = ["other", "lips", "cheeks", "forehead", "brows", "eyelids", "nose", "jaw", "chin", "neck"]
@@ -51,9 +51,9 @@ class Layout:
 
 def _alpha_breaks(P, holes):
     """Grid columns that must exist: the back seam, midline, mouth corners and the lips'
-    midpoints, the eye holes' edges and middles."""
+    midpoints, the cupid's bow, the eye holes' edges and middles."""
     amc = mouth_corner_alpha(P)
-    b = [-np.pi, 0.0, amc, -amc, amc / 2, -amc / 2, np.pi]
+    b = [-np.pi, 0.0, amc, -amc, amc / 2, -amc / 2, CUPID_ALPHA, -CUPID_ALPHA, np.pi]
     for h in holes:
         a0, a1 = h.alpha_range
         b += [a0, a1, h.side * h.alpha]

@@ -86,6 +86,7 @@ def base_radius(alpha, beta):
 
 
 NASION_DEG, TIP_DEG = 3.0, -16.5
+CUPID_ALPHA = 4.0 * RAD  # the peaks of the cupid's bow (8.9, 8.10)
 CHIN_BETA, MENTON_BETA = -49.0 * RAD, -57.5 * RAD  # chin boss (2.10), bottom of the chin (2.1)
 
 
@@ -136,7 +137,7 @@ def lip_heights(a, P):
     x = np.clip(np.abs(a) / amc, 0, 1)
     inside = np.sqrt(np.clip(1 - x * x, 0, 1))
     t = P.lip_thickness
-    hu = (4.0 + 0.9 * np.exp(-((np.abs(a) / RAD - 4.0) / 2.5) ** 2)) * RAD * t * inside ** 0.6
+    hu = (4.0 + 0.9 * np.exp(-((np.abs(a) - CUPID_ALPHA) / (2.5 * RAD)) ** 2)) * RAD * t * inside ** 0.6
     hl = 5.2 * RAD * t * inside ** 0.5
     return hu, hl
 
