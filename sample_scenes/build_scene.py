@@ -15,8 +15,10 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "addon"))
 sys.path.insert(0, str(ROOT / "sample_scenes"))
 head_obj, fp_json, track_path, out_path, mode = sys.argv[sys.argv.index("--") + 1:][:5]
-if addon_utils.enable("fapmuscle", default_set=True, handle_error=None) is None:
-    print("FAPMUSCLE-ERROR: the fapmuscle add-on could not be enabled from " + str(ROOT / "addon"))
+failures = []
+if addon_utils.enable("fapmuscle", default_set=True, handle_error=failures.append) is None:
+    cause = f": {failures[-1]}" if failures else ""
+    print(f"FAPMUSCLE-ERROR: the fapmuscle add-on could not be enabled from {ROOT / 'addon'}{cause}")
     sys.exit(2)
 
 import numpy as np  # noqa: E402

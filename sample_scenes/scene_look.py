@@ -5,7 +5,7 @@ import bpy
 from fapmuscle.blender import render_setup
 from mathutils import Vector
 
-SKIN = (0.80, 0.56, 0.45, 1.0)
+SKIN = (0.72, 0.45, 0.34, 1.0)
 LIP = (0.62, 0.30, 0.28, 1.0)
 TEETH = (0.92, 0.90, 0.84, 1.0)
 TONGUE = (0.65, 0.25, 0.25, 1.0)
@@ -14,14 +14,15 @@ IRIS = (0.25, 0.38, 0.55, 1.0)
 PUPIL = (0.02, 0.02, 0.02, 1.0)
 
 
-def material(name, color, roughness=0.55, subsurface=0.0):
+def material(name, color, roughness=0.55):
     mat = bpy.data.materials.get(name) or bpy.data.materials.new(name)
     mat.use_nodes = True
     bsdf = mat.node_tree.nodes.get("Principled BSDF")
     bsdf.inputs["Base Color"].default_value = color
     bsdf.inputs["Roughness"].default_value = roughness
-    if subsurface and "Subsurface" in bsdf.inputs:  # renamed "Subsurface Weight" in 4.0
-        bsdf.inputs["Subsurface"].default_value = subsurface
+    for name in ("Subsurface", "Subsurface Weight"):  # renamed in 4.0; subsurface at a few
+        if name in bsdf.inputs:                       # samples is only noise
+            bsdf.inputs[name].default_value = 0.0
     mat.diffuse_color = color
     return mat
 
@@ -71,7 +72,7 @@ def dress(objects, part_info):
         elif name == "tongue":
             assign(obj, material("fm_tongue", TONGUE, 0.45))
         else:
-            assign(obj, material("fm_skin", SKIN, 0.5, subsurface=0.05))
+            assign(obj, material("fm_skin", SKIN, 0.5))
 
 
 def setup(scene, objects, part_info):

@@ -14,7 +14,7 @@ def bounds(obj):
     return lo, hi
 
 
-def frame_camera(scene, face, lens=85.0, margin=1.05):
+def frame_camera(scene, face, lens=85.0, margin=0.95):
     """A camera in front of the face (which looks along -Y), framing its bounding box."""
     lo, hi = bounds(face)
     center = (lo + hi) / 2
@@ -36,8 +36,8 @@ def frame_camera(scene, face, lens=85.0, margin=1.05):
 
 def lights(scene, center, size):
     """Key, fill and rim area lights scaled to the face, and a dark world."""
-    specs = [("fm_key", (-0.9, -1.6, 0.9), 900.0, 1.0), ("fm_fill", (1.2, -1.3, 0.2), 300.0, 2.0),
-             ("fm_rim", (0.4, 1.5, 1.0), 500.0, 1.0)]
+    specs = [("fm_key", (-1.1, -1.4, 0.9), 450.0, 1.0), ("fm_fill", (1.2, -1.3, 0.1), 70.0, 2.0),
+             ("fm_rim", (0.4, 1.5, 1.0), 250.0, 1.0)]
     for name, offset, power, spread in specs:
         data = bpy.data.lights.get(name) or bpy.data.lights.new(name, "AREA")
         data.energy = power * size * size
@@ -66,6 +66,7 @@ def cycles_settings(scene, size=320, samples=16):
     scene.cycles.samples = samples
     scene.cycles.use_denoising = False
     scene.cycles.max_bounces = 4
+    scene.cycles.sample_clamp_indirect = 1.0  # few samples: keep fireflies out
     scene.render.resolution_x = scene.render.resolution_y = size
     scene.render.resolution_percentage = 100
     scene.render.film_transparent = False

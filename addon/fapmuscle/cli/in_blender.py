@@ -12,8 +12,10 @@ import addon_utils
 ADDON_PARENT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ADDON_PARENT))
 name, kwargs = sys.argv[sys.argv.index("--") + 1:][:2]
-if addon_utils.enable("fapmuscle", default_set=True, handle_error=None) is None:
-    print("FAPMUSCLE-ERROR: the fapmuscle add-on could not be enabled from " + str(ADDON_PARENT))
+failures = []
+if addon_utils.enable("fapmuscle", default_set=True, handle_error=failures.append) is None:
+    cause = f": {failures[-1]}" if failures else ""
+    print(f"FAPMUSCLE-ERROR: the fapmuscle add-on could not be enabled from {ADDON_PARENT}{cause}")
     sys.exit(2)
 
 from fapmuscle.errors import FapmuscleError  # noqa: E402
