@@ -49,7 +49,7 @@ class FAPMUSCLE_UL_muscles(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_prop, index=0):
         row = layout.row(align=True)
         row.label(text=item.name, icon="MODIFIER" if item.edited else "NONE")
-        row.label(text=f"gain {item.k:.2g}")
+        row.label(text=f"gain {item.gain:.2g}")
 
 
 class FAPMUSCLE_PT_face(_Panel, bpy.types.Panel):
@@ -122,8 +122,9 @@ class FAPMUSCLE_PT_rig(_Panel, bpy.types.Panel):
         if 0 <= rig.active_muscle < len(rig.muscles):
             m = rig.muscles[rig.active_muscle]
             box = col.box()
-            for p in ("phi", "rs", "rf", "k"):
+            for p in ("phi", "rs", "rf", "gain"):
                 box.prop(m, p)
+            box.label(text=f"k = {m.k:.3g} per FAP unit")
             if m.edited:
                 box.operator("fapmuscle.restore_muscle", icon="LOOP_BACK")
         col.operator("fapmuscle.remove_rig", icon="TRASH")
@@ -173,7 +174,7 @@ class FAPMUSCLE_PT_preview(_Panel, bpy.types.Panel):
         for i in (1, 2):
             row = box.row(align=True)
             row.prop(faps, f"expression_select{i}", text="")
-            row.prop(faps, f"expression_intensity{i}")
+            row.prop(faps, f"expression_intensity{i}", text="Intensity")
 
 
 def _group_panel(group, title):
