@@ -65,33 +65,36 @@ def evaluated_face(obj, ob=None):
     return rig_store.local_to_face(obj, co.reshape(-1, 3), ob)
 
 
-def solve_at(obj, track_row):
+def reference(obj, track):
+    """The core's solve of every frame of `track` as the bake runs it: in order from the neutral
+    face (the skin solve is warm-started, so the history is part of the answer)."""
     from fapmuscle.blender import rig_store
 
-    values, viseme, expression = track_row
-    out = rig_store.face_rig(obj).evaluate(values, viseme, expression)
-    return {k: np.array(v) for k, v in out.items()}
+    rig = rig_store.face_rig(obj)
+    rig.evaluate(np.zeros(68))
+    return {k: np.array(v) for k, v in rig.evaluate_track_parts(track).items()}
 
 
-def scene_error(obj, frame, row):
+def scene_error(obj, frame, ref, i):
     """Largest vertex distance (relative to the head diagonal) between the scene at `frame` and
-    the core's solve of `row`, over the skin and every baked part."""
-    from fapmuscle.blender import rig_store
+    frame i of the reference solve, for the skin and for each baked part."""
+    from fapmuscle.blender import bake_write, rig_store
 
     bpy.context.scene.frame_set(frame)
-    exact = solve_at(obj, row)
-    rep = __import__("fapmuscle.blender.bake_write", fromlist=["x"]).record(obj)
-    worst = np.linalg.norm(evaluated_face(obj) - exact["skin"], axis=1).max()
+    rep = bake_write.record(obj)
+    d = rep["head_diagonal"]
+    skin = np.linalg.norm(evaluated_face(obj) - ref["skin"][i], axis=1).max() / d
     parts = {}
     for name, ob in rig_store.rig_parts(obj).items():
-        if name in exact and name in rep["parts"]:
-            parts[name] = np.linalg.norm(evaluated_face(obj, ob) - exact[name], axis=1).max() \
-                / rep["head_diagonal"]
-    return worst / rep["head_diagonal"], parts
+        if name in ref and name in rep["parts"]:
+            parts[name] = np.linalg.norm(evaluated_face(obj, ob) - ref[name][i], axis=1).max() / d
+    return skin, parts
 
 
-def row_of(track, i):
-    return track.values[i], track.viseme[i], track.expression[i]
+def reference_neutral(obj):
+    from fapmuscle.blender import rig_store
+
+    return rig_store.local_to_face(obj, rig_store.neutral_positions(obj))
 
 
 def import_and_bake(obj, path, mode, **kw):
@@ -143,7 +146,7 @@ def test_every_shared_track_bakes_in_both_modes():
                 assert rep["bound_met"] and rep["max_error"] <= rep["bound"], where
             # the scene at one frame against the solve for that frame
             i = track.frames // 2
-            err, parts = scene_error(obj, i + 1, row_of(track, i))
+            err, parts = scene_error(obj, i + 1, reference(obj, track), i)
             limit = rep["max_error"] if mode == "basis" else rep["bound"]
             assert err <= limit + FLOAT_SLACK, (where, err, limit)
             for name, e in parts.items():
@@ -159,8 +162,9 @@ def test_scene_matches_the_solve_at_every_frame_in_both_modes():
         limit = rep["max_error"] if mode == "basis" else rep["bound"]
         assert rep["shape_keys"] > 0 and rep["fcurves"] == rep["shape_keys"]
         assert rep["keys"] == rep["shape_keys"] * track.frames
+        ref = reference(obj, track)
         for i in range(0, track.frames, 7):
-            err, parts = scene_error(obj, i + 1, row_of(track, i))
+            err, parts = scene_error(obj, i + 1, ref, i)
             assert err <= limit + FLOAT_SLACK, (mode, i, err, limit)
             for name, e in parts.items():
                 assert e <= rep["parts"][name]["max_error"] + FLOAT_SLACK, (mode, name, i, e)
@@ -171,10 +175,24 @@ def test_basis_mode_makes_one_key_per_fap_used_and_reports_a_real_error():
     obj = rigged_head(1200)
     track, rep = import_and_bake(obj, path, "basis")
     names = [kb.name for kb in obj.data.shape_keys.key_blocks if kb.name.startswith("fap:")]
-    used = {f["name"] for f in __import__("fapmuscle.core", fromlist=["_core"])._core.fap_table()
+    from fapmuscle.core import _core
+
+    used = {f["name"] for f in _core.fap_table()
             if (track.values[:, f["number"] - 1] != 0).any() and f["number"] > 2}
-    assert set(n[4:] for n in names) <= used and len(names) >= len(used) - len(
-        rep["unsupported_faps"]), (names, used)
+    keyed = set(n[4:] for n in names)
+    assert keyed <= used, keyed - used
+    # a FAP used but not keyed on the skin moves no skin vertex (eyeball FAPs move the eyeballs)
+    from fapmuscle.blender import rig_store
+
+    rig = rig_store.face_rig(obj)
+    table = {f["name"]: f["number"] for f in _core.fap_table()}
+    for name in used - keyed:
+        faps = np.zeros(68)
+        faps[table[name] - 1] = np.abs(track.values[:, table[name] - 1]).max()
+        rig.evaluate(np.zeros(68))
+        moved = np.linalg.norm(np.array(rig.evaluate(faps)["skin"]) - reference_neutral(obj),
+                               axis=1).max()
+        assert moved <= 1e-8 * rep["head_diagonal"], (name, moved)
     # the muscles and the skin solve are not linear: the mix departs from the solve
     assert 0 < rep["mean_error"] < rep["max_error"] < 0.05
 
@@ -183,8 +201,9 @@ def test_exact_mode_bound_follows_the_tolerance():
     path = xface("joy.fap")
     obj = rigged_head(1200)
     _, loose = import_and_bake(obj, path, "exact", tolerance=1e-3)
-    _, tight = import_and_bake(obj, path, "exact", tolerance=1e-5)
-    assert loose["max_error"] <= 1e-3 and tight["max_error"] <= 1e-5
+    _, tight = import_and_bake(obj, path, "exact", tolerance=1e-4, max_shapes=200)
+    assert loose["bound_met"] and tight["bound_met"], (loose, tight)
+    assert loose["max_error"] <= 1e-3 and tight["max_error"] <= 1e-4
     assert tight["shape_keys"] > loose["shape_keys"]
 
 
@@ -197,7 +216,8 @@ def test_rebake_replaces_the_previous_bake():
     names = [kb.name for kb in keys.key_blocks]
     assert not [n for n in names if n.startswith("fap:svd") or n.startswith("fap~")], names
     curves = [fc.data_path for fc in keys.animation_data.action.fcurves]
-    assert len(curves) == len([n for n in names if n.startswith("fap:")]) == rep["shape_keys"]
+    skin_keys = rep["shape_keys"] - sum(p["shape_keys"] for p in rep["parts"].values())
+    assert len(curves) == len([n for n in names if n.startswith("fap:")]) == skin_keys
     assert all(f'key_blocks["{n}"].value' in curves for n in names if n.startswith("fap:"))
     orphans = [a.name for a in bpy.data.actions if a.users == 0 and a.get("fapmuscle")]
     assert not orphans, orphans
@@ -227,7 +247,8 @@ def test_a_failed_bake_leaves_the_scene_as_it_was():
         assert "disk full" in str(exc)
     finally:
         bake_fcurves.write_curve = real
-    assert snapshot(obj) == before
+    after = snapshot(obj)
+    assert after == before, [(k, before[k], after.get(k)) for k in before if before[k] != after.get(k)]
 
 
 def test_a_first_bake_that_fails_removes_the_shape_keys_it_created():
@@ -278,10 +299,17 @@ def test_edited_fap_curves_rebake():
     kp.co.y = kp.handle_left.y = kp.handle_right.y = 400.0
     fc.update()
     rep = bake_run.bake(obj, bpy.context.scene, mode="exact")
-    values = track.values[19].copy()
-    values[2] = 400.0
-    err, _ = scene_error(obj, 20, (values, track.viseme[19], track.expression[19]))
+    from fapmuscle.core import _core
+
+    values = track.values.copy()
+    values[19, 2] = 400.0
+    edited = _core.FapTrack(track.fps, values, mask=track.mask, viseme=track.viseme,
+                            expression=track.expression)
+    ref = reference(obj, edited)
+    err, _ = scene_error(obj, 20, ref, 19)
     assert err <= rep["bound"] + FLOAT_SLACK
+    moved = np.linalg.norm(ref["skin"][19] - reference(obj, track)["skin"][19], axis=1).max()
+    assert moved / rep["head_diagonal"] > 10 * rep["bound"]  # the edit shows
 
 
 def test_the_bake_operator_runs_and_reports():

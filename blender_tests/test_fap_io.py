@@ -110,9 +110,9 @@ def test_hand_keyed_faps_export_without_an_import():
     faps.viseme_select1, faps.viseme_select2, faps.viseme_blend = 10, 10, 63
     obj.keyframe_insert('fapmuscle.faps.viseme_select1', frame=1)
     out = TMP / "hand.fap"
-    fap_export.export_track(obj, scene, out, fps=25)
+    fap_export.export_track(obj, scene, out)  # at the scene's rate
     back = _decode(out)
-    assert back.frames == 11
+    assert back.fps == scene.render.fps / scene.render.fps_base and back.frames == 11
     assert back.values[0, 2] == 0 and back.values[10, 2] == 300
     assert back.mask[:, 2].all() and back.mask[:, 0].all()
     assert (back.viseme[:, 0] == 10).all()

@@ -74,7 +74,9 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
   if (!(bound >= 0)) throw std::invalid_argument("svd_basis: the error bound must be >= 0");
   if (max_rank < 1) throw std::invalid_argument("svd_basis: max_rank must be >= 1");
   const Eigen::Index f = d.rows(), m = d.cols();
-  const int limit = static_cast<int>(std::min<Eigen::Index>({max_rank, f, m}));
+  // The sketch may grow past max_rank (randomized ranges need oversampling to hold the top
+  // singular directions); the basis returned never does.
+  const int limit = static_cast<int>(std::min<Eigen::Index>({2 * Eigen::Index(max_rank), f, m}));
 
   // 1. Adaptive randomized range finder in frame space: sketch Y = D * Omega, grow the
   //    orthonormal Q until projecting D onto it keeps every vertex within the bound (measured).
@@ -119,11 +121,11 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
   } else {
     out.singular_values = Eigen::VectorXd(0);
   }
-  out.bound_met = err.max <= bound;
-
   // 3. Truncate: the smallest rank the measurement accepts, searched in a few steps.
-  Eigen::Index k = l;
-  if (out.bound_met && l > 1) {
+  Eigen::Index k = std::min<Eigen::Index>(l, max_rank);
+  if (k < l) err = measure<float>(d, v.leftCols(k).cast<float>(), basis.topRows(k));
+  out.bound_met = err.max <= bound;
+  if (out.bound_met && k > 1) {
     Eigen::Index lo = 0;  // rank 0 failed (or l would be 0)
     for (int step = 0; step < kTruncationSteps && lo + 1 < k; ++step) {
       const Eigen::Index mid = (lo + k) / 2;
@@ -141,7 +143,7 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
   RowMatrixXd basis_d = basis.cast<double>();
   err = measure<double>(d, v.leftCols(k), basis_d.topRows(k));
   {
-    while (out.bound_met && err.max > bound && k < l) {
+    while (out.bound_met && err.max > bound && k < std::min<Eigen::Index>(l, max_rank)) {
       ++k;
       err = measure<double>(d, v.leftCols(k), basis_d.topRows(k));
     }

@@ -81,7 +81,9 @@ def shapes(rig, neutral, plan_rows, diag, n_frames):
     """Evaluate each planned shape alone on the skin: a KeySet (parts are baked from the exact
     per-frame solve, see bake_parts)."""
     names, disp, weights = [], [], []
+    zero = np.zeros(68)
     for name, faps, vis, expr, w in plan_rows:
+        rig.evaluate(zero)  # each shape solved from the neutral face, not from the previous one
         pos = rig.evaluate(faps, vis, expr)
         d = np.array(pos["skin"], dtype=np.float64) - neutral
         if np.abs(d).max(initial=0.0) <= MOVE_EPS * diag:

@@ -17,15 +17,26 @@ def new_action(name, id_data, drop=None):
     old = ad.action if ad is not None else None
     if old is not None:
         act = old.copy()
-        act.name = name
         fcurves = compat.action_fcurves(act, id_data)
         for fc in [fc for fc in fcurves if drop is not None and drop(fc.data_path)]:
             fcurves.remove(fc)
     else:
         act = bpy.data.actions.new(name)
-    act[TAG] = True
+    # Renaming onto a taken name would rename the other action (Blender 3.4): take a free one
+    # now, the wanted one when the old action is gone (swap_action).
+    act.name = _free_name(name)
+    act[TAG] = name
     act.use_fake_user = False
     return act
+
+
+def _free_name(name):
+    if name not in bpy.data.actions:
+        return name
+    i = 1
+    while f"{name}.{i:03d}" in bpy.data.actions:
+        i += 1
+    return f"{name}.{i:03d}"
 
 
 def write_curve(fcurves, data_path, frames, values, index=0, group="",
@@ -57,6 +68,9 @@ def swap_action(id_data, action):
     compat.assign_action(id_data, action)
     if old is not None and old != action and old.get(TAG) and old.users == 0:
         bpy.data.actions.remove(old)
+    wanted = action.get(TAG)
+    if isinstance(wanted, str) and action.name != wanted and wanted not in bpy.data.actions:
+        action.name = wanted
 
 
 def discard_action(action):

@@ -53,8 +53,10 @@ class Bake:
         bound = s["tolerance"] * diag
         yield 0.02
 
-        first = rig.evaluate(values[0], viseme[0], expression[0])
-        parts = bake_parts.collect(obj, n, set(first)) if s["parts"] else {}
+        # The skin solve is warm-started from the previous evaluation: start every bake from the
+        # neutral face (an all-zero frame resets it exactly) so that it does not depend on history.
+        outputs = set(rig.evaluate(np.zeros(68)))
+        parts = bake_parts.collect(obj, n, outputs) if s["parts"] else {}
         basis = s["mode"] == "BASIS"
         if basis:
             rows = bake_basis.plan(values, src["mask"], viseme, expression)
@@ -66,6 +68,7 @@ class Bake:
             disp = bake_exact.Displacements(n, neutral)
         yield 0.1
 
+        rig.evaluate(np.zeros(68))
         for a in range(0, n, chunk):
             b = min(n, a + chunk)
             for f in range(a, b):
