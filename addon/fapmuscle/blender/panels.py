@@ -6,7 +6,8 @@ import json
 
 import bpy
 
-from . import workflow
+from ..core import _core as _CORE
+from . import preview, workflow
 from .properties import LOW_LEVEL_FAPS, PART_NAMES, PIVOT_NAMES
 
 REGISTER_ORDER = 70
@@ -162,18 +163,25 @@ class FAPMUSCLE_PT_preview(_Panel, bpy.types.Panel):
         row = col.row(align=True)
         row.prop(rig, "preview", toggle=True)
         row.operator("fapmuscle.reset_neutral", icon="LOOP_BACK")
+        error = preview.last_error(_face(context))
+        if error:
+            box = col.box()
+            box.alert = True
+            box.label(text=error, icon="ERROR")
         faps = rig.faps
         box = col.box()
         box.label(text="Viseme")
         row = box.row(align=True)
-        row.prop(faps, "viseme_select1", text="")
-        row.prop(faps, "viseme_select2", text="")
+        for i in (1, 2):
+            sel = getattr(faps, f"viseme_select{i}")
+            row.prop(faps, f"viseme_select{i}", text=_CORE.VISEMES[sel] if sel < 15 else "")
         box.prop(faps, "viseme_blend")
         box = col.box()
         box.label(text="Expression")
         for i in (1, 2):
             row = box.row(align=True)
-            row.prop(faps, f"expression_select{i}", text="")
+            sel = getattr(faps, f"expression_select{i}")
+            row.prop(faps, f"expression_select{i}", text=_CORE.EXPRESSIONS[sel] if sel < 7 else "")
             row.prop(faps, f"expression_intensity{i}", text="Intensity")
 
 
