@@ -203,3 +203,16 @@ def test_moving_the_head_keeps_the_rig():
         obj.fapmuscle.faps.open_jaw = 0
         obj.fapmuscle.faps.open_jaw = 500
         assert np.allclose(key_positions(obj), moved, atol=1e-6)
+
+
+def test_parts_found_by_position_when_unnamed():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, parts, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        names = {p.name: p for p in parts}
+        for i, p in enumerate(parts):
+            p.name = f"Mesh.{i:03d}"
+        activate(obj)
+        ok(bpy.ops.fapmuscle.find_parts(), "find_parts")
+        got = {n: getattr(obj.fapmuscle, n) for n in names}
+        assert got == names, {k: (v.name if v else None) for k, v in got.items()}

@@ -102,6 +102,7 @@ def find_parts(obj, candidates):
     pad = 0.05 * (hi - lo)
     found = {}
     groups = {"eyeball": [], "teeth": [], "tongue": []}
+    unnamed = []
     for ob in candidates:
         if ob == obj or ob.type != "MESH" or len(ob.data.vertices) == 0:
             continue
@@ -109,15 +110,59 @@ def find_parts(obj, candidates):
                                      np.array(ob.matrix_world)).mean(0)
         if np.any(centre < lo - pad) or np.any(centre > hi + pad):
             continue
-        for kind, pat in _PATTERNS.items():
-            if pat.search(ob.name):
-                groups[kind].append((ob, rig_store.world_to_face(obj, [centre])[0]))
-                break
+        face_c = rig_store.world_to_face(obj, [centre])[0]
+        kind = next((k for k, pat in _PATTERNS.items() if pat.search(ob.name)), None)
+        (groups[kind] if kind else unnamed).append((ob, face_c))
     found.update(_split(groups["eyeball"], "eyeball_l", "eyeball_r", 0, _LEFT, _RIGHT))
     found.update(_split(groups["teeth"], "teeth_upper", "teeth_lower", 2, _UPPER, _LOWER))
     if groups["tongue"]:
         found["tongue"] = groups["tongue"][0][0]
+    for name, ob in _by_position(obj, unnamed).items():
+        found.setdefault(name, ob)
     return {k: v for k, v in found.items() if k in PART_NAMES}
+
+
+def _site(pts, *options):
+    """The first available feature point position, or the mean of a pair."""
+    for opt in options:
+        keys = opt if isinstance(opt, tuple) else (opt,)
+        if all(k in pts for k in keys):
+            return np.mean([pts[k] for k in keys], axis=0)
+    return None
+
+
+def _by_position(obj, items):
+    """Unnamed objects placed by the feature points (face axes): an object centred at an eye is
+    that eyeball; near the mouth, above it the upper teeth, below it the lower teeth and, the
+    farthest back, the tongue."""
+    pts = {}
+    m = rig_store.face_matrix(obj)
+    for fp in obj.fapmuscle.feature_points:
+        pts[fp.fdp] = rig_store.transform([fp.co], m)[0]
+    eye_l = _site(pts, "3.5", ("3.7", "3.11"))
+    eye_r = _site(pts, "3.6", ("3.8", "3.12"))
+    mouth = _site(pts, ("2.2", "2.3"), ("8.1", "8.2"))
+    if eye_l is None or eye_r is None or not items:
+        return {}
+    es = float(np.linalg.norm(eye_l - eye_r))
+    out, below = {}, []
+    for ob, c in items:
+        for name, eye in (("eyeball_l", eye_l), ("eyeball_r", eye_r)):
+            if name not in out and np.linalg.norm((c - eye)[[0, 2]]) < 0.35 * es:
+                out[name] = ob
+                break
+        else:
+            if mouth is not None and np.linalg.norm((c - mouth)[[0, 2]]) < 0.8 * es:
+                if c[2] > mouth[2] and "teeth_upper" not in out:
+                    out["teeth_upper"] = ob
+                elif c[2] <= mouth[2]:
+                    below.append((ob, c))
+    below.sort(key=lambda t: t[1][1])  # +y is toward the back of the head
+    if below:
+        out["teeth_lower"] = below[0][0]
+    if len(below) > 1:
+        out["tongue"] = below[-1][0]
+    return out
 
 
 def _split(items, high_name, low_name, axis, high_pat, low_pat):
