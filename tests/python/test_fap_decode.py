@@ -95,3 +95,24 @@ def test_xface_joy_known_frame(core, shared_data):
     t = core.decode_fap(str(shared_data / "fap" / "xface" / "joy.fap"))
     assert t.frames == 108
     assert list(t.values[1, 2:7]) == [0, 8, 10, 1, 1]  # "1 0 8 10 1 1 ..."
+
+
+def test_mutated_files_raise_format_errors_only(core, shared_data):
+    """Random byte edits of a real file: every outcome is a track or a FapFormatError."""
+    import random
+
+    base = (shared_data / "fap" / "xface" / "joy.fap").read_bytes()
+    rng = random.Random(3)
+    errors = 0
+    for _ in range(300):
+        b = bytearray(base)
+        for _ in range(rng.randint(1, 4)):
+            i = rng.randrange(len(b))
+            b[i] = rng.choice(b"0123456789 \t\r\n#-.+e")
+        try:
+            t = core.decode_fap_text(b.decode("latin-1"), "joy.fap")
+            assert core.decode_fap_text(core.encode_fap(t)) == t
+        except core.FapFormatError as exc:
+            assert str(exc).startswith("joy.fap:")
+            errors += 1
+    assert errors > 0
