@@ -216,3 +216,16 @@ def test_parts_found_by_position_when_unnamed():
         ok(bpy.ops.fapmuscle.find_parts(), "find_parts")
         got = {n: getattr(obj.fapmuscle, n) for n in names}
         assert got == names, {k: (v.name if v else None) for k, v in got.items()}
+
+
+def test_failed_build_changes_nothing():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        obj.data.polygons[100].flip()  # the core refuses inconsistent winding
+        before = {k: tuple(getattr(obj.fapmuscle, k)) for k in ("rig_matrix", "face_rotation")}
+        msg = _raises(lambda: bpy.ops.fapmuscle.build_rig(), "could not be built")
+        assert not obj.fapmuscle.is_rig and obj.data.shape_keys is None, msg
+        assert not obj.fapmuscle.rig_matrix_set and not obj.fapmuscle.muscles
+        assert before == {k: tuple(getattr(obj.fapmuscle, k)) for k in before}
+        assert not [o for o in bpy.data.objects if o.type == "EMPTY"]

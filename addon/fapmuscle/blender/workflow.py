@@ -132,16 +132,21 @@ def build(obj, forward=None, reset_regions=False, progress=_NOOP):
     if len(rig.feature_points) == 0:
         raise FapmuscleError(f"'{obj.name}' has no feature points: detect or import them first")
     fresh = not rig.is_rig
-    if forward is not None and forward != rig.forward:
-        rig_store.set_face_rotation(obj, face_rotation_for(obj, forward))
-        rig.forward = forward
-    elif not rig.rig_matrix_set:
-        rig_store.set_face_rotation(obj, rig_store.face_rotation(obj))
-    progress(0.1)
-    overrides = {"regions": None} if reset_regions else {}
+    saved = (tuple(rig.face_rotation), tuple(rig.rig_matrix), rig.rig_matrix_set, rig.forward)
     try:
-        face = rig_store.make_rig(obj, **overrides)
-    except (ValueError, RuntimeError, KeyError, TypeError) as exc:
+        if forward is not None and forward != rig.forward:
+            rig_store.set_face_rotation(obj, face_rotation_for(obj, forward))
+            rig.forward = forward
+        elif not rig.rig_matrix_set:
+            rig_store.set_face_rotation(obj, rig_store.face_rotation(obj))
+        progress(0.1)
+        face = rig_store.make_rig(obj, **({"regions": None} if reset_regions else {}))
+    except (FapmuscleError, ValueError, RuntimeError, KeyError, TypeError) as exc:
+        # leave the object as it was
+        rig.face_rotation, rig.rig_matrix, rig.rig_matrix_set, rig.forward = saved
+        rig_store.forget(obj)
+        if isinstance(exc, FapmuscleError):
+            raise
         raise FapmuscleError(f"the rig of '{obj.name}' could not be built: {exc}") from exc
     progress(0.7)
     # nothing below can fail on bad input: write the rig into the scene
