@@ -229,3 +229,16 @@ def test_failed_build_changes_nothing():
         assert not obj.fapmuscle.rig_matrix_set and not obj.fapmuscle.muscles
         assert before == {k: tuple(getattr(obj.fapmuscle, k)) for k in before}
         assert not [o for o in bpy.data.objects if o.type == "EMPTY"]
+
+
+def test_settings_from_another_core_version_still_load():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
+        stored = json.loads(obj.fapmuscle.solver_json)
+        stored["retired_setting"] = 1.0
+        stored["max_iterations"] = 3
+        obj.fapmuscle.solver_json = json.dumps(stored)
+        assert rig_store.rig_settings(obj).max_iterations == 3
+        rig_store.face_rig(obj)

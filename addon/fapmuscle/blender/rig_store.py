@@ -208,14 +208,25 @@ def rig_settings(obj):
     rig = obj.fapmuscle
     settings = _core.RigSettings()
     if rig.solver_json:
-        d = settings.to_dict()
-        d.update(json.loads(rig.solver_json))
+        d = _merge_known(settings.to_dict(), json.loads(rig.solver_json))
         settings = _core.RigSettings.from_dict(d)
     for r in rig.regions:
         if r.name in _core.REGIONS:
             settings.set_region(r.name, k_s=r.k_s, k_d=r.k_d, k_b=r.k_b, rest_scale=r.rest_scale,
                                 muscle_gain=r.muscle_gain)
     return settings
+
+
+def _merge_known(defaults, stored):
+    """`defaults` updated with the values of `stored` whose keys it knows (recursively), so a
+    .blend saved by another version of the core still opens: unknown settings are dropped."""
+    out = dict(defaults)
+    for k, v in stored.items():
+        if k not in defaults:
+            continue
+        out[k] = _merge_known(defaults[k], v) if isinstance(defaults[k], dict) and \
+            isinstance(v, dict) else v
+    return out
 
 
 def store_settings(obj, settings):
