@@ -2,7 +2,7 @@
 has no OpenImageDenoise) to a PNG.
 
     blender -b --factory-startup --python-exit-code 1 --python render_head.py -- HEAD.obj OUT.png \
-        [SIZE] [SAMPLES] [VIEW]      # VIEW: front (default), three_quarter, side
+        [SIZE] [SAMPLES] [VIEW]      # VIEW: front (default), three_quarter, side, eye, mouth, nose
 """
 
 import math
@@ -15,7 +15,10 @@ from mathutils import Vector
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from samplehead_blend import import_head  # noqa: E402
 
-VIEWS = {"front": (0.0, 0.0), "three_quarter": (35.0, 5.0), "side": (90.0, 0.0)}
+# name -> yaw, pitch (degrees), camera target, distance (metres)
+VIEWS = {"front": (0.0, 0.0, (0.0, -0.04, -0.035), 0.62), "three_quarter": (30.0, 4.0, (0.0, -0.04, -0.03), 0.62),
+         "side": (90.0, 0.0, (0.0, -0.04, -0.035), 0.62), "eye": (15.0, 0.0, (0.031, -0.08, 0.0), 0.16),
+         "mouth": (20.0, -5.0, (0.0, -0.09, -0.065), 0.2), "nose": (35.0, -15.0, (0.0, -0.1, -0.035), 0.22)}
 
 
 def add_light(name, kind, loc, energy, size=0.3, color=(1, 1, 1)):
@@ -51,9 +54,8 @@ def setup(size, samples, view):
     world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.05, 0.055, 0.065, 1)
     world.node_tree.nodes["Background"].inputs["Strength"].default_value = 1.0
     scene.world = world
-    yaw, pitch = (math.radians(v) for v in VIEWS[view])
-    target = Vector((0.0, -0.04, -0.035))
-    dist = 0.62
+    yaw, pitch, target, dist = VIEWS[view]
+    yaw, pitch, target = math.radians(yaw), math.radians(pitch), Vector(target)
     cam_data = bpy.data.cameras.new("camera")
     cam_data.lens = 85
     cam = bpy.data.objects.new("camera", cam_data)

@@ -8,8 +8,9 @@ import numpy as np
 from .interp import smoothstep
 from .surface import directions
 
-WARP_REACH = 2.3  # rings out to this (normalised) distance are rounded
-LID_REACH = 2.6  # the lids blend into the face out to this distance
+WARP_REACH = 2.6  # rings out to this (normalised) distance are rounded
+LID_FULL, LID_REACH = 1.7, 3.0  # all lid out to LID_FULL, blended into the face by LID_REACH
+KX = 1.7
 
 
 @dataclass(frozen=True)
@@ -42,7 +43,7 @@ def margin_angles(P, cos_t, sin_t, ring=1.0):
     grow = ring - 1.0
     yaw = P.corner_yaw * cos_t * (1 + 0.22 * grow)
     pitch_m = np.where(sin_t > 0, P.upper_pitch, P.lower_pitch)
-    pitch = pitch_m * sin_t * (1 + 1.1 * grow) + P.canthal_tilt * cos_t
+    pitch = pitch_m * sin_t * (1 + 1.6 * grow) + P.canthal_tilt * cos_t
     return yaw, pitch
 
 
@@ -70,16 +71,29 @@ def local_coords(hole, alpha, beta):
     return px, py
 
 
+def _stretch(x):
+    """Beyond the hole's sides, horizontal distance counts KX times: the rings reach as far
+    toward the nose and the temple as they reach up and down, not three eye widths."""
+    ax = np.abs(x)
+    return np.sign(x) * np.where(ax > 1, 1 + (ax - 1) * KX, ax)
+
+
+def _unstretch(x):
+    ax = np.abs(x)
+    return np.sign(x) * np.where(ax > 1, 1 + (ax - 1) / KX, ax)
+
+
 def round_rings(hole, alpha, beta):
     """Grid parameters with the square rings around the hole pulled onto circles (fading out),
     plus the fully rounded ring radius and angle (cos t, sin t) for the lids."""
     px, py = local_coords(hole, alpha, beta)
+    px = _stretch(px)
     s = np.maximum(np.abs(px), np.abs(py))
     n = np.maximum(np.hypot(px, py), 1e-12)
     k = s / n
     w = 1 - smoothstep(1.0, WARP_REACH, s)
     f = 1 + w * (k - 1)
-    a2 = hole.side * (hole.alpha + px * f * hole.half_alpha)
+    a2 = hole.side * (hole.alpha + _unstretch(px * f) * hole.half_alpha)
     b2 = hole.beta + py * f * hole.half_beta
     return a2, b2, s, px / n, py / n
 
@@ -97,10 +111,10 @@ def apply_lids(pts, alpha, beta, P, holes, centers):
         yaw, pitch = margin_angles(P, cn, sn, r)
         grow = np.maximum(r - 1, 0.0)
         # lid thickness grows away from the margin; a shallow crease above the upper lid
-        dist = P.eye_radius + P.lid_gap + 0.0022 * np.sqrt(grow) + 0.0006 * grow
-        dist = dist - 0.0018 * np.exp(-((r - 2.0) / 0.3) ** 2) * np.clip(sn, 0, 1) ** 2
+        dist = P.eye_radius + P.lid_gap + 0.0030 * np.sqrt(grow) + 0.0008 * grow
+        dist = dist - 0.0024 * np.exp(-((r - 2.0) / 0.3) ** 2) * np.clip(sn, 0, 1) ** 2
         lid = c + dist[:, None] * lid_direction(P, hole.side, yaw, pitch)
-        w = (1 - smoothstep(1.0, LID_REACH, r))[:, None]
+        w = (1 - smoothstep(LID_FULL, LID_REACH, r))[:, None]
         out[near] = w * lid + (1 - w) * out[near]
     for c in centers:
         d = out - c

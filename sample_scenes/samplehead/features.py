@@ -84,9 +84,9 @@ def skin_points(P, lay, verts):
     # group 4: eyebrows (inner end, top, outer end)
     ea = lay.holes[0].alpha
     for s, (inner, top, outer) in ((1, ("4.1", "4.3", "4.5")), (-1, ("4.2", "4.4", "4.6"))):
-        fp[inner] = _nearest(lay, s * (ea - 11 * D), 10.5 * D)
-        fp[top] = _nearest(lay, s * (ea + 1 * D), 13.5 * D)
-        fp[outer] = _nearest(lay, s * (ea + 14 * D), 10 * D)
+        fp[inner] = _nearest(lay, s * (ea - 13 * D), 8.5 * D)
+        fp[top] = _nearest(lay, s * (ea + 1 * D), 11.5 * D)
+        fp[outer] = _nearest(lay, s * (ea + 14 * D), 8.5 * D)
     # group 5: cheeks, cheekbones
     fp["5.1"], fp["5.2"] = _nearest(lay, 33 * D, -25 * D), _nearest(lay, -33 * D, -25 * D)
     fp["5.3"], fp["5.4"] = _nearest(lay, 42 * D, -11 * D), _nearest(lay, -42 * D, -11 * D)

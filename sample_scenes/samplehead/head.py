@@ -67,7 +67,7 @@ def _beta_breaks(P, holes):
     hu, hl = lip_heights(np.array(0.0), P)
     b = [BETA_SWITCH, P.mouth_beta, h.beta, h.beta - h.half_beta, h.beta + h.half_beta, np.pi / 2,
          nose_beta(TIP_DEG, P), nose_beta(-27.5, P), P.mouth_beta + float(hu), P.mouth_beta - float(hl),
-         CHIN_BETA, MENTON_BETA, 12.0 * RAD, 47.0 * RAD]
+         CHIN_BETA, MENTON_BETA, 10.3 * RAD, 47.0 * RAD]
     return np.unique(np.round(b, 12))
 
 

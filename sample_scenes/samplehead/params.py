@@ -24,7 +24,7 @@ class Proportions:
     eye_spacing: float
     # eyeballs
     eye_x: float = 0.0315
-    eye_y: float = -0.071
+    eye_y: float = -0.0685
     eye_z: float = 0.0
     eye_radius: float = 0.0125
     iris_radius: float = 0.0058

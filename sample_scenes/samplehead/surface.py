@@ -12,8 +12,8 @@ from .params import RAD
 # back midline and side (ear line). They become ray distance as a function of elevation.
 FRONT = [(0.040, 0.118), (0.068, 0.100), (0.080, 0.082), (0.090, 0.055), (0.095, 0.030),
          (0.097, 0.016), (0.092, 0.006), (0.091, -0.005), (0.093, -0.020), (0.095, -0.040),
-         (0.096, -0.050), (0.097, -0.060), (0.095, -0.067), (0.094, -0.075), (0.089, -0.086),
-         (0.093, -0.098), (0.089, -0.111), (0.080, -0.130), (0.070, -0.160), (0.050, -0.250)]
+         (0.096, -0.050), (0.097, -0.060), (0.095, -0.067), (0.094, -0.075), (0.0915, -0.087),
+         (0.0895, -0.098), (0.086, -0.108), (0.079, -0.127), (0.070, -0.160), (0.050, -0.250)]
 BACK = [(0.040, 0.118), (0.075, 0.095), (0.097, 0.060), (0.106, 0.025), (0.104, -0.005),
         (0.097, -0.030), (0.088, -0.055), (0.080, -0.080), (0.070, -0.120), (0.060, -0.260)]
 SIDE = [(0.056, 0.113), (0.074, 0.088), (0.078, 0.050), (0.0775, 0.020), (0.076, 0.000),
@@ -26,8 +26,8 @@ BACK_EXP = 2.1
 # Under the jaw and the skull: a floor at this height (by |azimuth|, degrees) meets the neck, an
 # elliptic column about the origin; the face is cut by it, which makes the jaw line.
 FLOOR = ([0, 20, 45, 70, 85, 100, 120, 150, 180],
-         [-0.118, -0.115, -0.108, -0.099, -0.094, -0.088, -0.078, -0.072, -0.074])
-NECK_HALF = (0.054, 0.051)
+         [-0.114, -0.111, -0.105, -0.098, -0.094, -0.088, -0.078, -0.072, -0.074])
+NECK_HALF = (0.057, 0.053)
 NECK_CENTER_Y = 0.010
 JAW_SMOOTH = 0.005
 
@@ -85,14 +85,15 @@ def base_radius(alpha, beta):
     return _smin(head, np.maximum(floor, neck), JAW_SMOOTH)
 
 
-NASION_DEG, TIP_DEG = 3.0, -16.5
+NASION_DEG, TIP_DEG = 3.0, -16.5  # nose landmarks in the profile's degrees
+NOSE_SCALE = 0.9  # the profile is drawn 10% long
 CUPID_ALPHA = 4.0 * RAD  # the peaks of the cupid's bow (8.9, 8.10)
-CHIN_BETA, MENTON_BETA = -49.0 * RAD, -57.5 * RAD  # chin boss (2.10), bottom of the chin (2.1)
+CHIN_BETA, MENTON_BETA = -48.5 * RAD, -56.5 * RAD  # chin boss (2.10), bottom of the chin (2.1)
 
 
 def nose_beta(deg, P):
     """Elevation (radians) of a nose landmark given in degrees for the default nose length."""
-    return (NASION_DEG + (deg - NASION_DEG) * P.nose_length) * RAD
+    return (NASION_DEG + (deg - NASION_DEG) * NOSE_SCALE * P.nose_length) * RAD
 
 
 def nose(a, b, P):
@@ -101,7 +102,7 @@ def nose(a, b, P):
     d = b / RAD  # degrees below the eyes are negative
     tip = TIP_DEG
     # stretch the nose about the nasion by its length
-    dn = NASION_DEG + (d - NASION_DEG) / L
+    dn = NASION_DEG + (d - NASION_DEG) / (NOSE_SCALE * L)
     prof_b = [-29, -27.5, -25.5, -23.5, -21, -18.5, -16.5, -15, -12, -8, -3, 1, 4]
     prof_r = [0, 0.0012, 0.0055, 0.0105, 0.0175, 0.025, 0.028, 0.0265, 0.0195, 0.0135, 0.0085, 0.0045, 0]
     height = pchip(prof_b, prof_r, dn) * (0.85 + 0.15 * L)
@@ -109,7 +110,7 @@ def nose(a, b, P):
     half = pchip([-27, -22, -16, -10, -3, 4], [8, 7.5, 5.6, 4.0, 3.3, 4.0], dn) * RAD
     ridge = height * np.exp(-np.abs(a / half) ** 2.4)
     ala = 0.0085 * bump(np.abs(a) - 8.3 * RAD, b - nose_beta(tip - 4.8, P), 3.4 * RAD, 3.6 * RAD)
-    nostril = -0.0075 * bump(np.abs(a) - 3.9 * RAD, b - nose_beta(tip - 5.2, P), 1.9 * RAD, 1.7 * RAD)
+    nostril = -0.0065 * bump(np.abs(a) - 3.9 * RAD, b - nose_beta(tip - 5.4, P), 1.6 * RAD, 1.3 * RAD)
     return ridge + ala + nostril
 
 
@@ -137,8 +138,8 @@ def lip_heights(a, P):
     x = np.clip(np.abs(a) / amc, 0, 1)
     inside = np.sqrt(np.clip(1 - x * x, 0, 1))
     t = P.lip_thickness
-    hu = (4.0 + 0.9 * np.exp(-((np.abs(a) - CUPID_ALPHA) / (2.5 * RAD)) ** 2)) * RAD * t * inside ** 0.6
-    hl = 5.2 * RAD * t * inside ** 0.5
+    hu = (4.0 + 0.9 * np.exp(-((np.abs(a) - CUPID_ALPHA) / (2.5 * RAD)) ** 2)) * RAD * t * inside ** 1.1
+    hl = 5.2 * RAD * t * inside ** 0.9
     return hu, hl
 
 
@@ -169,7 +170,8 @@ def features(a, b, P):
     r = r + 0.0035 * bump(aa - 42 * RAD, b + 11 * RAD, 12 * RAD, 7 * RAD)  # cheekbones
     r = r + 0.0042 * bump(aa - 37 * RAD, b + 22 * RAD, 14 * RAD, 12 * RAD)  # cheeks
     r = r + 0.0030 * bump(a, b + 33 * RAD, 24 * RAD, 9 * RAD)  # the teeth's arch under the lips
-    r = r + 0.0030 * bump(a, b + 49 * RAD, 8 * RAD, 4.5 * RAD)  # chin boss
+    r = r + 0.0045 * bump(a, b - CHIN_BETA, 10 * RAD, 5 * RAD)  # chin boss
+    r = r - 0.0030 * bump(a, b + 44 * RAD, 13 * RAD, 2.5 * RAD)  # fold under the lower lip
     r = r - 0.0020 * bump(aa - 62 * RAD, b - 14 * RAD, 12 * RAD, 10 * RAD)  # temples
     r = r + ear(a, b)
     return r
