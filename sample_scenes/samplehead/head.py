@@ -135,12 +135,11 @@ def generate(vertices=20000, shape=None):
     part_v, part_p, info, anchors = _parts(P, verts, lay, vertices)
     fps = feature_points(P, lay, verts, part_v, anchors)
     regions = skin_regions(P, lay, verts)
-    polys_arr = polys
     cavity = np.zeros(len(verts), bool)
     cavity[lay.cavity_ids[1:].ravel()] = True
     cavity[lay.cavity_cap] = True
     hair = hair_vertices(lay, regions)
-    mats = {"skin": materials.skin_materials([np.asarray(p) for p in polys_arr], regions, cavity, hair)}
+    mats = {"skin": materials.skin_materials(polys, regions, cavity, hair)}
     for k in part_v:
         mats[k] = materials.part_materials(k, part_p[k], info[k])
     return Head(verts, polys, {k: (part_v[k], part_p[k]) for k in part_v}, info, fps, regions,

@@ -14,29 +14,39 @@ COLORS = {
 }
 
 
+def _by_size(polys):
+    """Polygons grouped by corner count: yields (indices into polys, (n, k) corner array)."""
+    sizes = np.fromiter((len(p) for p in polys), np.int64, len(polys))
+    for k in np.unique(sizes):
+        idx = np.nonzero(sizes == k)[0]
+        yield idx, np.array([polys[i] for i in idx], np.int64).reshape(len(idx), k)
+
+
 def skin_materials(polys, regions, cavity_vertex, hair_vertex):
-    """Per skin polygon: mouth inside the cavity, lips, brows or short hair where (nearly) all
-    corners are, else skin."""
-    out = []
-    for p in polys:
-        r = regions[p]
-        if cavity_vertex[p].any():
-            out.append("mouth")
-        elif hair_vertex[p].all():
-            out.append("hair")
-        elif (r == LIPS).all():
-            out.append("lips")
-        elif (r == BROWS).sum() >= len(p) - 1:
-            out.append("brows")
-        else:
-            out.append("skin")
-    return out
+    """Per skin polygon: mouth inside the cavity, short hair, lips where all corners are lips,
+    brows where all but one are, else skin."""
+    names = np.array(["skin", "brows", "lips", "hair", "mouth"])
+    code = np.zeros(len(polys), np.int64)
+    for idx, a in _by_size(polys):
+        r = regions[a]
+        c = np.zeros(len(idx), np.int64)
+        c[(r == BROWS).sum(axis=1) >= a.shape[1] - 1] = 1
+        c[(r == LIPS).all(axis=1)] = 2
+        c[hair_vertex[a].all(axis=1)] = 3
+        c[cavity_vertex[a].any(axis=1)] = 4
+        code[idx] = c
+    return names[code].tolist()
 
 
 def eyeball_materials(polys, labels):
+    """A face is pupil or iris when all its corners are."""
     labels = np.asarray(labels)
-    names = {PUPIL: "pupil", IRIS: "iris"}
-    return [names.get(int(labels[p].min()), "sclera") for p in polys]
+    names = np.array(["sclera", "iris", "pupil"])
+    out = np.zeros(len(polys), np.int64)
+    for idx, a in _by_size(polys):
+        low = labels[a].min(axis=1)
+        out[idx] = np.where(low == PUPIL, 2, np.where(low == IRIS, 1, 0))
+    return names[out].tolist()
 
 
 def part_materials(name, polys, info):

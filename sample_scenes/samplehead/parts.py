@@ -10,10 +10,11 @@ LABEL_NAMES = ["sclera", "iris", "pupil"]
 def orient_outward(verts, polys):
     """Reverse every polygon of a closed part whose signed volume comes out negative."""
     vol = 0.0
-    for p in polys:
-        a = verts[p[0]]
-        for k in range(1, len(p) - 1):
-            vol += np.dot(a, np.cross(verts[p[k]], verts[p[k + 1]]))
+    sizes = {len(p) for p in polys}
+    for k in sizes:
+        a = np.array([p for p in polys if len(p) == k], np.int64)
+        for j in range(1, k - 1):
+            vol += np.einsum("ij,ij->", verts[a[:, 0]], np.cross(verts[a[:, j]], verts[a[:, j + 1]]))
     return polys if vol > 0 else [list(reversed(p)) for p in polys]
 
 
