@@ -81,9 +81,10 @@ def test_sample_head_rotated_and_scaled(shared_data, sample_heads):
     head = sample_heads[(5000, "alt")]
     M = rotation("x", -90) * 100.0  # as an OBJ file holds it
     V = head.skin_vertices
-    r = detect_feature_points(V @ M.T, head.skin_polygons)
+    r = detect_feature_points(V @ M.T, head.skin_polygons)  # no parts: no tongue points
     assert r["frame"]["forward"] == "+Z"
-    check(r, sample_truth(head, fap_fdps(shared_data)), np.ptp(V[:, 0]), M, loose=SAMPLE_LOOSE)
+    wanted = {k for k in fap_fdps(shared_data) if not k.startswith("6.")}
+    check(r, sample_truth(head, wanted), np.ptp(V[:, 0]), M, loose=SAMPLE_LOOSE)
 
 
 def test_joined_lips_are_less_confident(shared_data, sample_heads):

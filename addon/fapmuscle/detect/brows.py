@@ -27,8 +27,8 @@ def brows(view, eye):
     pts = {}
     for side, names in _BROW.items():
         inner, centre, outer, lid = eye[side]
-        xs = (inner[0] - side * 0.01, centre[0] + 0.25 * (outer[0] - centre[0]),
-              outer[0] + side * 0.05)
+        xs = (inner[0] - side * 0.01, centre[0] + 0.5 * (outer[0] - centre[0]),
+              outer[0] + side * 0.06)
         for name, x in zip(names, xs):
             z, conf = _ridge(view, x, lid[2])
             if z is None:

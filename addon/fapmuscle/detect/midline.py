@@ -70,48 +70,59 @@ def profile_landmarks(view, mouth_z=None):
     if i is None:
         return out
     z_ll, y_ll = zs[i], ys[i]
+    # below the lower lip the front silhouette ends at the chin (the profile jumps back to
+    # the neck) or at a mask's border: everything chin-related lies above that end
+    end = _silhouette_end(zs, ys, z_ll)
+    z_end = zs[end]
     # the sulcus: the deepest crease under the lower lip, if the chin comes forward below it
-    pits = [p for p in local_extrema(ys, "max") if z_ll - 0.22 <= zs[p] <= z_ll - 0.02]
-    strength = [crease_strength(zs, ys, p, above=0.1, below=0.2) for p in pits]
+    pits = [p for p in local_extrema(ys, "max") if max(z_ll - 0.22, z_end) < zs[p] <= z_ll - 0.02]
+    strength = [crease_strength(zs, ys, p, above=0.1, below=min(0.2, zs[p] - z_end))
+                for p in pits]
     if pits and max(strength) > 0.002:
         j = pits[int(np.argmax(strength))]
         z82 = z_ll + 0.3 * (zs[j] - z_ll)  # the vermilion border lies a little below the bulge
         out["lower_lip"] = (z82, float(np.interp(z82, zs, ys)), 0.6)
         out["sulcus"] = (zs[j], ys[j], 0.6)
-        k = _argmin_in(zs, ys, zs[j] - 0.22, zs[j] - 0.02)
+        k = _argmin_in(zs, ys, max(zs[j] - 0.22, z_end), zs[j] - 0.02)
         if k is not None:
             out["chin"] = (zs[k], ys[k], 0.6)
     else:
         out["lower_lip"] = (z_ll, y_ll, 0.6)
         # no sulcus: the chin boss is the knee where the receding profile straightens
-        m = np.flatnonzero((zs < z_ll - 0.02) & (zs > z_ll - 0.25))
+        m = np.flatnonzero((zs < z_ll - 0.02) & (zs > max(z_ll - 0.25, z_end)))
         if len(m) > 4:
             d2 = np.gradient(np.gradient(ys, zs), zs)
             k = int(m[np.argmin(d2[m])])
             out["chin"] = (zs[k], ys[k], 0.4)
-    z_chin = out["chin"][0] if "chin" in out else z_ll - 0.15
-    bottom = chin_bottom(view, zs, ys, z_chin)
-    if bottom is not None:
-        out["chin_bottom"] = bottom
-        if "sulcus" in out:
-            out["chin"] = chin_boss(zs, ys, out["sulcus"], bottom) or out.get("chin")
+    bottom = chin_bottom(view, zs, ys, end)
+    out["chin_bottom"] = bottom
+    if "sulcus" in out:
+        out["chin"] = chin_boss(zs, ys, out["sulcus"], bottom) or out.get("chin")
+    elif "chin" in out and len(bottom) > 3:
+        # a whole head with a flat chin front: the boss lies between the knee under the lip
+        # and the chin's lower edge, not at the knee
+        out["chin"] = chin_boss(zs, ys, out["chin"], bottom) or out["chin"]
     return out
 
 
-def chin_bottom(view, zs, ys, z_chin):
-    """2.1, the lowest point of the chin: where the front silhouette ends (the profile jumps
-    back to the neck), the midline vertex on the chin's underside just behind that edge; for
-    a mask cut at the chin, the profile's lowest point."""
-    below = np.flatnonzero(zs < z_chin - 0.02)[::-1]  # going down
+def _silhouette_end(zs, ys, z_from):
+    """Index of the last profile sample, going down from z_from, before the profile jumps
+    back by more than 5% of the head width (or of the lowest sample)."""
+    below = np.flatnonzero(zs < z_from)[::-1]  # going down
     if not len(below):
-        return None
-    end = below[-1]
+        return int(np.argmin(zs))
     for a, b in zip(below[:-1], below[1:]):
         if ys[b] - ys[a] > 0.05:
-            end = a
-            break
+            return int(a)
+    return int(below[-1])
+
+
+def chin_bottom(view, zs, ys, end):
+    """2.1, the lowest point of the chin: where the front silhouette ends (profile sample
+    `end`), the midline vertex on the chin's underside just behind that edge; for a mask cut
+    at the chin, the profile's lowest point."""
     z0, y0 = zs[end], ys[end]
-    if end == below[-1]:
+    if end == int(np.argmin(zs)):
         return (z0, y0, 0.5)
     Q = view.Q
     m = view.surf.used & (np.abs(Q[:, 0]) < 0.015) & (Q[:, 2] > z0 - 0.1) & (Q[:, 2] < z0 + 0.02)

@@ -6,7 +6,7 @@ map, outwards from the midline until the crease fades (the corners)."""
 
 import numpy as np
 
-from .openings import upper_lower
+from .openings import split_chains
 from .view import smooth1d
 
 
@@ -16,20 +16,72 @@ def _nearest_x(Q, chain, x):
 
 
 def from_loop(view, loop):
-    """Points (name -> (frame point, vertex, confidence)) and the lip line from a mouth loop."""
+    """Points (name -> (frame point, vertex, confidence)) and the lip line from a mouth loop.
+
+    A plain slit's loop is the two lip margins between the corners. A mouth with a cavity
+    may have only one lip margin on the loop, the other chain being a free edge inside the
+    mouth (behind and beyond that lip); the other lip's margin is then found in the front
+    depth map, across the slit's gap."""
     Q = view.Q
     P = Q[loop]
     i, j = int(np.argmax(P[:, 0])), int(np.argmin(P[:, 0]))
-    up, lo = upper_lower(Q, loop, i, j)
+    a, b = split_chains(Q, loop, i, j)
     cl, cr = loop[i], loop[j]
     pts = {"2.4": (Q[cl], cl, 0.9), "2.5": (Q[cr], cr, 0.9)}
-    for name, chain, x in (("2.2", up, 0.0), ("2.3", lo, 0.0),
-                           ("2.6", up, 0.5 * Q[cl, 0]), ("2.7", up, 0.5 * Q[cr, 0]),
-                           ("2.8", lo, 0.5 * Q[cl, 0]), ("2.9", lo, 0.5 * Q[cr, 0])):
-        v = _nearest_x(Q, chain, x)
-        pts[name] = (Q[v], v, 0.85)
-    line = [Q[v] for v in up]  # the upper inner contour, corner to corner
-    return pts, np.array(line)
+    inner = lambda c: Q[c[1:-1]] if len(c) > 2 else Q[c]
+    dy = inner(a)[:, 1].mean() - inner(b)[:, 1].mean()
+    dz = _side_height(view, a) - _side_height(view, b)
+    halves = (0.0, 0.5 * Q[cl, 0], 0.5 * Q[cr, 0])
+    names = {+1: ("2.2", "2.6", "2.7"), -1: ("2.3", "2.8", "2.9")}
+    if abs(dy) > abs(dz):  # one lip margin and a free edge behind it
+        front, back = (b, a) if dy > 0 else (a, b)
+        lip = 1 if inner(front)[:, 2].mean() < inner(back)[:, 2].mean() else -1
+        for name, x in zip(names[lip], halves):
+            v = _nearest_x(Q, front, x)
+            pts[name] = (Q[v], v, 0.85)
+        for name, x in zip(names[-lip], halves):
+            m = pts[names[lip][halves.index(x)]][0]
+            q, v = across_gap(view, m, -lip)
+            pts[name] = (q, v, 0.7 if v >= 0 else 0.3)
+        chain = front
+    else:
+        up, lo = (a, b) if dz >= 0 else (b, a)
+        for lip, chain_ in ((1, up), (-1, lo)):
+            for name, x in zip(names[lip], halves):
+                v = _nearest_x(Q, chain_, x)
+                pts[name] = (Q[v], v, 0.85)
+        chain = up
+    return pts, np.array([Q[v] for v in chain])
+
+
+def _side_height(view, chain):
+    """Mean height of the polygons on a loop chain's inner vertices: tells the upper lip's
+    margin from the lower's even where the two coincide (a freshly cut mouth)."""
+    inner = set(chain[1:-1] if len(chain) > 2 else chain)
+    zs = [view.Q[p, 2].mean() for p in view.surf.polys if inner.intersection(p)]
+    return float(np.mean(zs)) if zs else float(view.Q[chain, 2].mean())
+
+
+def across_gap(view, margin, direction, reach=0.1):
+    """The other lip's margin facing `margin` across the open slit: going from the margin's
+    height in `direction` (+1 up, -1 down) along its column, the first front surface back at
+    about the lip's depth after the gap (deeper or empty cells)."""
+    x, y0, z0 = margin
+    zs, ys = view.D.column(x)
+    order = np.argsort(direction * zs)
+    zs, ys = zs[order], ys[order]
+    m = (direction * (zs - z0) > 0) & (direction * (zs - z0) < reach)
+    zs, ys = zs[m], ys[m]
+    deep = ~np.isfinite(ys) | (ys > y0 + 0.015)
+    seen_gap = False
+    for z, y, d in zip(zs, ys, deep):
+        if d:
+            seen_gap = True
+        elif seen_gap:
+            q, v = view.surface(x, z)
+            return q, v
+    q, v = view.surface(x, z0 + direction * 0.005)  # no gap in reach: lips touch here
+    return q, v
 
 
 def trace_crease(view, z0, step=None, max_x=0.4):
@@ -136,10 +188,11 @@ def outer_lips(view, inner, prof):
     if "8.1" in pts and "8.2" in pts:
         zc = 0.5 * (pts["8.3"][0][2] + pts["8.4"][0][2])
         z81, z82 = pts["8.1"][0][2], pts["8.2"][0][2]
-        for name, corner, z in (("8.5", "8.3", z81 + 0.25 * (zc - z81)),
-                                ("8.6", "8.4", z81 + 0.25 * (zc - z81)),
-                                ("8.7", "8.3", z82 + 0.25 * (zc - z82)),
-                                ("8.8", "8.4", z82 + 0.25 * (zc - z82))):
+        # the outer contour at half width: level with the mid points (the upper lip's bow
+        # rises about as much as its line falls), the lower a little toward the corners
+        for name, corner, z in (("8.5", "8.3", z81), ("8.6", "8.4", z81),
+                                ("8.7", "8.3", z82 + 0.1 * (zc - z82)),
+                                ("8.8", "8.4", z82 + 0.1 * (zc - z82))):
             x = 0.5 * pts[corner][0][0]
             q, v = view.surface(x, z)
             pts[name] = (q, v, 0.45)

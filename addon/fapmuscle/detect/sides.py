@@ -26,7 +26,8 @@ def _bump(view, x0, x1, z0, z1, radius=0.08):
 def cheeks(view, mouth_corner, eye):
     """5.1/5.2 cheeks: the most convex point of the cheek beside the mouth corner, at about
     its height (as Candide-3 places them for MPEG-4); 5.3/5.4 cheekbones: the most convex
-    point below the eye, between its centre and a little beyond its outer corner."""
+    point below the eye, between its centre and a little beyond its outer corner, measured
+    at a large radius so the zygoma's broad prominence wins over the small lid folds."""
     pts = {}
     for side, (cheek, bone) in ((1, ("5.1", "5.3")), (-1, ("5.2", "5.4"))):
         mc = mouth_corner[side]
@@ -37,7 +38,7 @@ def cheeks(view, mouth_corner, eye):
         else:
             pts[cheek] = (view.Q[v].copy(), v, 0.4)
         _, centre, outer, _ = eye[side]
-        v = _bump(view, centre[0], outer[0] + side * 0.12, -0.05, 0.6 * centre[2])
+        v = _bump(view, centre[0], outer[0] + side * 0.12, -0.08, 0.6 * centre[2], radius=0.16)
         if v is None:
             q, v = view.surface(0.5 * (centre[0] + outer[0]), 0.4 * centre[2])
             pts[bone] = (q, v, 0.2)
