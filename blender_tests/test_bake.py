@@ -151,7 +151,7 @@ def test_every_shared_track_bakes_in_both_modes():
             assert err <= limit + FLOAT_SLACK, (where, err, limit)
             for name, e in parts.items():
                 assert e <= rep["parts"][name]["max_error"] + FLOAT_SLACK, (where, name, e)
-                assert rep["parts"][name]["max_error"] <= 1e-4, (where, name)
+                assert rep["parts"][name]["max_error"] <= rep["tolerance"], (where, name)
 
 
 def test_scene_matches_the_solve_at_every_frame_in_both_modes():

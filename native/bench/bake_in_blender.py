@@ -67,12 +67,13 @@ def main():
     fap_import.import_track(obj, fap_import.read_track(tmp / "bench.fap"), scene)
     t_import = time.perf_counter() - t
     rig = rig_store.face_rig(obj)
-    t = time.perf_counter()
+    rig.evaluate(np.zeros(68))
+    t, c = time.perf_counter(), time.process_time()
     rig.evaluate_track(track)
-    t_solve = time.perf_counter() - t
+    t_solve, c_solve = time.perf_counter() - t, time.process_time() - c
     print(f"BENCH head {len(obj.data.vertices)} skin vertices, {FRAMES} frames; "
           f"rig + build {t_rig:.2f} s, import {t_import:.2f} s, "
-          f"core solve of every frame (evaluate_track) {t_solve:.2f} s")
+          f"core solve of every frame (evaluate_track) {t_solve:.2f} s wall, {c_solve:.2f} s cpu")
     for mode in ("basis", "exact"):
         t = time.perf_counter()
         rep = bake_run.bake(obj, scene, mode=mode)
@@ -80,9 +81,12 @@ def main():
         print(f"BENCH bake {mode}: {dt:.2f} s for {rep['frames']} frames, {rep['shape_keys']} "
               f"shape keys, {rep['keys']} keys; max error {100 * rep['max_error']:.4f}% mean "
               f"{100 * rep['mean_error']:.5f}% of the head diagonal" +
-              (f" (bound {100 * rep['bound']:.3f}%)" if rep["bound"] else "") +
+              (f" (bound {100 * rep['bound']:.3f}%"
+               + (")" if rep["bound_met"] else ", NOT met at max_shapes)") if rep["bound"] else "") +
               ("  [target < 10 s: " + ("met" if dt < 10 else "MISSED") + "]"
                if mode == "basis" else ""))
+        print("BENCH   phases (wall / cpu s): " + ", ".join(
+            f"{k} {v['wall']:.2f}/{v['cpu']:.2f}" for k, v in rep["phases"].items()))
 
 
 main()

@@ -9,9 +9,34 @@ import numpy as np
 from ..errors import FapmuscleError
 from . import bake_basis, bake_exact, bake_parts, bake_source, rig_store
 
-DEFAULTS = dict(mode="BASIS", frame_start=None, frame_end=None, tolerance=1e-4, max_shapes=64,
+DEFAULTS = dict(mode="BASIS", frame_start=None, frame_end=None, tolerance=2e-4, max_shapes=128,
                 parts=True)
 MODES = ("BASIS", "EXACT")
+# Why 2e-4 of the head diagonal: the skin solve itself stops at a step of 1e-4 of the mesh and is
+# warm-started, so the same frame reached from different histories differs by several 1e-4; a
+# tighter bake bound would store solver noise in extra shapes.
+
+
+class Phases:
+    """Wall and CPU seconds per phase of a bake (the machine may be shared: CPU tells the cost)."""
+
+    def __init__(self):
+        self.wall, self.cpu = {}, {}
+        self._name = None
+
+    def start(self, name):
+        self.stop()
+        self._name, self._t, self._c = name, time.perf_counter(), time.process_time()
+
+    def stop(self):
+        if self._name is not None:
+            n = self._name
+            self.wall[n] = self.wall.get(n, 0.0) + time.perf_counter() - self._t
+            self.cpu[n] = self.cpu.get(n, 0.0) + time.process_time() - self._c
+            self._name = None
+
+    def report(self):
+        return {n: dict(wall=round(self.wall[n], 3), cpu=round(self.cpu[n], 3)) for n in self.wall}
 
 
 class BakeResult:
@@ -41,8 +66,11 @@ class Bake:
     def run(self, chunk=16):
         """Yields progress 0..1; self.result holds the BakeResult at the end."""
         t0 = time.perf_counter()
+        ph = self.phases = Phases()
         s, obj = self.settings, self.obj
+        ph.start("rig")
         rig = rig_store.face_rig(obj)
+        ph.start("sample")
         start, end = bake_source.bake_range(obj, self.scene, s["frame_start"], s["frame_end"])
         frames = np.arange(start, end + 1)
         n = len(frames)
@@ -58,6 +86,7 @@ class Bake:
         outputs = set(rig.evaluate(np.zeros(68)))
         parts = bake_parts.collect(obj, n, outputs) if s["parts"] else {}
         basis = s["mode"] == "BASIS"
+        ph.start("shapes")
         if basis:
             rows = bake_basis.plan(values, src["mask"], viseme, expression)
             skin = bake_basis.shapes(rig, neutral, rows, diag, n)
@@ -71,6 +100,7 @@ class Bake:
         rig.evaluate(np.zeros(68))
         for a in range(0, n, chunk):
             b = min(n, a + chunk)
+            ph.start("solve")
             for f in range(a, b):
                 pos = rig.evaluate(values[f], viseme[f], expression[f])
                 if basis:
@@ -79,13 +109,16 @@ class Bake:
                     disp.put(f, pos["skin"])
                 for name, (_, pdisp) in parts.items():
                     pdisp.put(f, pos[name])
+            ph.start("mix_error")
             if basis:
                 e = bake_basis.mix_error(exact[: b - a], neutral, skin, slice(a, b))
                 err_max = max(err_max, e["max"])
                 err_sum += e["sum"]
                 frame_max[a:b] = e["frame_max"]
+            ph.stop()
             yield 0.1 + 0.8 * b / n
 
+        ph.start("svd")
         if basis:
             stats = dict(max_error=err_max, mean_error=err_sum / (n * len(neutral)),
                          bound=None, bound_met=True)
@@ -93,13 +126,14 @@ class Bake:
             skin, stats = bake_exact.svd_keys(disp, bound, s["max_shapes"])
             frame_max = None
         part_keys = bake_parts.keysets(parts, bound, s["max_shapes"])
+        ph.stop()
         yield 0.98
 
         self.result = BakeResult(
             mode=s["mode"], frames=frames, fps=bake_source.scene_fps(self.scene), skin=skin,
             parts=part_keys, diag=diag, stats=stats, frame_max=frame_max,
             tolerance=s["tolerance"], unsupported=_unsupported(rig, values, src["mask"]),
-            compute_seconds=time.perf_counter() - t0)
+            compute_seconds=time.perf_counter() - t0, phases=ph)
         yield 1.0
 
     def run_all(self):
@@ -123,7 +157,9 @@ def finish(obj, result, t0):
     """Write the result (all or nothing), store and return the report."""
     from . import bake_write
 
+    result.phases.start("write")
     shape_keys, fcurves, keys = bake_write.write(obj, result)
+    result.phases.stop()
     d = result.diag or 1.0
     st = result.stats
     rep = dict(
@@ -133,10 +169,12 @@ def finish(obj, result, t0):
         seconds=round(time.perf_counter() - t0, 3),
         max_error=st["max_error"] / d, mean_error=st["mean_error"] / d, head_diagonal=d,
         bound=None if result.mode == "BASIS" else result.tolerance, bound_met=st["bound_met"],
+        tolerance=result.tolerance,
         unsupported_faps={str(k): v for k, v in sorted(result.unsupported.items())},
         parts={name: dict(object=ob.name, shape_keys=len(ks.names),
                           max_error=pst["max_error"] / d, bound_met=pst["bound_met"])
                for name, (ob, ks, pst) in result.parts.items()},
+        phases=result.phases.report(),
     )
     bake_write.store_record(obj, rep)
     return rep

@@ -24,10 +24,10 @@ SLICE_SECONDS = 0.05  # work per timer tick, so the UI stays responsive and Esc 
 class FAPMUSCLE_PG_bake_settings(bpy.types.PropertyGroup):
     mode: EnumProperty(name="Mode", items=MODE_ITEMS, default="BASIS")
     tolerance: FloatProperty(
-        name="Tolerance", default=1e-4, min=1e-7, max=0.1, precision=6, step=0.001,
+        name="Tolerance", default=2e-4, min=1e-7, max=0.1, precision=6, step=0.001,
         description="Exact mode and parts: largest vertex error allowed, as a fraction of the "
                     "head's bounding-box diagonal")
-    max_shapes: IntProperty(name="Max shapes", default=64, min=1, max=512,
+    max_shapes: IntProperty(name="Max shapes", default=128, min=1, max=512,
                             description="Exact mode and parts: at most this many SVD shape keys")
     parts: BoolProperty(name="Parts", default=True,
                         description="Bake the eyeballs, teeth and tongue too (their own keys)")

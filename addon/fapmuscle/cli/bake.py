@@ -21,8 +21,9 @@ def add_arguments(p):
     p.add_argument("--mode", choices=("basis", "exact"), default="basis")
     p.add_argument("--json", metavar="REPORT", help="write the bake report as JSON")
     p.add_argument("--tolerance", type=float, metavar="T", help="exact mode and parts: largest "
-                   "vertex error as a fraction of the head diagonal (default 1e-4)")
-    p.add_argument("--max-shapes", type=int, metavar="K", help="exact mode: at most K shapes")
+                   "vertex error as a fraction of the head diagonal (default 2e-4)")
+    p.add_argument("--max-shapes", type=int, metavar="K",
+                   help="exact mode: at most K shapes (default 128)")
     p.add_argument("--start-frame", type=int, default=1, help="scene frame of the first frame")
     p.add_argument("--fp-file", metavar="FP.json", help="raw face: feature points to use")
     p.add_argument("--forward", metavar="AXIS", type=_axis, help="raw face: the axis it looks along")
