@@ -14,12 +14,12 @@ import bpy
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "addon"))
 sys.path.insert(0, str(ROOT / "sample_scenes"))
-head_obj, fp_json, track_path, out_path, mode = sys.argv[sys.argv.index("--") + 1:][:5]
-failures = []
-if addon_utils.enable("fapmuscle", default_set=True, handle_error=failures.append) is None:
-    cause = f": {failures[-1]}" if failures else ""
-    print(f"FAPMUSCLE-ERROR: the fapmuscle add-on could not be enabled from {ROOT / 'addon'}{cause}")
-    sys.exit(2)
+if __name__ == "__main__":
+    failures = []
+    if addon_utils.enable("fapmuscle", default_set=True, handle_error=failures.append) is None:
+        cause = f": {failures[-1]}" if failures else ""
+        print(f"FAPMUSCLE-ERROR: the fapmuscle add-on could not be enabled from {ROOT / 'addon'}{cause}")
+        sys.exit(2)
 
 import numpy as np  # noqa: E402
 import scene_look  # noqa: E402
@@ -44,7 +44,8 @@ def detection_error(obj, report, exact):
     return errs
 
 
-def main():
+def build(head_obj, fp_json, track_path, out_path, mode="basis"):
+    """The whole scene from the generator's OBJ and exact points; returns the bake report."""
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
     obj, report = rig_face(head_obj)
@@ -69,14 +70,15 @@ def main():
     Path(out_path).parent.mkdir(parents=True, exist_ok=True)
     bpy.ops.wm.save_as_mainfile(filepath=str(Path(out_path).resolve()))
     say(f"saved {out_path}")
-    del summary
+    return dict(rep, summary=summary)
 
 
-try:
-    main()
-except FapmuscleError as exc:
-    print(f"FAPMUSCLE-ERROR: {exc}")
-    sys.exit(2)
-except Exception:
-    traceback.print_exc()
-    sys.exit(1)
+if __name__ == "__main__":
+    try:
+        build(*sys.argv[sys.argv.index("--") + 1:][:5])
+    except FapmuscleError as exc:
+        print(f"FAPMUSCLE-ERROR: {exc}")
+        sys.exit(2)
+    except Exception:
+        traceback.print_exc()
+        sys.exit(1)
