@@ -62,6 +62,9 @@ def test_set_scene_rate_and_range_from_a_start_frame():
     assert len(fc.keyframe_points) == src.frames
     for i in (0, 40, src.frames - 1):
         assert abs(fc.evaluate(10 + i) - src.values[i, 2]) < 1e-3
+    # linear between the frames (a re-bake at sub-frames or another rate interpolates)
+    mid = (src.values[40, 2] + src.values[41, 2]) / 2
+    assert abs(fc.evaluate(10 + 40.5) - mid) < 1e-3
     # the keyed property drives obj.fapmuscle.faps at the frame
     scene.frame_set(10 + 40)
     assert abs(obj.fapmuscle.faps.open_jaw - src.values[40, 2]) < 1e-3

@@ -44,8 +44,10 @@ def write_curve(fcurves, data_path, frames, values, index=0, group="",
     """One F-curve with a key at each (frame, value); returns it."""
     frames = np.asarray(frames, dtype=np.float32)
     values = np.asarray(values, dtype=np.float32)
-    fc = fcurves.new(data_path, index=index, action_group=group) if group else \
-        fcurves.new(data_path, index=index)
+    try:
+        fc = fcurves.new(data_path, index=index, action_group=group)
+    except TypeError:  # a 4.4+ channelbag's fcurves.new() takes no group
+        fc = fcurves.new(data_path, index=index)
     n = len(frames)
     kp = fc.keyframe_points
     kp.add(n)

@@ -88,9 +88,15 @@ def import_track(obj, track, scene, start_frame=1, fps_policy="SET_SCENE", fit_r
     except BaseException:
         bake_fcurves.discard_action(act)
         raise
-    # the track replaces every FAP value: the ones it does not key go back to 0
+    # the track replaces every FAP value: the ones it does not key go back to 0 (with the live
+    # preview paused, or each of the 73 properties would re-evaluate the rig)
+    preview = obj.fapmuscle.preview
+    if preview:
+        obj.fapmuscle.preview = False
     rig_store.clear_faps(obj)
     bake_fcurves.swap_action(obj, act)
+    if preview:
+        obj.fapmuscle.preview = True
     if fps_policy == "SET_SCENE" or fit_range:
         scene.frame_start, scene.frame_end = frames[0], frames[-1]
 
