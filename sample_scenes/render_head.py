@@ -16,7 +16,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from samplehead_blend import import_head  # noqa: E402
 
 # name -> yaw, pitch (degrees), camera target, distance (metres)
-VIEWS = {"front": (0.0, 0.0, (0.0, -0.04, -0.035), 0.62), "three_quarter": (30.0, 4.0, (0.0, -0.04, -0.03), 0.62),
+VIEWS = {"front": (0.0, 0.0, (0.0, -0.04, -0.035), 0.62), "three_quarter": (30.0, 4.0, (0.0, -0.035, -0.02), 0.70),
          "side": (90.0, 0.0, (0.0, -0.04, -0.035), 0.62), "eye": (15.0, 0.0, (0.031, -0.08, 0.0), 0.16),
          "mouth": (20.0, -5.0, (0.0, -0.09, -0.065), 0.2), "nose": (35.0, -15.0, (0.0, -0.1, -0.035), 0.22)}
 
@@ -48,6 +48,8 @@ def setup(size, samples, view):
     scene.cycles.max_bounces = 4
     scene.render.resolution_x = scene.render.resolution_y = size
     scene.render.film_transparent = False
+    scene.render.image_settings.color_mode = "RGB"
+    scene.render.image_settings.compression = 90
     scene.view_settings.view_transform = "Filmic"
     world = bpy.data.worlds.new("world")
     world.use_nodes = True
@@ -64,9 +66,9 @@ def setup(size, samples, view):
                                            math.sin(pitch)))
     look_at(cam, target)
     scene.camera = cam
-    add_light("key", "AREA", (0.40, -0.45, 0.45), 16, 0.35)
-    add_light("fill", "AREA", (-0.6, -0.45, 0.0), 4, 0.8, (0.85, 0.9, 1.0))
-    add_light("rim", "AREA", (-0.3, 0.5, 0.4), 10, 0.3)
+    add_light("key", "AREA", (0.40, -0.45, 0.45), 9, 0.35)
+    add_light("fill", "AREA", (-0.6, -0.45, 0.0), 2.5, 0.8, (0.85, 0.9, 1.0))
+    add_light("rim", "AREA", (-0.3, 0.5, 0.4), 6, 0.3)
 
 
 def main(argv):

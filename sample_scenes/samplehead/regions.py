@@ -15,7 +15,7 @@ def brow_band(a, b, ea):
     """The eyebrow: an arch from above the inner eye corner out past the outer one."""
     u = (np.abs(a) - ea) / (15 * D)  # -1 inner end .. +1 outer end
     centre = 10.3 * D - 2.2 * D * u * u + 0.8 * D * u
-    half = (2.0 - 0.9 * np.abs(u)) * D
+    half = (2.5 - 1.3 * np.abs(u)) * D
     return (np.abs(u) <= 1.05) & (np.abs(b - centre) <= half)
 
 
@@ -43,7 +43,7 @@ def skin_regions(P, lay, verts):
     hu, hl = lip_heights(a, P)
     amc = mouth_corner_alpha(P)
     db = b - P.mouth_beta
-    lips = (aa <= amc * 1.02) & (db <= hu + 0.4 * D) & (db >= -hl - 0.4 * D)
+    lips = (aa <= amc * 1.02) & (db <= hu + 0.2 * D) & (db >= -hl - 0.2 * D)
     reg[on_grid & lips] = LIPS
     # inside the mouth: the lip edges and the cavity's first ring are lips, the rest follows the
     # jaw on the floor and the head on the roof

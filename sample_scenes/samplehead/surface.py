@@ -124,8 +124,8 @@ def lips(a, b, P):
     db = b - P.mouth_beta
     fu = np.clip(db / np.maximum(hu, 1e-9), 0, 1)
     fl = np.clip(-db / np.maximum(hl, 1e-9), 0, 1)
-    up = np.where((db > 0) & (fu < 1), np.sin(np.pi * fu ** 0.8), 0.0) * 0.0033
-    lo = np.where((db < 0) & (fl < 1), np.sin(np.pi * fl ** 0.9), 0.0) * 0.0040
+    up = np.where((db > 0) & (fu < 1), np.sin(np.pi * fu ** 0.8), 0.0) * 0.0040
+    lo = np.where((db < 0) & (fl < 1), np.sin(np.pi * fl ** 0.9), 0.0) * 0.0046
     body = (up + lo) * t * inside ** 0.7
     dimple = -0.0022 * bump(np.abs(a) - amc, db, 3.0 * RAD, 3.5 * RAD)
     return body + dimple
@@ -138,7 +138,7 @@ def lip_heights(a, P):
     x = np.clip(np.abs(a) / amc, 0, 1)
     inside = np.sqrt(np.clip(1 - x * x, 0, 1))
     t = P.lip_thickness
-    hu = (4.0 + 0.9 * np.exp(-((np.abs(a) - CUPID_ALPHA) / (2.5 * RAD)) ** 2)) * RAD * t * inside ** 1.1
+    hu = (4.2 + 0.7 * np.exp(-((np.abs(a) - CUPID_ALPHA) / (4.0 * RAD)) ** 2)) * RAD * t * inside ** 1.1
     hl = 5.2 * RAD * t * inside ** 0.9
     return hu, hl
 
