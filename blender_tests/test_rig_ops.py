@@ -242,3 +242,24 @@ def test_settings_from_another_core_version_still_load():
         obj.fapmuscle.solver_json = json.dumps(stored)
         assert rig_store.rig_settings(obj).max_iterations == 3
         rig_store.face_rig(obj)
+
+
+def test_regions_are_vertex_groups_to_paint():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
+        face = rig_store.face_rig(obj)
+        groups = {g.name for g in obj.vertex_groups}
+        assert {"FAP lips", "FAP nose", "FAP jaw"} <= groups, groups
+        derived = np.asarray(face.regions)
+        assert np.array_equal(rig_store.region_weights(obj), derived)
+        lip = int(np.nonzero(derived == list(_core.REGIONS).index("lips"))[0][0])
+        obj.vertex_groups["FAP cheeks"].add([lip], 1.0, "REPLACE")  # paint it
+        obj.vertex_groups["FAP lips"].add([lip], 0.2, "REPLACE")
+        ok(bpy.ops.fapmuscle.build_rig(), "rebuild")
+        again = np.asarray(rig_store.face_rig(obj).regions)
+        assert again[lip] == list(_core.REGIONS).index("cheeks")
+        assert np.sum(again != derived) == 1
+        ok(bpy.ops.fapmuscle.build_rig(reset_regions=True), "rebuild, reset regions")
+        assert np.array_equal(rig_store.region_weights(obj), derived)

@@ -7,5 +7,6 @@ PYBIND11_MODULE(_core, m) {
   fapmuscle::bind::bind_table(m);
   fapmuscle::bind::bind_fap(m);
   fapmuscle::bind::bind_rig(m);
+  fapmuscle::bind::bind_rig_regions(m);
   fapmuscle::bind::bind_bake(m);
 }
