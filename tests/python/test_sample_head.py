@@ -302,3 +302,13 @@ def test_fp_json(tmp_path):
     assert doc["feature_points"]["9.3"]["vertex"] == h.feature_points["9.3"]["vertex"]
     assert set(doc["parts"]) == set(h.parts)
     assert doc["parts"]["eyeball_l"]["radius"] == h.part_info["eyeball_l"]["radius"]
+
+
+def test_fapu_from_the_feature_points(core):
+    h = head_at(20000)
+    pts = {k: tuple(v["co"]) for k, v in h.feature_points.items()}
+    fapu = core.fapu_from_points(pts)
+    # one unit is 1/1024 of: eye separation ~63 mm, mouth width ~50 mm, eye-nose, mouth-nose, iris
+    assert 0.055 / 1024 < fapu["ES"] < 0.072 / 1024
+    assert 0.042 / 1024 < fapu["MW"] < 0.058 / 1024
+    assert fapu["ENS"] > 0 and fapu["MNS"] > 0 and fapu["IRISD"] > 0
