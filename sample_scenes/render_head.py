@@ -3,6 +3,9 @@ has no OpenImageDenoise) to a PNG.
 
     blender -b --factory-startup --python-exit-code 1 --python render_head.py -- HEAD.obj OUT.png \
         [SIZE] [SAMPLES] [VIEW]      # VIEW: front (default), three_quarter, side, eye, mouth, nose
+
+docs/images/sample_head.png is `bin/fapmuscle sample-head --vertices 60000 --out /tmp/head.obj`
+rendered with `-- /tmp/head.obj docs/images/sample_head.png 640 64 three_quarter`.
 """
 
 import math
