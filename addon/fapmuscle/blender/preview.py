@@ -24,6 +24,9 @@ def update(obj):
     (this runs inside property callbacks and frame handlers)."""
     if not rig_store.is_rigged(obj) or not obj.fapmuscle.preview or obj.name_full in _busy:
         return False
+    if obj.mode == "EDIT":  # Edit Mode holds its own copy of the shape keys
+        _last_error[obj.name_full] = "leave Edit Mode to see the FAP preview"
+        return False
     _busy.add(obj.name_full)
     try:
         evaluate(obj)
