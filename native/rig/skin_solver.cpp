@@ -114,6 +114,14 @@ struct SkinSolver::Impl {
   std::vector<int> coupling_start, coupling_vertex;
   std::vector<double> coupling_value;
   skin::Ldlt3 factor;
+  // The solve works on a compact copy y of the positions: the free vertices in system order, then
+  // the fixed vertices the active terms touch. Terms below use compact indices (< nf: free).
+  std::vector<int> compact_vertex;  // compact index -> vertex
+  std::vector<Spring> compact_springs;
+  std::vector<Bend> compact_bends;
+  // K (free by free, symmetric, row-compressed) for the residual test, and 1 / diag(K).
+  std::vector<int> k_start, k_index;
+  std::vector<double> k_value, k_diag_inv;
   int max_iterations = 10;
   double tolerance = 1e-4;
 
@@ -126,6 +134,7 @@ struct SkinSolver::Impl {
                        const std::vector<int>& pinned, const SkinSettings& settings);
   void order_free_vertices(const SkinMesh& mesh);
   void assemble_and_factor();
+  void build_compact_terms();
   double active_energy(const Eigen::Ref<const MatX3>& target,
                        const Eigen::Ref<const MatX3>& x) const;
 };
@@ -155,6 +164,7 @@ void SkinSolver::Impl::build(const SkinMesh& mesh, const Eigen::VectorXi& region
   choose_free_set(mesh, weight, pinned, settings);
   order_free_vertices(mesh);
   assemble_and_factor();
+  build_compact_terms();
 }
 
 // Stretch springs on edges, diagonal springs on quads, bend terms on threads. A term's constants
@@ -330,6 +340,35 @@ void SkinSolver::Impl::assemble_and_factor() {
   Eigen::SparseMatrix<double> k(nf, nf);
   k.setFromTriplets(inner.begin(), inner.end());
   factor = skin::Ldlt3(k, /*amd=*/false);
+  // k is symmetric, so its compressed columns are its rows.
+  k_start.assign(k.outerIndexPtr(), k.outerIndexPtr() + nf + 1);
+  k_index.assign(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
+  k_value.assign(k.valuePtr(), k.valuePtr() + k.nonZeros());
+  k_diag_inv.resize(nf);
+  for (int i = 0; i < nf; ++i) k_diag_inv[i] = 1.0 / k.coeff(i, i);
+}
+
+void SkinSolver::Impl::build_compact_terms() {
+  std::vector<int> compact(n, -1);
+  compact_vertex = free_vertices;
+  for (size_t i = 0; i < compact_vertex.size(); ++i)
+    compact[compact_vertex[i]] = static_cast<int>(i);
+  auto index = [&](int v) {
+    if (compact[v] < 0) {
+      compact[v] = static_cast<int>(compact_vertex.size());
+      compact_vertex.push_back(v);
+    }
+    return compact[v];
+  };
+  compact_springs.assign(springs.begin(), springs.begin() + active_springs);
+  for (Spring& c : compact_springs) c.a = index(c.a), c.b = index(c.b);
+  compact_bends.assign(bends.begin(), bends.begin() + active_bends);
+  for (Bend& c : compact_bends) c.a = index(c.a), c.b = index(c.b), c.c = index(c.c);
+  // Visit terms in system order: neighbouring terms then touch neighbouring memory.
+  std::sort(compact_springs.begin(), compact_springs.end(),
+            [](const Spring& p, const Spring& q) { return p.a < q.a; });
+  std::sort(compact_bends.begin(), compact_bends.end(),
+            [](const Bend& p, const Bend& q) { return p.b < q.b; });
 }
 
 double SkinSolver::Impl::active_energy(const Eigen::Ref<const MatX3>& target,
@@ -388,9 +427,17 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
     report.energy = m.active_energy(target, x);
     return report;
   }
+  const int nc = static_cast<int>(m.compact_vertex.size());
   ws.rhs.resize(3 * nf);
   ws.base.resize(3 * nf);
   ws.scratch.resize(3 * nf);
+  ws.y.resize(3 * nc);
+  double* y = ws.y.data();
+  for (int c = 0; c < nc; ++c) {
+    const int v = m.compact_vertex[c];
+    const Vec3 p = c < nf ? Vec3(x.row(v).transpose()) : Vec3(target.row(v).transpose());
+    y[3 * c] = p[0], y[3 * c + 1] = p[1], y[3 * c + 2] = p[2];
+  }
 
   // Constant part of the right-hand side: data pull M t minus the coupling to fixed vertices.
   for (int fi = 0; fi < nf; ++fi) {
@@ -402,38 +449,51 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   }
 
   double* rhs = ws.rhs.data();
-  auto scatter = [&](int v, const Vec3& q) {
-    const int fi = m.free_index[v];
-    if (fi < 0) return;
-    rhs[3 * fi] += q[0], rhs[3 * fi + 1] += q[1], rhs[3 * fi + 2] += q[2];
+  auto at = [y](int c) { return Eigen::Map<const Vec3>(y + 3 * c); };
+  auto scatter = [rhs, nf](int c, const Vec3& q) {
+    if (c >= nf) return;
+    rhs[3 * c] += q[0], rhs[3 * c + 1] += q[1], rhs[3 * c + 2] += q[2];
   };
-  const double step_limit = m.tolerance * m.diagonal;
-  for (int it = 1; it <= m.max_iterations; ++it) {
+  const double limit2 = std::pow(m.tolerance * m.diagonal, 2);
+  for (;;) {
     // Local step: each term's projection, scattered as w A^T q.
     std::copy(ws.base.begin(), ws.base.end(), ws.rhs.begin());
-    for (size_t k = 0; k < m.active_springs; ++k) {
-      const Spring& s = m.springs[k];
-      const Vec3 q = s.w * skin::project_to_length(x.row(s.a) - x.row(s.b), s.r, s.dir);
+    for (const Spring& s : m.compact_springs) {
+      const Vec3 q = s.w * skin::project_to_length(at(s.a) - at(s.b), s.r, s.dir);
       scatter(s.a, q), scatter(s.b, -q);
     }
-    for (size_t k = 0; k < m.active_bends; ++k) {
-      const Bend& b = m.bends[k];
-      const Vec3 d = x.row(b.a) - 2.0 * x.row(b.b) + x.row(b.c);
-      const Vec3 q = b.w * skin::project_to_length(d, b.r, b.dir);
+    for (const Bend& b : m.compact_bends) {
+      const Vec3 q = b.w * skin::project_to_length(at(b.a) - 2.0 * at(b.b) + at(b.c), b.r, b.dir);
       scatter(b.a, q), scatter(b.b, -2.0 * q), scatter(b.c, q);
     }
+    // Converged already? rhs - K y is minus the energy gradient; the Jacobi step it implies is
+    // a cheap stand-in for the step a global solve would take (it saves the confirming solve).
+    double jacobi2 = 0;
+    for (int i = 0; i < nf; ++i) {
+      double r0 = rhs[3 * i], r1 = rhs[3 * i + 1], r2 = rhs[3 * i + 2];
+      for (int k = m.k_start[i]; k < m.k_start[i + 1]; ++k) {
+        const double* yj = y + 3 * m.k_index[k];
+        const double kv = m.k_value[k];
+        r0 -= kv * yj[0], r1 -= kv * yj[1], r2 -= kv * yj[2];
+      }
+      jacobi2 =
+          std::max(jacobi2, (r0 * r0 + r1 * r1 + r2 * r2) * m.k_diag_inv[i] * m.k_diag_inv[i]);
+    }
+    if (jacobi2 <= limit2) break;
+
     // Global step.
     m.factor.solve_in_place(rhs, ws.scratch.data());
-    double step = 0;
-    for (int fi = 0; fi < nf; ++fi) {
-      auto row = x.row(m.free_vertices[fi]);
-      const Vec3 next(rhs[3 * fi], rhs[3 * fi + 1], rhs[3 * fi + 2]);
-      step = std::max(step, (next - row.transpose()).squaredNorm());
-      row = next.transpose();
+    double step2 = 0;
+    for (int i = 0; i < 3 * nf; i += 3) {
+      const double d0 = rhs[i] - y[i], d1 = rhs[i + 1] - y[i + 1], d2 = rhs[i + 2] - y[i + 2];
+      step2 = std::max(step2, d0 * d0 + d1 * d1 + d2 * d2);
     }
-    report.iterations = it;
-    if (std::sqrt(step) <= step_limit) break;
+    std::copy(rhs, rhs + 3 * nf, y);
+    ++report.iterations;
+    if (step2 <= limit2 || report.iterations >= m.max_iterations) break;
   }
+  for (int fi = 0; fi < nf; ++fi)
+    x.row(m.free_vertices[fi]) << y[3 * fi], y[3 * fi + 1], y[3 * fi + 2];
   report.energy = m.active_energy(target, x);
   return report;
 }

@@ -24,7 +24,10 @@ struct SkinSettings {
   std::array<RegionSkin, kNumRegions> regions{};
   double data_weight = 1.0;  ///< pull of a muscle-driven vertex toward its muscle target
   int max_iterations = 10;   ///< local/global iterations per frame
-  double tolerance = 1e-4;   ///< stop when the largest step / mesh scale falls below this
+  /// Stop when the largest vertex step / mesh scale (rest bounding-box diagonal) falls below
+  /// this: the step of the last global solve, or, checked before each solve, the step a Jacobi
+  /// sweep would take from the current gradient (a frame that is already converged costs no solve).
+  double tolerance = 1e-4;
   /// Free-set restriction (the main speed win on big meshes). 0: every vertex that is not pinned
   /// is solved. > 0: only vertices within this surface distance (x the rest bounding-box
   /// diagonal) of a vertex with weight > 0 are solved; the others are held at their target, like
@@ -39,7 +42,7 @@ struct SkinMesh {
 };
 
 struct SolveReport {
-  int iterations = 0;
+  int iterations = 0;   ///< global solves done (0: the warm start was already converged)
   double energy = 0.0;  ///< final skin energy (eq. 4-6 summed, weighted)
 };
 
@@ -74,7 +77,7 @@ class SkinSolver {
 
   /// Scratch buffers for solve(): keep one per thread to make repeated solves allocation-free.
   struct Workspace {
-    std::vector<double> rhs, base, scratch;
+    std::vector<double> rhs, base, scratch, y;
   };
   SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x,
                     Workspace& workspace) const;

@@ -88,7 +88,7 @@ TEST(SkinSolver, RestIsAZeroEnergyFixedPoint) {
   EXPECT_LT(g.cwiseAbs().maxCoeff(), 1e-12);
   MatX3 x = s.mesh.rest;
   const SolveReport r = solver.solve(s.mesh.rest, x);
-  EXPECT_EQ(r.iterations, 1);
+  EXPECT_EQ(r.iterations, 0);  // converged before any solve
   EXPECT_LT((x - s.mesh.rest).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT(r.energy, 1e-20);
 }
@@ -294,7 +294,7 @@ TEST(SkinSolver, CanonicalFaceModelSolves) {
   MatX3 target = face.rest, x = face.rest;
   for (int v = 0; v < n; v += 17) target.row(v) += Eigen::RowVector3d(0, -0.3, 0);
   const SolveReport r = solver.solve(target, x);
-  EXPECT_GT(r.iterations, 1);
+  EXPECT_GE(r.iterations, 1);
   EXPECT_TRUE(x.allFinite());
   EXPECT_LT(r.energy, solver.energy(target, face.rest));
 }
