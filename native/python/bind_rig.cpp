@@ -137,17 +137,17 @@ struct Field {
   bool RigSettings::*b = nullptr;
 };
 const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
-                         {"free_weight", &RigSettings::free_weight},
                          {"max_iterations", nullptr, &RigSettings::max_iterations},
                          {"tolerance", &RigSettings::tolerance},
                          {"free_radius", &RigSettings::free_radius},
                          {"skin_solve", nullptr, nullptr, &RigSettings::skin_solve}};
 
-#define FM_MUSCLE_FIELDS(X)                                                            \
-  X(zone_angle)                                                                        \
-  X(lever)                                                                             \
-  X(spread) X(lip_radius) X(chin_radius) X(brow_radius) X(cheek_radius) X(nose_radius) \
-      X(ear_radius) X(midline_band)
+#define FM_MUSCLE_FIELDS(X)                                                                \
+  X(zone_angle)                                                                            \
+  X(lever)                                                                                 \
+  X(spread)                                                                                \
+  X(lip_radius) X(chin_radius) X(brow_radius) X(cheek_radius) X(nose_radius) X(ear_radius) \
+      X(midline_band)
 #define FM_DPA_FIELDS(X) X(jaw_cheek_falloff) X(jaw_neck_falloff) X(eyelid_reach) X(neck_falloff)
 
 py::dict settings_to_dict(const RigSettings& s) {
@@ -373,7 +373,6 @@ void bind_rig(py::module_& m) {
       .def_readwrite("dpa", &RigSettings::dpa)
       .def_readwrite("data_weight", &RigSettings::data_weight,
                      "pull of muscle-driven skin toward the muscles' target")
-      .def_readwrite("free_weight", &RigSettings::free_weight)
       .def_readwrite("max_iterations", &RigSettings::max_iterations)
       .def_readwrite("tolerance", &RigSettings::tolerance)
       .def_readwrite("free_radius", &RigSettings::free_radius,

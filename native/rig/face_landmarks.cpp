@@ -31,7 +31,7 @@ FaceLandmarks::FaceLandmarks(std::map<std::string, FeaturePoint> points)
   // Midline: the points on the symmetry plane, else halfway between symmetric pairs.
   double sum = 0;
   int n = 0;
-  for (const char* id : {"2.1", "2.2", "2.3", "2.10", "8.1", "8.2", "9.15", "9.3", "2.11"})
+  for (const char* id : {"2.1", "2.2", "2.3", "2.10", "8.1", "8.2", "9.15", "9.3"})
     if (has(id)) sum += at(id).co.x(), ++n;
   if (n == 0)
     for (auto pair : {std::pair{"3.5", "3.6"}, std::pair{"8.3", "8.4"}, std::pair{"2.4", "2.5"}})

@@ -175,6 +175,7 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
   base_ = rest_;
   target_ = rest_;
   x_ = rest_;
+  prev_target_ = rest_;
   skin_out_ = rest_;
   for (const RigPart& p : parts_) part_out_.push_back(p.rest);
   build_solver();
@@ -218,9 +219,9 @@ void FaceRig::build_solver() {
     add_set(e.upper(), Vec3(0, 0, -1));
     add_set(e.lower(), Vec3(0, 0, 1));
   }
-  const Eigen::VectorXd weight = settings_.data_weight * reach;
+  // The solver scales these by data_weight; skin beyond free_radius of driven skin is held.
   const std::vector<Thread> threads = virtual_threads(*topology_, rest_, direction);
-  solver_ = std::make_unique<SkinSolver>(SkinMesh{rest_, polys_}, region_, weight, pinned_, threads,
+  solver_ = std::make_unique<SkinSolver>(SkinMesh{rest_, polys_}, region_, reach, pinned_, threads,
                                          settings_.skin_settings());
 }
 
@@ -247,6 +248,7 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
 
   if (!any) {  // the neutral face, exactly
     x_ = rest_;
+    prev_target_ = rest_;
     skin_out_ = rest_;
     for (size_t i = 0; i < parts_.size(); ++i) part_out_[i] = parts_[i].rest;
     report_ = SolveReport{};
@@ -275,7 +277,30 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
     }
   }
 
-  if (solver_) {
+  bool skin_moves = jaw_.ok() && (f[2] != 0 || f[13] != 0 || f[14] != 0);
+  for (int fap : {19, 20, 21, 22}) skin_moves = skin_moves || f[fap - 1] != 0;
+  for (const FapField& field : fields_) skin_moves = skin_moves || f[field.fap - 1] != 0;
+  if (!skin_moves) {  // only eyes, tongue or head: the skin stays exactly neutral
+    x_ = rest_;
+    prev_target_ = rest_;
+    report_ = SolveReport{};
+  } else if (solver_) {
+    // Warm start: when this frame is near the previous one (its targets moved by less than a
+    // quarter of the previous frame's own motion, as between frames of a track), start from the
+    // previous solution moved by how the targets moved; after a jump, start from the targets, so
+    // that a pose does not carry the previous pose's skin correction.
+    double step = 0, motion = 0;
+    const double* tp = prev_target_.data();
+    const double* r0 = rest_.data();
+    for (Eigen::Index i = 0; i < target_.size(); ++i) {
+      step = std::max(step, std::abs(t[i] - tp[i]));
+      motion = std::max(motion, std::abs(tp[i] - r0[i]));
+    }
+    if (step <= 0.25 * motion)
+      x_ += target_ - prev_target_;
+    else
+      x_ = target_;
+    prev_target_ = target_;
     report_ = solver_->solve(target_, x_);
   } else {
     x_ = target_;

@@ -114,7 +114,7 @@ class FaceRig {
   bool solver_dirty_ = true;
 
   // Per-frame buffers (no allocation while evaluating).
-  MatX3 base_, target_, x_, skin_out_;
+  MatX3 base_, target_, prev_target_, x_, skin_out_;
   std::vector<MatX3> part_out_;
   SolveReport report_;
   std::mutex mutex_;

@@ -52,7 +52,6 @@ void RigSettings::validate() const {
         "dpa falloffs must be > 0");
   check(dpa.eyelid_reach > 1, "dpa.eyelid_reach must be > 1");
   check(data_weight > 0 && std::isfinite(data_weight), "data_weight must be > 0");
-  check(free_weight >= 0 && std::isfinite(free_weight), "free_weight must be >= 0");
   check(max_iterations >= 1, "max_iterations must be >= 1");
   check(tolerance > 0, "tolerance must be > 0");
   check(free_radius >= 0 && std::isfinite(free_radius), "free_radius must be >= 0");

@@ -49,15 +49,15 @@ struct RigSettings {
   std::array<RegionSettings, kNumRegions> regions{};
   MuscleSettings muscles;
   DpaSettings dpa;
-  /// Skin solve (eq. 4-6). data_weight: pull of muscle-driven skin toward the muscles' target;
-  /// free_weight: the (small) pull of skin no muscle reaches toward its DPA position.
-  double data_weight = 1.0;
-  double free_weight = 0.05;
+  /// Skin solve (eq. 4-6). data_weight: pull of skin a muscle or the DPA drives toward that
+  /// target (x its reach, 0..1), relative to one stretch spring of its edges. High values follow
+  /// the muscles closely and converge in a few iterations; low values let the skin energy smooth.
+  double data_weight = 100.0;
   int max_iterations = 10;
   double tolerance = 1e-4;
   /// Solve only skin within this surface distance (x the mesh's bounding-box diagonal) of skin a
   /// muscle or DPA drives; farther skin is held at its DPA position. 0: solve every vertex.
-  double free_radius = 0.1;
+  double free_radius = 0.01;
   bool skin_solve = true;  ///< false: muscle + DPA targets as they are, no energy minimisation
 
   /// Region index by name; throws std::invalid_argument naming the unknown region.
