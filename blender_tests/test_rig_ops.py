@@ -178,6 +178,12 @@ def test_cli_rig_report():
         assert report["feature_points"]["9.3"]["vertex"] == exact["vertex"]
         assert np.allclose(report["feature_points"]["9.3"]["co"], exact["co"], atol=1e-5)
         assert out.exists()
+        proc = _cli("rig", obj_path, "--out", out, "--json", rep, "--forward", "-Y")  # detect
+        assert proc.returncode == 0, proc.stderr + proc.stdout
+        report = json.loads(rep.read_text())
+        assert report["forward"] == "-Y" and len(report["feature_points"]) > 30
+        assert set(report["confidence"]) == set(report["feature_points"])
+        assert report["parts"]["eyeball_l"] == "eyeball_l", report["parts"]
         proc = _cli("rig", Path(tmp) / "missing.obj", "--out", out)
         assert proc.returncode == 2 and "missing.obj" in proc.stderr, proc.stderr
 

@@ -2,6 +2,7 @@
 
 FACE is .obj, .ply, .glb/.gltf, .fbx or .blend, imported with Blender's own importers."""
 
+import re
 from pathlib import Path
 
 from ..errors import FapmuscleError
@@ -12,6 +13,10 @@ AXES = ("-Y", "+Y", "-X", "+X", "-Z", "+Z")
 
 
 def add_arguments(p):
+    # `--forward -Y` as the usage shows it: argparse takes "-Y" for an option unless it looks
+    # like a negative number, so let the axis names look like one (the parser has no options
+    # that do, so they become values)
+    p._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+|[XYZxyz])$")
     p.add_argument("face", metavar="FACE", help="the face mesh (" + " ".join(FORMATS) + ")")
     p.add_argument("--out", required=True, metavar="RIG.blend", help="the rigged scene to write")
     p.add_argument("--json", metavar="REPORT", help="write a JSON report: vertices, "
