@@ -292,7 +292,7 @@ def _parts(P, skin, lay, n):
     zm = skin[[lay.ids[r, c] for c in lay.corner_cols], 2].mean()
     ym = skin[lay.lower_ids[len(lay.lower_ids) // 2], 1]
     front = ym + 0.0085
-    v, p, a = parts.teeth_row(n_teeth, front, 0.0235, 0.024, zm + 0.011, zm - 0.0012, True)
+    v, p, a = parts.teeth_row(n_teeth, front, 0.0235, 0.024, zm + 0.0095, zm - 0.0012, True)
     pv["teeth_upper"], pp["teeth_upper"] = shape_warp(v, P), p
     info["teeth_upper"] = {"midline_top": a["outer_top"], "midline_bottom": a["outer_bottom"]}
     anchors["9.8"], anchors["9.10"] = ("teeth_upper", a["outer_top"]), ("teeth_upper", a["outer_bottom"])
@@ -300,7 +300,7 @@ def _parts(P, skin, lay, n):
     pv["teeth_lower"], pp["teeth_lower"] = shape_warp(v, P), p
     info["teeth_lower"] = {"midline_top": a["outer_top"], "midline_bottom": a["outer_bottom"]}
     anchors["9.11"], anchors["9.9"] = ("teeth_lower", a["outer_top"]), ("teeth_lower", a["outer_bottom"])
-    v, p, a = parts.tongue([0.0, front + 0.036, zm - 0.0105], (0.018, 0.027, 0.0068), n_tongue)
+    v, p, a = parts.tongue([0.0, front + 0.031, zm - 0.0105], (0.018, 0.021, 0.0068), n_tongue)
     pv["tongue"], pp["tongue"] = shape_warp(v, P), p
     info["tongue"] = {"tip": a["tip"], "body": a["body"], "left": a["left"], "right": a["right"]}
     for fp, key in (("6.1", "tip"), ("6.2", "body"), ("6.3", "left"), ("6.4", "right")):

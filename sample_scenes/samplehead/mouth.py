@@ -9,7 +9,7 @@ import numpy as np
 
 from .interp import pchip
 
-DEPTH = 0.058
+DEPTH = 0.062
 TAU = [0.0, 0.06, 0.12, 0.35, 0.8, 1.0]
 HALF_HEIGHT = [0.0, 0.009, 0.014, 0.019, 0.016, 0.006]
 TAU_W = [0.0, 0.1, 0.4, 0.8, 1.0]
@@ -17,7 +17,7 @@ HALF_WIDTH_ADD = [0.0, 0.0025, 0.0065, 0.0015, -0.0125]
 
 
 def ring_taus(spacing):
-    k = max(3, int(round(DEPTH * 1.25 / spacing)))
+    k = max(4, int(round(DEPTH * 1.25 / spacing)))
     return (np.arange(1, k + 1) / k) ** 1.5
 
 
@@ -31,7 +31,7 @@ def cavity_rings(front, sign, taus, half_width):
     for t in taus:
         w = half_width + pchip(TAU_W, HALF_WIDTH_ADD, t)
         h = pchip(TAU, HALF_HEIGHT, t)
-        zc = zm - 0.006 * min(1.0, t / 0.4)
+        zc = zm - 0.004 * min(1.0, t / 0.4)
         p = np.empty_like(front)
         p[:, 0] = xi * w
         p[:, 1] = y0 + DEPTH * t

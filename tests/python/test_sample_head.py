@@ -5,8 +5,8 @@ import json
 
 import numpy as np
 import pytest
-from test_sample_head_checks import (boundary_loops, components, edges, euler_characteristic, point_in_polygon,
-                                single_fans)
+from test_sample_head_checks import (boundary_loops, components, crossings_along_y, edges, euler_characteristic,
+                                      point_in_polygon, single_fans)
 
 from samplehead import REGION_NAMES, generate, write_fp_json, write_obj
 
@@ -312,3 +312,14 @@ def test_fapu_from_the_feature_points(core):
     assert 0.055 / 1024 < fapu["ES"] < 0.072 / 1024
     assert 0.042 / 1024 < fapu["MW"] < 0.058 / 1024
     assert fapu["ENS"] > 0 and fapu["MNS"] > 0 and fapu["IRISD"] > 0
+
+
+@pytest.mark.parametrize("n", [3000, 20000])
+def test_teeth_and_tongue_are_in_the_mouth_not_in_the_flesh(n):
+    # a ray toward the back of the head from a point in the mouth crosses the skin an even number
+    # of times (cavity wall in, back of the head out); from inside the flesh, an odd number.
+    # (At about 1k vertices the coarse cavity can clip the tongue's back by a millimetre.)
+    h = head_at(n)
+    for name in ("teeth_upper", "teeth_lower", "tongue"):
+        c = crossings_along_y(h.parts[name][0], h.skin_vertices, h.skin_polygons)
+        assert not np.any(c % 2), f"{name}: {np.count_nonzero(c % 2)} vertices inside the flesh"

@@ -124,3 +124,29 @@ def point_in_polygon(pt, poly):
         if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
             inside = not inside
     return inside
+
+
+def crossings_along_y(points, verts, polys):
+    """How many times a ray from each point toward +Y crosses the surface (quads split in two).
+    Even: the point is in open space (outside the head or in the mouth); odd: inside the flesh."""
+    tris = []
+    for p in polys:
+        for k in range(1, len(p) - 1):
+            tris.append((p[0], p[k], p[k + 1]))
+    t = np.array(tris)
+    a, b, c = verts[t[:, 0]], verts[t[:, 1]], verts[t[:, 2]]
+    # project onto the x-z plane: a point crosses a triangle if it is inside its projection and
+    # the triangle is behind it (larger y) at that spot
+    out = np.zeros(len(points), np.int64)
+    # nudge off the grid's exact lines (the midline) so no ray runs along an edge
+    for i, q in enumerate(np.asarray(points) + [1.37e-6, 0.0, 0.91e-6]):
+        d0, d1, d2 = a[:, [0, 2]] - q[[0, 2]], b[:, [0, 2]] - q[[0, 2]], c[:, [0, 2]] - q[[0, 2]]
+        w0 = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        w1 = d2[:, 0] * d0[:, 1] - d2[:, 1] * d0[:, 0]
+        w2 = d0[:, 0] * d1[:, 1] - d0[:, 1] * d1[:, 0]
+        inside = ((w0 > 0) & (w1 > 0) & (w2 > 0)) | ((w0 < 0) & (w1 < 0) & (w2 < 0))
+        s = w0 + w1 + w2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            y = (w0 * a[:, 1] + w1 * b[:, 1] + w2 * c[:, 1]) / s
+        out[i] = int(np.count_nonzero(inside & (y > q[1])))
+    return out
