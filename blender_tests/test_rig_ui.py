@@ -105,3 +105,15 @@ def test_overlay_geometry_and_no_handlers_in_background():
         pts = overlay.point_positions(obj)
         exact = head.feature_points["9.3"]["co"]
         assert np.allclose(tuple(pts["9.3"][0]), exact, atol=1e-5)
+
+
+def test_addon_disables_and_enables_cleanly():
+    import addon_utils
+
+    from fapmuscle.blender import preview
+
+    addon_utils.disable("fapmuscle", default_set=True, handle_error=None)
+    assert not hasattr(bpy.types.Object, "fapmuscle")
+    assert preview._frame_changed not in bpy.app.handlers.frame_change_post
+    assert addon_utils.enable("fapmuscle", default_set=True, handle_error=None) is not None
+    assert hasattr(bpy.types.Object, "fapmuscle") and hasattr(bpy.ops.fapmuscle, "build_rig")

@@ -1,7 +1,8 @@
 """The rig's data, stored in the .blend on the face object as `obj.fapmuscle` (FAPMUSCLE_PG_rig).
 
 Coordinates stored here are in the face object's LOCAL mesh space (they follow the object when it
-moves); muscles are in the rig's face axes (see rig_store.face_matrix). `obj.fapmuscle.faps` holds
+moves); muscles are in the rig's face axes: rig_matrix maps local coordinates there, fixed when the
+face's orientation is set (see rig_store.face_matrix), so moving the object later changes nothing. `obj.fapmuscle.faps` holds
 one animatable FloatProperty per low-level FAP, generated from _core.fap_table() so the table is
 read, not retyped: keyframe `fapmuscle.faps.open_jaw` on the object to animate FAP 3."""
 
