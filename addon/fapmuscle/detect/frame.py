@@ -107,19 +107,19 @@ def _up_votes(surf, n, d, width, tip, f, up0, prof):
     for a in eyes:
         for b in eyes:
             if a["side"] > 0 > b["side"] and abs(a["side"] + b["side"]) < 0.05:
-                votes.append((3.0, np.sign(rel(0.5 * (a["c"] + b["c"])))))
+                votes.append((3.0, np.sign(rel(0.5 * (a["c"] + b["c"]))), "eye openings"))
     # a mouth: a loop across the plane, in front, close to the nose: it lies below the tip
     for s in stats:
         if s is outer or abs(s["side"]) > 0.05 or s["span"] < 0.15:
             continue
         if float((s["c"] - tip) @ f) > -0.4 * width and abs(rel(s["c"])) < 0.45:
-            votes.append((2.0, -np.sign(rel(s["c"]))))
+            votes.append((2.0, -np.sign(rel(s["c"])), "mouth opening"))
     # a neck/back opening well away from the centre lies below
     if outer is not None and outer["perimeter"] > 0.5:
         cen = (surf.V * surf.areas[:, None]).sum(0) / surf.areas.sum()
         off = float((outer["c"] - cen) @ up0) / width
         if abs(off) > 0.25:
-            votes.append((1.5, -np.sign(off)))
+            votes.append((1.5, -np.sign(off), "neck opening"))
     # nose profile: long gentle dorsum above the tip, short steep underside below
     along = (prof - tip) @ up0 / width
     depth = (tip - prof) @ f / width
@@ -129,8 +129,11 @@ def _up_votes(surf, n, d, width, tip, f, up0, prof):
         slope_up = np.median(depth[ups] / along[ups])
         slope_dn = np.median(depth[dns] / -along[dns])
         if max(slope_up, slope_dn) > 0 and abs(slope_up - slope_dn) > 0.15 * max(slope_up, slope_dn):
-            votes.append((1.0, 1.0 if slope_up < slope_dn else -1.0))
-    # eye sockets: the deepest pits off the midline in front lie above the nose tip
+            votes.append((0.75, 1.0 if slope_up < slope_dn else -1.0, "nose profile"))
+    # eye sockets (when there are no eye openings): the deepest pits off the midline in
+    # front lie above the nose tip
+    if any(v[2] == "eye openings" for v in votes):
+        return _tally(votes)
     front = surf.used & (((surf.V - tip) @ f) > -0.45 * width)
     side = np.abs(surf.V @ n - d) / width
     cand = np.flatnonzero(front & (side > 0.1) & (side < 0.4))
@@ -141,10 +144,14 @@ def _up_votes(surf, n, d, width, tip, f, up0, prof):
         pits = cand[np.argsort(conv)[: max(4, len(cand) // 20)]]
         h = np.median((surf.V[pits] - tip) @ up0) / width
         if abs(h) > 0.05:
-            votes.append((1.5, np.sign(h)))
-    score = sum(w * s for w, s in votes)
-    total = sum(w for w, _ in votes)
-    return score, total
+            votes.append((1.5, np.sign(h), "eye sockets"))
+    return _tally(votes)
+
+
+def _tally(votes):
+    score = sum(w * s for w, s, _ in votes)
+    total = sum(w for w, _, _ in votes)
+    return score, total, votes
 
 
 def _forward_guess(V, w, n, tip, tip_n):
@@ -203,7 +210,7 @@ def frame_of(surf, forward=None):
     tip, tip_n, prominence, prof, _ = _nose_tip(surf, n, d, width)
     f = _forward_guess(V, surf.areas[surf.used], n, tip, tip_n)
     up0 = np.cross(n, f)
-    score, total = _up_votes(surf, n, d, width, tip, f, up0, prof)
+    score, total, votes = _up_votes(surf, n, d, width, tip, f, up0, prof)
     u = up0 if score >= 0 else -up0
     f, u = _level_pitch(prof, tip, f, u, n, width)
     R = rotation_from(f, u)

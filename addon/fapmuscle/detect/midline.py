@@ -65,7 +65,13 @@ def profile_landmarks(view, mouth_z=None):
     z_line = out["lipline"][0]
     i = _argmin_in(zs, ys, z_line + 0.008, z_sn - 0.01)
     if i is not None:
-        out["upper_lip"] = (zs[i], ys[i], 0.7)
+        # the upper vermilion border: between the lip's most forward point and the knee
+        # above it where the philtrum's slope turns into the lip's bulge (thin lips put the
+        # border at the bulge, full lips at the knee)
+        d2 = np.gradient(np.gradient(ys, zs), zs)
+        k = np.flatnonzero((zs < z_sn - 0.01) & (zs > zs[i]))
+        z81 = zs[i] if not len(k) else 0.5 * (zs[i] + zs[k[np.argmin(d2[k])]])
+        out["upper_lip"] = (z81, float(np.interp(z81, zs, ys)), 0.6)
     i = _argmin_in(zs, ys, z_line - 0.15, z_line - 0.008)
     if i is None:
         return out
@@ -80,7 +86,10 @@ def profile_landmarks(view, mouth_z=None):
                 for p in pits]
     if pits and max(strength) > 0.002:
         j = pits[int(np.argmax(strength))]
-        z82 = z_ll + 0.3 * (zs[j] - z_ll)  # the vermilion border lies a little below the bulge
+        # the lower vermilion border: where the lip's bulge falls away fastest into the sulcus
+        slope = np.gradient(ys, zs)
+        m = np.flatnonzero((zs < z_ll) & (zs > zs[j]))
+        z82 = zs[m[np.argmin(slope[m])]] if len(m) else z_ll
         out["lower_lip"] = (z82, float(np.interp(z82, zs, ys)), 0.6)
         out["sulcus"] = (zs[j], ys[j], 0.6)
         k = _argmin_in(zs, ys, max(zs[j] - 0.22, z_end), zs[j] - 0.02)
@@ -99,8 +108,14 @@ def profile_landmarks(view, mouth_z=None):
     if "sulcus" in out:
         out["chin"] = chin_boss(zs, ys, out["sulcus"], bottom) or out.get("chin")
     elif "chin" in out and len(bottom) > 3:
-        # a whole head with a flat chin front: the boss lies between the knee under the lip
-        # and the chin's lower edge, not at the knee
+        # a whole head with a flat chin front: the lip's border is where the lip falls away
+        # fastest toward the knee under it, and the boss lies between that knee and the
+        # chin's lower edge, not at the knee
+        slope = np.gradient(ys, zs)
+        m = np.flatnonzero((zs < z_ll) & (zs > out["chin"][0]))
+        if len(m):
+            z82 = zs[m[np.argmin(slope[m])]]
+            out["lower_lip"] = (z82, float(np.interp(z82, zs, ys)), 0.5)
         out["chin"] = chin_boss(zs, ys, out["chin"], bottom) or out["chin"]
     return out
 

@@ -42,7 +42,7 @@ def from_loop(view, loop):
         for name, x in zip(names[-lip], halves):
             m = pts[names[lip][halves.index(x)]][0]
             q, v = across_gap(view, m, -lip)
-            pts[name] = (q, v, 0.7 if v >= 0 else 0.3)
+            pts[name] = (q, v, 0.75 if v >= 0 else 0.3)
         chain = front
     else:
         up, lo = (a, b) if dz >= 0 else (b, a)
@@ -186,14 +186,11 @@ def outer_lips(view, inner, prof):
         q, v = view.surface(q0[0] + side * 0.015, q0[2])
         pts[name] = (q, v, inner[src][2] * 0.9)
     if "8.1" in pts and "8.2" in pts:
-        zc = 0.5 * (pts["8.3"][0][2] + pts["8.4"][0][2])
         z81, z82 = pts["8.1"][0][2], pts["8.2"][0][2]
-        # the outer contour at half width: level with the mid points (the upper lip's bow
-        # rises about as much as its line falls), the lower a little toward the corners
-        for name, corner, z in (("8.5", "8.3", z81), ("8.6", "8.4", z81),
-                                ("8.7", "8.3", z82 + 0.1 * (zc - z82)),
-                                ("8.8", "8.4", z82 + 0.1 * (zc - z82))):
-            x = 0.5 * pts[corner][0][0]
+        # the outer contour half way to the corners: level with its mid points
+        for name, corner, z in (("8.5", "2.4", z81), ("8.6", "2.5", z81),
+                                ("8.7", "2.4", z82), ("8.8", "2.5", z82)):
+            x = 0.5 * inner[corner][0][0]
             q, v = view.surface(x, z)
             pts[name] = (q, v, 0.45)
     return pts

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .view import smooth1d
+from .view import local_extrema, smooth1d
 
 
 def tip(view):
@@ -18,10 +18,9 @@ def tip(view):
 
 
 def nostrils(view, z_base):
-    """9.1/9.2: the lateral ends of the nose half way between tip and base: the knee of the
-    row's depth profile where the nose's steep side wall flattens onto the cheek, taken a
-    little inside it (on the ala's wall)."""
-    z = 0.5 * z_base
+    """9.1/9.2: the nostrils' outer walls a third of the way from tip to base, on the row's
+    depth profile: inside the knee where the nose's steep side wall flattens onto the cheek."""
+    z = 0.3 * z_base
     pts = {}
     for side, name in ((1, "9.1"), (-1, "9.2")):
         xs, ys = view.row(z, 0.0, 0.3) if side > 0 else view.row(z, -0.3, 0.0)
@@ -34,6 +33,10 @@ def nostrils(view, z_base):
         d2 = np.gradient(np.gradient(ys, xs), xs)
         m = np.flatnonzero((xs > 0.07) & (xs < 0.22))
         k = m[np.argmin(d2[m])] if len(m) else int(np.argmin(np.abs(xs - 0.12)))
-        q, v = view.surface(side * max(xs[k] - 0.02, 0.03), z)
+        # a bulging ala in front of the knee: the nostril point sits on its outer wall,
+        # half way from the bulge's front to the knee; a flat-sided nose: just inside the knee
+        bumps = [b for b in local_extrema(ys, "min") if 0.03 < xs[b] < xs[k] - 0.01]
+        x = 0.5 * (xs[bumps[-1]] + xs[k]) if bumps else xs[k] - 0.01
+        q, v = view.surface(side * max(x, 0.03), z)
         pts[name] = (q, v, 0.5)
     return pts
