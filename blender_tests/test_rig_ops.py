@@ -269,3 +269,26 @@ def test_regions_are_vertex_groups_to_paint():
         assert np.sum(again != derived) == 1
         ok(bpy.ops.fapmuscle.build_rig(reset_regions=True), "rebuild, reset regions")
         assert np.array_equal(rig_store.region_weights(obj), derived)
+
+
+def test_check_says_what_is_wrong():
+    import bmesh
+
+    from fapmuscle.blender import mesh_check
+
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, _ = _sample_with_points(tmp)
+        findings, _ = mesh_check.check(obj)
+        assert not [f for f in findings if f["severity"] != "info"], findings
+        obj.modifiers.new("Subdivision", "SUBSURF")
+        bm = bmesh.new()
+        bm.from_mesh(obj.data)
+        bmesh.ops.create_cube(bm, size=0.01)  # a loose part
+        bm.to_mesh(obj.data)
+        bm.free()
+        obj.rotation_euler.z += np.pi / 2  # now it looks along +X
+        bpy.context.view_layer.update()
+        ok(bpy.ops.fapmuscle.check_mesh(), "check_mesh")
+        codes = {f["code"]: f for f in json.loads(obj.fapmuscle.report)}
+        assert {"modifiers", "loose_parts", "orientation"} <= set(codes), codes
+        assert "+X" in codes["orientation"]["message"] and codes["modifiers"]["fix"]
