@@ -45,6 +45,30 @@ def last_error(obj):
     return _last_error.get(obj.name_full)
 
 
+_pending = set()
+DELAY = 0.25  # seconds: a dragged region slider rebuilds the rig once it rests
+
+
+def schedule(obj):
+    """Re-evaluate `obj` shortly (the rig rebuilds after a settings change, ~0.3 s at 20k
+    vertices: coalesce a slider drag into one rebuild)."""
+    if bpy.app.background or not rig_store.is_rigged(obj) or not obj.fapmuscle.preview:
+        return
+    if not _pending:
+        bpy.app.timers.register(_run_pending, first_interval=DELAY)
+    _pending.add(obj.name_full)
+
+
+def _run_pending():
+    names = list(_pending)
+    _pending.clear()
+    for name in names:
+        obj = bpy.data.objects.get(name)
+        if obj is not None:
+            update(obj)
+    return None  # one-shot
+
+
 def on_faps_changed(obj):
     update(obj)
 

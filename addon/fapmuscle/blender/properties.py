@@ -39,9 +39,10 @@ LOW_LEVEL_FAPS = [f for f in FAP_TABLE if f["kind"] != "high_level"]
 
 
 def _touch(self, context):
-    from . import rig_store
+    from . import preview, rig_store
 
     rig_store.touch(self.id_data)
+    preview.schedule(self.id_data)
 
 
 _quiet = [0]  # > 0 while the add-on itself writes muscles (not a user edit)
