@@ -61,6 +61,7 @@ def hair_vertices(lay, regions):
     ears. Only used for the material (the hair is painted on, not modelled)."""
     a = np.abs(np.nan_to_num(lay.vert_alpha, nan=0.0))
     b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
-    line = np.interp(a / D, [0, 30, 55, 75, 95, 115, 140, 180], [46, 44, 32, 20, 14, 12, -22, -30]) * D
+    # flat across the forehead on the 47 degree grid row (a straight hairline), then down the sides
+    line = np.interp(a / D, [0, 24, 55, 75, 95, 115, 140, 180], [46.5, 46.5, 32, 20, 14, 12, -22, -30]) * D
     ear = (np.abs(a - 95 * D) < 16 * D) & (b > -36 * D) & (b < 12 * D)
     return np.isfinite(lay.vert_beta) & (b > line) & ~ear & (lay.vert_kind == 0)

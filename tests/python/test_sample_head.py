@@ -89,7 +89,7 @@ def test_openings_carry_their_feature_points(n):
     xs = v[mouth, 0]
     assert fp["2.4"] == mouth[int(np.argmax(xs))] and fp["2.5"] == mouth[int(np.argmin(xs))]
     assert fp["8.3"] == fp["2.4"] and fp["8.4"] == fp["2.5"]
-    assert fp["2.2"] in mouth
+    assert fp["2.2"] in mouth and fp["2.6"] in mouth and fp["2.7"] in mouth
     for k in ("2.2", "2.3"):
         assert abs(v[fp[k], 0]) < 1e-9
     assert v[fp["2.2"], 2] > v[fp["2.3"], 2], "the slit is not open"
