@@ -51,3 +51,16 @@ def test_bad_input_is_a_clear_error(tmp_path):
     assert p.returncode == 2 and "vertices" in p.stderr
     p = run("--vertices", 2000, "--out", tmp_path / "missing" / "h.obj")
     assert p.returncode == 2 and "does not exist" in p.stderr
+
+
+def test_blend_option_saves_a_blend(tmp_path):
+    import shutil
+
+    import pytest
+
+    if not shutil.which("blender"):
+        pytest.skip("blender is not installed")
+    out, blend = tmp_path / "h.obj", tmp_path / "h.blend"
+    p = run("--vertices", 1500, "--out", out, "--blend", blend)
+    assert p.returncode == 0, p.stderr + p.stdout
+    assert blend.exists() and blend.stat().st_size > 10000
