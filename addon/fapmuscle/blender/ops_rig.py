@@ -3,7 +3,7 @@
 import bpy
 from bpy.props import BoolProperty
 
-from . import ops_common, preview, rig_store, workflow
+from . import ops_common, preview, workflow
 
 
 class FAPMUSCLE_OT_build_rig(bpy.types.Operator):

@@ -9,7 +9,6 @@ world->face rotation (identity for a face already looking along -Y in the world)
 import json
 import secrets
 
-import bpy
 import numpy as np
 
 from ..core import _core
