@@ -99,8 +99,11 @@ class FAPMUSCLE_OT_restore_muscle(bpy.types.Operator):
 
     def execute(self, context):
         obj = ops_common.face_object(context)
-        obj.fapmuscle.muscles[obj.fapmuscle.active_muscle].edited = False
+        muscle = obj.fapmuscle.muscles[obj.fapmuscle.active_muscle]
+        muscle.edited = False
         status, _ = ops_common.run(self, workflow.build, obj)
+        if status == {"CANCELLED"}:
+            muscle.edited = True  # the build failed: keep the edit
         return status
 
 
