@@ -139,6 +139,13 @@ def test_muscle_edit_is_kept_and_used():
         assert obj.fapmuscle.muscles[i].edited and obj.fapmuscle.muscles[i].gain == 0.0
         obj.fapmuscle.faps.stretch_l_cornerlip_o = 300
         assert not np.array_equal(key_positions(obj), moved), "the edited muscle had no effect"
+        obj.fapmuscle.active_muscle = i
+        ok(bpy.ops.fapmuscle.restore_muscle(), "restore_muscle")
+        m = obj.fapmuscle.muscles[i]
+        assert not m.edited and m.gain == 1.0
+        obj.fapmuscle.faps.stretch_l_cornerlip_o = 0
+        obj.fapmuscle.faps.stretch_l_cornerlip_o = 300
+        assert np.allclose(key_positions(obj), moved, atol=1e-6)
 
 
 def test_orientation_option():
