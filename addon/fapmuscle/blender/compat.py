@@ -94,3 +94,15 @@ def import_gltf(filepath):
 
 def import_fbx(filepath):
     return bpy.ops.import_scene.fbx(filepath=filepath)
+
+
+def shape_key_set_co(key_block, flat):
+    """Write a shape key's positions from a flat float32 array: ShapeKey.points (4.1+) is a raw
+    array; before it, ShapeKey.data is the only way."""
+    points = getattr(key_block, "points", None)
+    (points if points is not None else key_block.data).foreach_set("co", flat)
+
+
+def shape_key_get_co(key_block, flat):
+    points = getattr(key_block, "points", None)
+    (points if points is not None else key_block.data).foreach_get("co", flat)

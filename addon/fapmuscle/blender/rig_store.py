@@ -13,6 +13,7 @@ import numpy as np
 
 from ..core import _core
 from ..errors import FapmuscleError
+from . import compat
 from .properties import LOW_LEVEL_FAPS, PART_NAMES, PIVOT_NAMES
 
 PREVIEW_KEY = "FAP Preview"
@@ -131,7 +132,7 @@ def neutral_positions(obj):
     if keys is None or keys.reference_key is None:
         return mesh_positions(mesh)
     co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
-    keys.reference_key.data.foreach_get("co", co)
+    compat.shape_key_get_co(keys.reference_key, co)
     return co.reshape(-1, 3).astype(np.float64)
 
 
@@ -375,7 +376,7 @@ def write_key(ob, local_positions):
     if flat.size != len(kb.data) * 3:
         raise FapmuscleError(f"'{ob.name}' has {len(kb.data)} vertices, the rig gave "
                              f"{flat.size // 3}: rebuild the rig after editing the mesh")
-    kb.data.foreach_set("co", flat)
+    compat.shape_key_set_co(kb, flat)
     ob.data.shape_keys.update_tag()
     ob.data.update_tag()
 
