@@ -20,11 +20,17 @@ def material(name, color, roughness=0.55):
     bsdf = mat.node_tree.nodes.get("Principled BSDF")
     bsdf.inputs["Base Color"].default_value = color
     bsdf.inputs["Roughness"].default_value = roughness
-    for name in ("Subsurface", "Subsurface Weight"):  # renamed in 4.0; subsurface at a few
-        if name in bsdf.inputs:                       # samples is only noise
-            bsdf.inputs[name].default_value = 0.0
     mat.diffuse_color = color
+    no_subsurface(mat)
     return mat
+
+
+def no_subsurface(mat):
+    """Subsurface at a few samples is only noise (the input is "Subsurface Weight" from 4.0)."""
+    bsdf = mat.node_tree.nodes.get("Principled BSDF") if mat.use_nodes else None
+    for name in ("Subsurface", "Subsurface Weight"):
+        if bsdf is not None and name in bsdf.inputs:
+            bsdf.inputs[name].default_value = 0.0
 
 
 def assign(obj, mat):
@@ -59,12 +65,18 @@ def eye_materials(obj, info):
 
 
 def dress(objects, part_info):
-    """objects: name -> Object (skin, eyeball_l, ...)."""
+    """objects: name -> Object (skin, eyeball_l, ...). Materials the generator's .mtl brought in
+    (hair, brows, lips, iris) are kept; objects without any get the defaults above."""
     for name, obj in objects.items():
         if obj is None or obj.type != "MESH":
             continue
         for p in obj.data.polygons:
             p.use_smooth = True
+        for mat in obj.data.materials:
+            if mat is not None:
+                no_subsurface(mat)
+        if len(obj.data.materials):
+            continue
         if name.startswith("eyeball") and name in part_info:
             eye_materials(obj, part_info[name])
         elif name.startswith("teeth"):

@@ -36,8 +36,8 @@ def frame_camera(scene, face, lens=85.0, margin=0.95):
 
 def lights(scene, center, size):
     """Key, fill and rim area lights scaled to the face, and a dark world."""
-    specs = [("fm_key", (-1.1, -1.4, 0.9), 450.0, 1.0), ("fm_fill", (1.2, -1.3, 0.1), 70.0, 2.0),
-             ("fm_rim", (0.4, 1.5, 1.0), 250.0, 1.0)]
+    specs = [("fm_key", (1.1, -1.4, 0.9), 260.0, 1.0), ("fm_fill", (-1.2, -1.3, 0.1), 60.0, 2.0),
+             ("fm_rim", (-0.4, 1.5, 1.0), 150.0, 1.0)]
     for name, offset, power, spread in specs:
         data = bpy.data.lights.get(name) or bpy.data.lights.new(name, "AREA")
         data.energy = power * size * size
