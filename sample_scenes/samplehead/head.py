@@ -253,8 +253,7 @@ def _positions(P, lay):
 
 
 def _taus(lay):
-    k = lay.cavity_ids.shape[0]
-    return (np.arange(1, k + 1) / k) ** 1.5
+    return mouth.taus(lay.cavity_ids.shape[0])
 
 
 def _faces(lay):
@@ -288,11 +287,11 @@ def _parts(P, skin, lay, n):
         v, p, inf = parts.eyeball(c, P, n_eye)
         pv[name], pp[name], info[name] = v, p, inf
     r = lay.mouth_row
-    mid = lay.ids[r, int(np.argmin(np.abs(lay.alphas)))]
     zm = skin[[lay.ids[r, c] for c in lay.corner_cols], 2].mean()
     ym = skin[lay.lower_ids[len(lay.lower_ids) // 2], 1]
-    front = ym + 0.0085
-    v, p, a = parts.teeth_row(n_teeth, front, 0.0235, 0.024, zm + 0.0095, zm - 0.0012, True)
+    roof = skin[lay.roof_ids[len(lay.roof_ids) // 2], 1]
+    front = max(ym + 0.0085, roof + 0.003)  # behind both lips and the roof's free edge
+    v, p, a = parts.teeth_row(n_teeth, front, 0.0235, 0.024, zm + 0.0085, zm - 0.0012, True)
     pv["teeth_upper"], pp["teeth_upper"] = shape_warp(v, P), p
     info["teeth_upper"] = {"midline_top": a["outer_top"], "midline_bottom": a["outer_bottom"]}
     anchors["9.8"], anchors["9.10"] = ("teeth_upper", a["outer_top"]), ("teeth_upper", a["outer_bottom"])
@@ -306,5 +305,4 @@ def _parts(P, skin, lay, n):
     for fp, key in (("6.1", "tip"), ("6.2", "body"), ("6.3", "left"), ("6.4", "right")):
         anchors[fp] = ("tongue", a[key])
     anchors["3.5"], anchors["3.6"] = ("eyeball_l", 0), ("eyeball_r", 0)
-    del mid
     return pv, pp, info, anchors

@@ -11,14 +11,19 @@ from .interp import pchip
 
 DEPTH = 0.062
 TAU = [0.0, 0.06, 0.12, 0.35, 0.8, 1.0]
-HALF_HEIGHT = [0.0, 0.009, 0.014, 0.019, 0.016, 0.006]
+HALF_HEIGHT = [0.0, 0.009, 0.014, 0.019, 0.018, 0.010]
 TAU_W = [0.0, 0.1, 0.4, 0.8, 1.0]
-HALF_WIDTH_ADD = [0.0, 0.0025, 0.0065, 0.0015, -0.0125]
+HALF_WIDTH_ADD = [0.0, 0.0025, 0.0065, 0.002, -0.010]
 
 
 def ring_taus(spacing):
-    k = max(4, int(round(DEPTH * 1.25 / spacing)))
-    return (np.arange(1, k + 1) / k) ** 1.5
+    """Depths (0..1) of the cavity's rings for a grid spacing; denser behind the lips, where the
+    cavity opens up quickly around the teeth."""
+    return taus(max(4, int(round(DEPTH * 1.25 / spacing))))
+
+
+def taus(k):
+    return (np.arange(1, k + 1) / k) ** 1.7
 
 
 def cavity_rings(front, sign, taus, half_width):

@@ -69,7 +69,7 @@ def teeth_row(n_seg, front_y, half_width, depth, z_top, z_bottom, upper):
     shrink = 0.003 * (t / tmax) ** 2
     scallop = 0.0006 * np.abs(np.sin(t * half_width / 0.0085 * np.pi))
     if upper:
-        top = z_top - 0.004 * (t / tmax) ** 2  # the arch follows the palate down at the back
+        top = z_top - 0.005 * (t / tmax) ** 2  # the arch follows the palate down at the back
         bot = z_bottom + shrink + scallop
     else:
         top = z_top - shrink - scallop

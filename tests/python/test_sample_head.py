@@ -314,12 +314,12 @@ def test_fapu_from_the_feature_points(core):
     assert fapu["ENS"] > 0 and fapu["MNS"] > 0 and fapu["IRISD"] > 0
 
 
-@pytest.mark.parametrize("n", [3000, 20000])
-def test_teeth_and_tongue_are_in_the_mouth_not_in_the_flesh(n):
+@pytest.mark.parametrize("n,shape", [(1000, {}), (3000, {}), (20000, {}), (1000, {"nose_length": 1.5}),
+                                     (3000, {"jaw_width": 0.6, "lip_thickness": 1.5})])
+def test_teeth_and_tongue_are_in_the_mouth_not_in_the_flesh(n, shape):
     # a ray toward the back of the head from a point in the mouth crosses the skin an even number
     # of times (cavity wall in, back of the head out); from inside the flesh, an odd number.
-    # (At about 1k vertices the coarse cavity can clip the tongue's back by a millimetre.)
-    h = head_at(n)
+    h = head_at(n, **shape)
     for name in ("teeth_upper", "teeth_lower", "tongue"):
         c = crossings_along_y(h.parts[name][0], h.skin_vertices, h.skin_polygons)
         assert not np.any(c % 2), f"{name}: {np.count_nonzero(c % 2)} vertices inside the flesh"
