@@ -85,9 +85,10 @@ def _selected_vertex(obj):
 
 
 class FAPMUSCLE_OT_move_point(bpy.types.Operator):
-    """Drag the feature point nearest the mouse over the face; it snaps to the surface's vertices"""
+    """Drag feature points over the face: press on a marker, drag, release; the point snaps to
+    the surface's vertices. Esc or right-click ends (right-click during a drag puts it back)"""
     bl_idname = "fapmuscle.move_point"
-    bl_label = "Drag Feature Point"
+    bl_label = "Drag Feature Points"
     bl_options = ops_common.OPTIONS
 
     @classmethod
@@ -97,50 +98,81 @@ class FAPMUSCLE_OT_move_point(bpy.types.Operator):
             context.area is not None and context.area.type == "VIEW_3D"
 
     def invoke(self, context, event):
+        # started from the sidebar button or from the viewport: work in the viewport's region
+        self._region = next(r for r in context.area.regions if r.type == "WINDOW")
+        self._rv3d = context.area.spaces.active.region_3d
+        self._fdp = None
+        context.window_manager.modal_handler_add(self)
+        context.area.header_text_set("Drag a feature point onto the face; Esc when done")
+        if self._inside(event):  # from the viewport (F3, a key): grab the marker under the mouse
+            self._pick(context, event)
+        return {"RUNNING_MODAL"}
+
+    def _xy(self, event):
+        return event.mouse_x - self._region.x, event.mouse_y - self._region.y
+
+    def _inside(self, event):
+        x, y = self._xy(event)
+        return 0 <= x < self._region.width and 0 <= y < self._region.height
+
+    def _pick(self, context, event):
+        """Start dragging the marker within 30 pixels of the mouse, if any."""
         from bpy_extras.view3d_utils import location_3d_to_region_2d
 
         obj = ops_common.face_object(context)
-        mouse = np.array([event.mouse_region_x, event.mouse_region_y], dtype=float)
-        world = rig_store.feature_points_world(obj)
-        best, best_d = None, 30.0  # pixels
-        for fdp, co in world.items():
-            p = location_3d_to_region_2d(context.region, context.region_data, co)
+        mouse = np.array(self._xy(event), dtype=float)
+        best, best_d = None, 30.0
+        for fdp, co in rig_store.feature_points_world(obj).items():
+            p = location_3d_to_region_2d(self._region, self._rv3d, co)
             if p is not None and np.hypot(*(np.array(p) - mouse)) < best_d:
-                best, best_d = fdp, np.hypot(*(np.array(p) - mouse))
+                best, best_d = fdp, float(np.hypot(*(np.array(p) - mouse)))
         if best is None:
-            self.report({"WARNING"}, "no feature point under the mouse")
-            return {"CANCELLED"}
+            return False
         fp = obj.fapmuscle.feature_points[best]
         self._fdp, self._saved = best, (fp.vertex, tuple(fp.co), fp.confidence, fp.object)
         obj.fapmuscle.active_point = list(obj.fapmuscle.feature_points.keys()).index(best)
-        context.window_manager.modal_handler_add(self)
-        return {"RUNNING_MODAL"}
+        return True
+
+    def _finish(self, context):
+        context.area.header_text_set(None)
+        context.area.tag_redraw()
 
     def modal(self, context, event):
         obj = ops_common.face_object(context)
-        if event.type == "MOUSEMOVE":
-            v = _vertex_under_mouse(context, obj, event)
+        if obj is None:
+            self._finish(context)
+            return {"CANCELLED"}
+        if event.type == "MOUSEMOVE" and self._fdp is not None:
+            v = _vertex_under_mouse(self._region, self._rv3d, obj, self._xy(event))
             if v is not None:
                 workflow.set_point(obj, self._fdp, v)
                 context.area.tag_redraw()
             return {"RUNNING_MODAL"}
-        if event.type in {"LEFTMOUSE", "RET"} and event.value == "RELEASE":
-            return {"FINISHED"}
-        if event.type in {"RIGHTMOUSE", "ESC"}:
+        if event.type == "LEFTMOUSE" and event.value == "PRESS" and self._inside(event):
+            self._pick(context, event)
+            return {"RUNNING_MODAL"}
+        if event.type == "LEFTMOUSE" and event.value == "RELEASE" and self._fdp is not None:
+            self._fdp = None  # dropped: press on another marker to go on
+            return {"RUNNING_MODAL"}
+        if event.type == "RIGHTMOUSE" and self._fdp is not None:
             fp = obj.fapmuscle.feature_points[self._fdp]
             fp.vertex, fp.co, fp.confidence, fp.object = self._saved
+            self._fdp = None
             context.area.tag_redraw()
-            return {"CANCELLED"}
-        return {"RUNNING_MODAL"}
+            return {"RUNNING_MODAL"}
+        if event.type in {"ESC", "RIGHTMOUSE", "RET"} and event.value == "PRESS":
+            self._finish(context)
+            return {"FINISHED"}
+        return {"PASS_THROUGH"} if event.type in {"MIDDLEMOUSE", "WHEELUPMOUSE",
+                                                  "WHEELDOWNMOUSE"} else {"RUNNING_MODAL"}
 
 
-def _vertex_under_mouse(context, obj, event):
-    """The vertex of the face under the mouse nearest the hit point, or None."""
+def _vertex_under_mouse(region, rv3d, obj, xy):
+    """The vertex of the face under the region position `xy` nearest the hit point, or None."""
     from bpy_extras.view3d_utils import region_2d_to_origin_3d, region_2d_to_vector_3d
 
-    xy = (event.mouse_region_x, event.mouse_region_y)
-    origin = region_2d_to_origin_3d(context.region, context.region_data, xy)
-    direction = region_2d_to_vector_3d(context.region, context.region_data, xy)
+    origin = region_2d_to_origin_3d(region, rv3d, xy)
+    direction = region_2d_to_vector_3d(region, rv3d, xy)
     inv = obj.matrix_world.inverted()
     o_local = inv @ origin
     d_local = (inv.to_3x3() @ direction).normalized()
