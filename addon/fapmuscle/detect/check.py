@@ -52,15 +52,8 @@ def check_mesh(vertices, polygons):
     if len(zl):
         out.append(_problem("zero_length_edges", f"{len(zl)} edges have zero length (first: "
                             f"vertices {zl[0][0]}-{zl[0][1]}); merge by distance", zl.tolist()))
-    degen = []
-    for i, p in enumerate(polys):
-        if len(set(p)) < len(p):
-            degen.append(i)
-            continue
-        P = V[p]
-        a = np.linalg.norm(np.cross(P[1:-1] - P[0], P[2:] - P[0]), axis=1).sum()
-        if a <= 1e-12 * scale * scale:
-            degen.append(i)
+    area = mesh.polygon_areas(V, polys)
+    degen = [i for i, p in enumerate(polys) if len(set(p)) < len(p) or area[i] <= 1e-12 * scale ** 2]
     if degen:
         out.append(_problem("degenerate_polygons", f"{len(degen)} polygons have no area or repeat "
                             f"a vertex (first: polygon {degen[0]})", degen))

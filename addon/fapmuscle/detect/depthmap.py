@@ -59,6 +59,8 @@ class DepthMap:
             inside = ok & (l1 >= eps) & (l2 >= eps) & (l3 >= eps)
             y = l1 * P[k, 0, 1] + l2 * P[k, 1, 1] + l3 * P[k, 2, 1]
             ci, cj, y, k = ci[inside], cj[inside], y[inside], k[inside]
+            if not len(k):
+                continue
             flat = cj * self.nx + ci
             order = np.lexsort((y, flat))
             flat, y, k = flat[order], y[order], k[order]

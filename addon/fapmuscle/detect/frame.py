@@ -55,7 +55,7 @@ class Surface:
         if len(self.polys) == 0:
             raise FapmuscleError("the mesh has no polygons")
         self.polys = mesh.orient_polygons(self.polys)
-        self.normals = mesh.outward_normals(self.V, self.polys)
+        self.normals = mesh.outward_normals(self.V, self.polys, oriented=True)
         self.areas = mesh.vertex_areas(self.V, self.polys)
         used = np.zeros(len(self.V), dtype=bool)
         for p in self.polys:
@@ -71,10 +71,22 @@ def _nose_tip(surf, n, d, width):
     pts, _, _, nrm = slice_plane(surf.V, surf.polys, n, d, surf.normals)
     if len(pts) < 5:
         raise FapmuscleError("the mesh does not cross its symmetry plane: is it a whole face?")
-    cand = np.arange(len(pts))
+    # candidates spread along the profile (slice points come in edge order, which can
+    # alternate between the face and the back of the head): order them by angle first
+    u = np.cross(n, [0.0, 0.0, 1.0] if abs(n[2]) < 0.9 else [1.0, 0.0, 0.0])
+    u /= np.linalg.norm(u)
+    rel = pts - pts.mean(0)
+    cand = np.argsort(np.arctan2(rel @ np.cross(n, u), rel @ u))
     if len(cand) > 600:
         cand = cand[:: int(np.ceil(len(cand) / 600))]
     conv = convexity(pts[cand], nrm[cand], surf.V, surf.areas, 0.15 * width)
+    # the tip is on the outside: (nearly) the furthest point of the mesh along its own normal;
+    # this rules out bumps inside the head (a mouth cavity's end, an inner cap)
+    probe = surf.V[surf.used][:: max(1, int(np.count_nonzero(surf.used) // 4000))]
+    reach = np.max(nrm[cand] @ probe.T, axis=1) - np.einsum("ij,ij->i", nrm[cand], pts[cand])
+    conv = np.where(reach < 0.05 * width, conv, -np.inf)
+    if not np.isfinite(conv).any():
+        raise FapmuscleError("no nose tip found: nothing sticks out of the midline profile")
     k = cand[int(np.argmax(conv))]
     cap = np.linalg.norm(pts - pts[k], axis=1) < 0.06 * width
     cap &= nrm @ nrm[k] > 0.3  # the same side of the surface

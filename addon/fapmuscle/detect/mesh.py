@@ -57,6 +57,15 @@ def triangulate(polys):
     return np.asarray(tris, dtype=np.int64).reshape(-1, 3), np.asarray(src, dtype=np.int64)
 
 
+def polygon_areas(V, polys):
+    """(F,) area of each polygon (sum of its fan triangles; planar or not)."""
+    T, src = triangulate(polys)
+    a = 0.5 * np.linalg.norm(np.cross(V[T[:, 1]] - V[T[:, 0]], V[T[:, 2]] - V[T[:, 0]]), axis=1)
+    out = np.zeros(len(polys))
+    np.add.at(out, src, a)
+    return out
+
+
 def vertex_areas(V, polys):
     """Per-vertex area (a third of each adjacent triangle): density-independent sample weights."""
     T, _ = triangulate(polys)
@@ -205,10 +214,12 @@ def orient_polygons(polys):
     return out
 
 
-def outward_normals(V, polys):
-    """Vertex normals after orienting the winding, signed to point away from the mesh centroid
-    on the whole (true for closed heads and for face masks, whose centroid lies behind the skin)."""
-    polys = orient_polygons(polys)
+def outward_normals(V, polys, oriented=False):
+    """Vertex normals after orienting the winding (skipped if `oriented`), signed to point away
+    from each loose part's centroid on the whole (true for closed heads and for face masks,
+    whose centroid lies behind the skin)."""
+    if not oriented:
+        polys = orient_polygons(polys)
     n = vertex_normals(V, polys)
     w = vertex_areas(V, polys)
     labels, count = components(len(V), polys)

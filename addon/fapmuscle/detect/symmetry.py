@@ -77,8 +77,9 @@ def symmetry_plane(V, weights, normals, count=500, targets=3000):
     best = None
     for k in range(3):
         n0 = axes[:, k]
-        n, d, r = refine_plane(P, T, Tn, n0, float(n0 @ c), iters=30)
+        n, d, r = refine_plane(P, T, Tn, n0, float(n0 @ c), iters=12, tol=1e-5)
         err = r / (np.ptp(T @ n) + 1e-300)
         if best is None or err < best[2]:
             best = (n, d, err)
-    return best[0], best[1], best[2], axes
+    n, d, r = refine_plane(P, T, Tn, best[0], best[1], iters=20)  # finish the winner
+    return n, d, r / (np.ptp(T @ n) + 1e-300), axes
