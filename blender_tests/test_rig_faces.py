@@ -100,3 +100,20 @@ def test_candide3():
                               only_fap_points=False)
         save_reopen_remove(Path(tmp) / "candide.blend", obj.name, [])
     report_accuracy("Candide-3", *errors)
+
+
+def test_cut_mouth_is_an_undoable_mesh_edit():
+    compat.import_obj(str(shared_file("faces/mediapipe/canonical_face_model.obj")))
+    obj = next(o for o in bpy.context.scene.objects if o.type == "MESH")
+    activate(obj)
+    n, name = len(obj.data.vertices), obj.name
+    bpy.ops.ed.undo_push(message="imported")
+    assert bpy.ops.fapmuscle.cut_mouth("EXEC_DEFAULT", True) == {"FINISHED"}
+    obj = bpy.data.objects[name]
+    assert len(obj.data.vertices) > n
+    from fapmuscle.blender import mesh_check
+
+    findings, _ = mesh_check.check(obj)
+    assert not mesh_check.needs_mouth_cut(findings), "still no mouth opening after the cut"
+    assert bpy.ops.ed.undo() == {"FINISHED"}
+    assert len(bpy.data.objects[name].data.vertices) == n

@@ -299,3 +299,39 @@ def test_check_says_what_is_wrong():
         codes = {f["code"]: f for f in json.loads(obj.fapmuscle.report)}
         assert {"modifiers", "loose_parts", "orientation"} <= set(codes), codes
         assert "+X" in codes["orientation"]["message"] and codes["modifiers"]["fix"]
+
+
+def _undoable(op, **kw):
+    """Run op the way a click does (pushing an undo step), then undo it."""
+    ok(op("EXEC_DEFAULT", True, **kw), op.idname_py())
+    ok(bpy.ops.ed.undo(), "undo")
+
+
+def test_every_step_undoes():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, fp = _sample_with_points(tmp)
+        original = mesh_co(obj).copy()
+        bpy.ops.ed.undo_push(message="start")
+        _undoable(bpy.ops.fapmuscle.import_points, filepath=str(fp))
+        obj = bpy.data.objects["skin"]
+        assert len(obj.fapmuscle.feature_points) == 0
+        ok(bpy.ops.fapmuscle.import_points("EXEC_DEFAULT", True, filepath=str(fp)), "import")
+        _undoable(bpy.ops.fapmuscle.build_rig)
+        obj = bpy.data.objects["skin"]
+        assert not obj.fapmuscle.is_rig and obj.data.shape_keys is None
+        assert not [o for o in bpy.data.objects if o.type == "EMPTY"]
+        ok(bpy.ops.fapmuscle.build_rig("EXEC_DEFAULT", True), "build")
+        obj = bpy.data.objects["skin"]
+        obj.fapmuscle.faps.open_jaw = 400
+        moved = key_positions(obj).copy()
+        bpy.ops.ed.undo_push(message="jaw")
+        _undoable(bpy.ops.fapmuscle.reset_neutral)
+        obj = bpy.data.objects["skin"]
+        assert obj.fapmuscle.faps.open_jaw == 400 and np.array_equal(key_positions(obj), moved)
+        _undoable(bpy.ops.fapmuscle.apply_preset, preset="firm")
+        _undoable(bpy.ops.fapmuscle.remove_rig)
+        obj = bpy.data.objects["skin"]
+        assert obj.fapmuscle.is_rig and np.array_equal(key_positions(obj), moved)
+        obj.fapmuscle.faps.open_jaw = 0  # the restored rig still previews (cache vs undo)
+        assert np.array_equal(key_positions(obj), original) or \
+            np.abs(key_positions(obj) - original).max() < 1e-4
