@@ -6,7 +6,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .interp import smoothstep
-from .surface import directions
 
 WARP_REACH = 2.6  # rings out to this (normalised) distance are rounded
 LID_FULL, LID_REACH = 1.7, 3.0  # all lid out to LID_FULL, blended into the face by LID_REACH

@@ -7,7 +7,8 @@ the grid vertex nearest to a fixed (alpha, beta). Odd numbers are the face's lef
 import numpy as np
 
 from .params import RAD
-from .surface import CHIN_BETA, CUPID_ALPHA, MENTON_BETA, EAR_ALPHA, EAR_BETA, EAR_HALF, lip_heights, mouth_corner_alpha, nose_beta
+from .surface import (CHIN_BETA, CUPID_ALPHA, EAR_ALPHA, EAR_BETA, EAR_HALF, MENTON_BETA, lip_heights,
+                      mouth_corner_alpha, nose_beta)
 
 D = RAD  # degrees -> radians
 

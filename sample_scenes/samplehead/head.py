@@ -7,8 +7,8 @@ import numpy as np
 from . import grid, materials, mouth, parts
 from .eyes import apply_lids, eye_holes, round_rings
 from .params import RAD, proportions
-from .surface import (CHIN_BETA, CUPID_ALPHA, MENTON_BETA, TIP_DEG, face_points, lip_heights, mouth_corner_alpha, neck_radius,
-                      nose_beta, shape_warp)
+from .surface import (CHIN_BETA, CUPID_ALPHA, MENTON_BETA, TIP_DEG, face_points, lip_heights, mouth_corner_alpha,
+                      neck_radius, nose_beta, shape_warp)
 
 REGION_NAMES = ["other", "lips", "cheeks", "forehead", "brows", "eyelids", "nose", "jaw", "chin", "neck"]
 BETA_SWITCH = -70 * RAD  # below this elevation the neck is lofted straight down
