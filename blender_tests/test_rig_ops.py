@@ -335,3 +335,23 @@ def test_every_step_undoes():
         obj.fapmuscle.faps.open_jaw = 0  # the restored rig still previews (cache vs undo)
         assert np.array_equal(key_positions(obj), original) or \
             np.abs(key_positions(obj) - original).max() < 1e-4
+
+
+def test_plain_point_files_are_in_the_face_files_axes():
+    """`{fdp: vertex}` and `{fdp: [x, y, z]}` (pose --fp-file's form): coordinates in the OBJ's
+    own axes, which Blender's importer keeps as the mesh's local coordinates."""
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, _, head = import_sample_head(2500, tmp)
+        activate(obj)
+        from samplehead import to_obj_axes
+
+        tip = head.feature_points["9.3"]
+        plain = {"9.3": to_obj_axes([tip["co"]])[0].tolist(), "2.1":
+                 head.feature_points["2.1"]["vertex"]}
+        path = Path(tmp) / "plain.json"
+        path.write_text(json.dumps(plain))
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(path)), "import_points")
+        world = rig_store.feature_points_world(obj)
+        assert np.allclose(world["9.3"], tip["co"], atol=1e-5), (world["9.3"], tip["co"])
+        assert obj.fapmuscle.feature_points["9.3"].vertex == tip["vertex"]  # snapped onto it
+        assert np.allclose(world["2.1"], head.feature_points["2.1"]["co"], atol=1e-5)

@@ -1,5 +1,7 @@
 """Feature points to and from files: Xface .fdp XML (vertex indices) and the project's JSON
-(docs/ARCHITECTURE.md "Files"). Coordinates in the files are world (Blender) axes."""
+(docs/ARCHITECTURE.md "Files"). Coordinates of the full JSON form are world (Blender) axes ("axes":
+"blender") or OBJ axes ("axes": "obj"); those of the plain form (fdp -> [x, y, z]) are in the face
+file's own axes, i.e. the mesh's local coordinates as Blender's importer read them."""
 
 import json
 import xml.etree.ElementTree as ET
@@ -17,9 +19,9 @@ def _obj_to_blender(co):
 
 
 def read_json_points(path):
-    """{fdp: {"vertex", "co" (Blender axes) or None, "object"}} from a feature-point JSON file,
-    in the full form ({"axes", "feature_points": {...}}) or the plain form (fdp -> vertex index
-    or [x, y, z])."""
+    """{fdp: {"vertex", "co" or None, "local", "object"}} from a feature-point JSON file, in the
+    full form ({"axes", "feature_points": {...}}: co in world axes) or the plain form (fdp ->
+    vertex index or [x, y, z]: co local to the face mesh, "local" True)."""
     path = Path(path)
     try:
         data = json.loads(path.read_text())
@@ -29,8 +31,9 @@ def read_json_points(path):
         raise FapmuscleError(f"{path}:{exc.lineno}: not valid JSON ({exc.msg})") from exc
     if not isinstance(data, dict):
         raise FapmuscleError(f"{path}: expected an object of feature points")
-    axes = data.get("axes", "blender") if "feature_points" in data else "blender"
-    if axes not in ("blender", "obj"):
+    plain = "feature_points" not in data
+    axes = data.get("axes", "blender") if not plain else "local"
+    if axes not in ("blender", "obj", "local"):
         raise FapmuscleError(f"{path}: axes {axes!r}: use 'blender' or 'obj'")
     table = data.get("feature_points", data)
     if not isinstance(table, dict):
@@ -56,7 +59,7 @@ def read_json_points(path):
             raise FapmuscleError(f"{where}: vertex must be an index, got {v!r}")
         if v is None and co is None:
             raise FapmuscleError(f"{where}: neither vertex nor co is given")
-        out[str(fdp)] = {"vertex": -1 if v is None else v, "co": co,
+        out[str(fdp)] = {"vertex": -1 if v is None else v, "co": co, "local": plain,
                          "object": p.get("object", "skin"), "confidence": 1.0}
     return out
 

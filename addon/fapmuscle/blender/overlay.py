@@ -33,7 +33,8 @@ def point_positions(obj):
     m = obj.matrix_world
     out = {}
     for fp in rig.feature_points:
-        co = kb.data[fp.vertex].co if kb is not None and 0 <= fp.vertex < len(kb.data) else fp.co
+        on_skin = kb is not None and fp.object == "skin" and 0 <= fp.vertex < len(kb.data)
+        co = kb.data[fp.vertex].co if on_skin else fp.co
         out[fp.fdp] = (m @ Vector(co), fp.confidence)
     return out
 

@@ -59,25 +59,28 @@ def detect(obj, forward="AUTO", progress=_NOOP):
 
 
 def store_points(obj, points, world=False):
-    """Replace the stored feature points: {fdp: {"vertex", "co", "confidence"?, "object"?}}.
-    `co` in world axes when `world`, else local; missing co is taken from the vertex."""
+    """Replace the stored feature points: {fdp: {"vertex", "co", "confidence"?, "object"?,
+    "local"?}}. `co` in world axes when `world` (unless the point says "local"), else local;
+    missing co is taken from the vertex."""
     n = len(obj.data.vertices)
     neutral = rig_store.neutral_positions(obj)
     inv = np.linalg.inv(np.array(obj.matrix_world, dtype=np.float64))
     rows = []
     for fdp, p in sorted(points.items(), key=lambda kv: _fdp_key(kv[0])):
         v = int(p.get("vertex", -1) if p.get("vertex") is not None else -1)
-        if v >= n:
+        obj_name = p.get("object", "skin") or "skin"
+        if v >= n and obj_name == "skin":  # a part's point numbers the part's vertices
             raise FapmuscleError(f"feature point {fdp}: vertex {v} is out of range "
                                  f"('{obj.name}' has {n} vertices)")
-        obj_name = p.get("object", "skin") or "skin"
         if p.get("co") is not None:
             co = np.asarray(p["co"], dtype=np.float64)
-            co = rig_store.transform([co], inv)[0] if world else co
+            co = rig_store.transform([co], inv)[0] if world and not p.get("local") else co
         elif v >= 0 and obj_name == "skin":
             co = neutral[v]
         else:
             raise FapmuscleError(f"feature point {fdp}: neither a vertex nor a position is given")
+        if v < 0 and obj_name == "skin" and n:
+            v = _vertex_at(neutral, co)
         rows.append((fdp, v, co, float(p.get("confidence", 1.0)), obj_name))
     fps = obj.fapmuscle.feature_points
     fps.clear()
@@ -85,6 +88,14 @@ def store_points(obj, points, world=False):
         fp = fps.add()
         fp.name = fp.fdp = fdp
         fp.vertex, fp.co, fp.confidence, fp.object = v, co, conf, obj_name
+
+
+def _vertex_at(neutral, co):
+    """The skin vertex at `co` (within 1e-5 of the mesh's size), or -1: a position given for a
+    point that sits on a vertex pins that vertex."""
+    d = np.linalg.norm(neutral - co, axis=1)
+    k = int(np.argmin(d))
+    return k if d[k] <= 1e-5 * float(np.ptp(neutral, axis=0).max()) else -1
 
 
 def _fdp_key(fdp):
