@@ -4,9 +4,11 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bake/vertex_error.h"
 
@@ -15,8 +17,9 @@ namespace {
 
 // Columns per block: a multiple of 3 so a block never splits a vertex.
 constexpr Eigen::Index kBlock = 3 * 1024;
-constexpr int kFirstSketch = 8;      // columns of the first random sketch; then the rank doubles
+constexpr int kFirstSketch = 8;      // columns of the first random sketch
 constexpr int kTruncationSteps = 6;  // measurements spent looking for a smaller rank
+constexpr int kScreenFrames = 32;    // frames of the cheap first test of a rank
 
 // D is float; the products that touch all of it run in float (the bound is ~1e-4 of the head,
 // float keeps ~1e-7), the small frame-space algebra in double.
@@ -45,6 +48,40 @@ VertexError measure(
   }
   return total;
 }
+
+// Most ranks tried are rejected, and a rank that fails usually fails on the frames the last full
+// measurement found worst: measuring those few first rejects it for a sliver of the cost (a
+// violation found there is a violation; passing there still needs the full measurement).
+class Screen {
+ public:
+  explicit Screen(const Eigen::Ref<const RowMatrixXf>& d) : d_(d) {}
+
+  /// Remember the worst frames of a full measurement.
+  void learn(const Eigen::VectorXd& frame_max) {
+    rows_.resize(frame_max.size());
+    std::iota(rows_.begin(), rows_.end(), Eigen::Index(0));
+    const size_t n = std::min<size_t>(kScreenFrames, rows_.size());
+    std::partial_sort(rows_.begin(), rows_.begin() + n, rows_.end(),
+                      [&](Eigen::Index a, Eigen::Index b) { return frame_max[a] > frame_max[b]; });
+    rows_.resize(n);
+    sub_.resize(static_cast<Eigen::Index>(n), d_.cols());
+    for (size_t i = 0; i < n; ++i) sub_.row(static_cast<Eigen::Index>(i)) = d_.row(rows_[i]);
+  }
+
+  /// True when rank v.cols() certainly breaks the bound (only tried on long sequences).
+  bool rejects(const MatXf& v, const RowMatrixXf& b, double bound) const {
+    if (d_.rows() < 4 * kScreenFrames || rows_.empty()) return false;
+    MatXf vs(static_cast<Eigen::Index>(rows_.size()), v.cols());
+    for (size_t i = 0; i < rows_.size(); ++i)
+      vs.row(static_cast<Eigen::Index>(i)) = v.row(rows_[i]);
+    return measure<float>(sub_, vs, b).max > bound;
+  }
+
+ private:
+  const Eigen::Ref<const RowMatrixXf>& d_;
+  std::vector<Eigen::Index> rows_;
+  RowMatrixXf sub_;
+};
 
 // Orthonormal columns spanning what `y` adds to span(q) (both #F rows): two passes of
 // projection (classical Gram-Schmidt twice), then a QR; directions lost to round-off are dropped.
@@ -83,6 +120,8 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
   Eigen::MatrixXd q(f, 0);
   RowMatrixXf b(0, m);  // Q^T D
   VertexError err = measure<float>(d, MatXf(f, 0), b);
+  Screen screen(d);
+  screen.learn(err.frame_max);
   std::mt19937 rng(0x5eed);  // deterministic: the same frames give the same basis
   std::normal_distribution<float> gauss(0.0f, 1.0f);
   int want = kFirstSketch;
@@ -100,8 +139,12 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
     RowMatrixXf b2(b.rows() + b_add.rows(), m);
     b2 << b, b_add;
     b.swap(b2);
-    err = measure<float>(d, q.cast<float>(), b);
-    want = static_cast<int>(q.cols());  // double the rank each round
+    // grow by half each round: the sketch (its cost) ends within 50% of the rank it needs
+    want = std::max<int>(kFirstSketch, static_cast<int>(q.cols() / 2));
+    const MatXf qf = q.cast<float>();
+    if (screen.rejects(qf, b, bound)) continue;  // err.max stays above the bound
+    err = measure<float>(d, qf, b);
+    screen.learn(err.frame_max);
   }
 
   // 2. Rotate to singular directions: B = U S W^T from the small Gram matrix B B^T.
@@ -121,15 +164,22 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
   } else {
     out.singular_values = Eigen::VectorXd(0);
   }
-  // 3. Truncate: the smallest rank the measurement accepts, searched in a few steps.
+  // 3. Truncate: the smallest rank the measurement accepts, searched in a few steps. When the
+  //    range met the bound, its top max_rank directions are tried as they are: the final
+  //    measurement below settles whether they do too.
   Eigen::Index k = std::min<Eigen::Index>(l, max_rank);
-  if (k < l) err = measure<float>(d, v.leftCols(k).cast<float>(), basis.topRows(k));
   out.bound_met = err.max <= bound;
   if (out.bound_met && k > 1) {
     Eigen::Index lo = 0;  // rank 0 failed (or l would be 0)
     for (int step = 0; step < kTruncationSteps && lo + 1 < k; ++step) {
       const Eigen::Index mid = (lo + k) / 2;
-      VertexError e = measure<float>(d, v.leftCols(mid).cast<float>(), basis.topRows(mid));
+      const MatXf vm = v.leftCols(mid).cast<float>();
+      const RowMatrixXf bm = basis.topRows(mid);
+      if (screen.rejects(vm, bm, bound)) {
+        lo = mid;
+        continue;
+      }
+      VertexError e = measure<float>(d, vm, bm);
       if (e.max <= bound) {
         k = mid;
         err = std::move(e);
@@ -142,11 +192,9 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
   // rank the float arithmetic let through by a hair grows until the double measurement agrees).
   RowMatrixXd basis_d = basis.cast<double>();
   err = measure<double>(d, v.leftCols(k), basis_d.topRows(k));
-  {
-    while (out.bound_met && err.max > bound && k < std::min<Eigen::Index>(l, max_rank)) {
-      ++k;
-      err = measure<double>(d, v.leftCols(k), basis_d.topRows(k));
-    }
+  while (out.bound_met && err.max > bound && k < std::min<Eigen::Index>(l, max_rank)) {
+    ++k;
+    err = measure<double>(d, v.leftCols(k), basis_d.topRows(k));
   }
   out.bound_met = err.max <= bound;
   out.basis = basis_d.topRows(k);

@@ -25,7 +25,7 @@ struct SvdBasis {
 
 /// Finds a small K (<= max_rank) such that the rank-K reconstruction puts no vertex of any
 /// frame further than `bound` (mesh units) from D, measured, not estimated. Method: an adaptive
-/// randomized range finder in frame space (Gaussian sketches of 8, then doubling columns, with
+/// randomized range finder in frame space (Gaussian sketches of 8, then +50% columns, with
 /// two passes of Gram-Schmidt) grown until the projection meets the bound, the small SVD of the
 /// projected rows, then a bisection for the smallest rank the measurement accepts. The cost is
 /// O(F * 3N * K) (no #F by #F Gram matrix), memory the input plus K rows. Deterministic.
