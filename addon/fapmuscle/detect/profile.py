@@ -33,6 +33,9 @@ def convexity(points, point_normals, V, weights, radius, chunk=64):
     a plane gives 0 at any sampling density."""
     P = np.asarray(points)
     out = np.zeros(len(P))
+    if len(V) > 20000:  # a regular subset keeps the area-weighted centroid, at a fraction of the cost
+        step = int(np.ceil(len(V) / 20000))
+        V, weights = V[::step], weights[::step]
     r2 = radius * radius
     vv = np.einsum("ij,ij->i", V, V)
     for s in range(0, len(P), chunk):
