@@ -20,7 +20,11 @@ POSES = {"as-is": np.eye(3), "obj-y-up-x100": rotation("x", -90) * 100.0}
 #   by about 5% of the head width with the mesh density.
 # - 6.2: the sample head's tongue has a grooved top and its 6.2 sits on one of the two ridges;
 #   detection puts the tongue's body point on the midline (in the groove).
-SAMPLE_LOOSE = {"5.1": 20.0, "5.2": 20.0, "5.3": 7.0, "5.4": 7.0, "6.2": 8.0}
+# - 9.1/9.2 and 2.10 on the coarse full-lipped head: the sample head places the nostril point
+#   at a fixed angle (on the ala's bulge or its side wall depending on the shape) and the chin
+#   point on a flat chin front; measured up to 5.3%, so 6% here.
+SAMPLE_LOOSE = {"5.1": 20.0, "5.2": 20.0, "5.3": 7.0, "5.4": 7.0, "6.2": 8.0,
+                "9.1": 6.0, "9.2": 6.0, "2.10": 6.0}
 
 
 def fap_fdps(shared_data):
@@ -72,10 +76,14 @@ def test_sample_head(shared_data, sample_heads, key):
     r = detect_feature_points(V, F, parts=head.parts)
     check(r, truth, np.ptp(V[:, 0]), loose=SAMPLE_LOOSE)
     assert not any("joined" in w for w in r["warnings"])
-    # open mouth and eyes: their points are the openings' vertices, found with confidence
-    for fdp in ("2.2", "2.3", "2.4", "2.5", "3.1", "3.3", "3.7", "3.11"):
+    # open mouth and eyes: corners and lids are the openings' own vertices, found with
+    # confidence; the inner lip middles are the loop's vertex or the lip across the slit
+    for fdp in ("2.4", "2.5", "3.1", "3.3", "3.7", "3.11"):
         assert r["points"][fdp]["confidence"] >= 0.6
         assert r["points"][fdp]["vertex"] == head.feature_points[fdp]["vertex"]
+    err = errors(r, truth, np.ptp(V[:, 0]))
+    for fdp in ("2.2", "2.3"):
+        assert r["points"][fdp]["confidence"] >= 0.6 and err[fdp] < 2.5
     # pupils come from the eyeball parts
     assert r["points"]["3.5"]["object"] == "eyeball_l"
     assert r["points"]["3.6"]["object"] == "eyeball_r"
@@ -107,3 +115,11 @@ def test_points_are_on_the_mesh(shared_data):
         if p["vertex"] >= 0:
             assert np.allclose(p["co"], V[p["vertex"]]), fdp
     assert r["points"]["7.1"]["vertex"] == -1  # the head's rotation centre is inside the head
+
+
+def test_forward_override(shared_data):
+    V, F, truth = mediapipe(shared_data)
+    M = POSES["obj-y-up-x100"]
+    r = detect_feature_points(V @ M.T, F, forward="+Z")
+    assert r["frame"]["forward"] == "+Z" and r["frame"]["confidence"] == 1.0
+    check(r, truth, np.ptp(V[:, 0]), M)

@@ -86,10 +86,12 @@ def profile_landmarks(view, mouth_z=None):
                 for p in pits]
     if pits and max(strength) > 0.002:
         j = pits[int(np.argmax(strength))]
-        # the lower vermilion border: where the lip's bulge falls away fastest into the sulcus
+        # the lower vermilion border: below the lip's bulge, between a third of the way to
+        # the sulcus and where the bulge falls away fastest into it
         slope = np.gradient(ys, zs)
         m = np.flatnonzero((zs < z_ll) & (zs > zs[j]))
-        z82 = zs[m[np.argmin(slope[m])]] if len(m) else z_ll
+        z_fall = zs[m[np.argmin(slope[m])]] if len(m) else z_ll
+        z82 = 0.5 * (z_ll + 0.3 * (zs[j] - z_ll) + z_fall)
         out["lower_lip"] = (z82, float(np.interp(z82, zs, ys)), 0.6)
         out["sulcus"] = (zs[j], ys[j], 0.6)
         k = _argmin_in(zs, ys, max(zs[j] - 0.22, z_end), zs[j] - 0.02)
