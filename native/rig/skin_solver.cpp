@@ -41,6 +41,16 @@ struct Bend {  // w/2 (|p_a - 2 p_b + p_c| - r)^2
   Vec3 dir;
 };
 
+// The hot-loop forms: compact indices, w and w r; the fallback directions are kept apart.
+struct CompactSpring {
+  int a, b;
+  double w, wr;
+};
+struct CompactBend {
+  int a, b, c;
+  double w, wr;
+};
+
 enum Status : char { kFree = 0, kPinned = 1, kHeld = 2 };
 
 void check_inputs(const SkinMesh& mesh, const Eigen::VectorXi& region,
@@ -117,11 +127,11 @@ struct SkinSolver::Impl {
   // The solve works on a compact copy y of the positions: the free vertices in system order, then
   // the fixed vertices the active terms touch. Terms below use compact indices (< nf: free).
   std::vector<int> compact_vertex;  // compact index -> vertex
-  std::vector<Spring> compact_springs;
-  std::vector<Bend> compact_bends;
-  // K (free by free, symmetric, row-compressed) for the residual test, and 1 / diag(K).
-  std::vector<int> k_start, k_index;
-  std::vector<double> k_value, k_diag_inv;
+  std::vector<CompactSpring> compact_springs;
+  std::vector<CompactBend> compact_bends;
+  std::vector<Vec3> spring_dir, bend_dir;  // rest directions, same order
+  std::vector<double> k_diag_inv;          // 1 / diag(K), for the Jacobi convergence test
+  std::vector<double> free_mass;           // m_i in system order
   int max_iterations = 10;
   double tolerance = 1e-4;
 
@@ -340,12 +350,12 @@ void SkinSolver::Impl::assemble_and_factor() {
   Eigen::SparseMatrix<double> k(nf, nf);
   k.setFromTriplets(inner.begin(), inner.end());
   factor = skin::Ldlt3(k, /*amd=*/false);
-  // k is symmetric, so its compressed columns are its rows.
-  k_start.assign(k.outerIndexPtr(), k.outerIndexPtr() + nf + 1);
-  k_index.assign(k.innerIndexPtr(), k.innerIndexPtr() + k.nonZeros());
-  k_value.assign(k.valuePtr(), k.valuePtr() + k.nonZeros());
   k_diag_inv.resize(nf);
-  for (int i = 0; i < nf; ++i) k_diag_inv[i] = 1.0 / k.coeff(i, i);
+  free_mass.resize(nf);
+  for (int i = 0; i < nf; ++i) {
+    k_diag_inv[i] = 1.0 / k.coeff(i, i);
+    free_mass[i] = mass[free_vertices[i]];
+  }
 }
 
 void SkinSolver::Impl::build_compact_terms() {
@@ -360,15 +370,21 @@ void SkinSolver::Impl::build_compact_terms() {
     }
     return compact[v];
   };
-  compact_springs.assign(springs.begin(), springs.begin() + active_springs);
-  for (Spring& c : compact_springs) c.a = index(c.a), c.b = index(c.b);
-  compact_bends.assign(bends.begin(), bends.begin() + active_bends);
-  for (Bend& c : compact_bends) c.a = index(c.a), c.b = index(c.b), c.c = index(c.c);
   // Visit terms in system order: neighbouring terms then touch neighbouring memory.
-  std::sort(compact_springs.begin(), compact_springs.end(),
-            [](const Spring& p, const Spring& q) { return p.a < q.a; });
-  std::sort(compact_bends.begin(), compact_bends.end(),
-            [](const Bend& p, const Bend& q) { return p.b < q.b; });
+  std::vector<Spring> sp(springs.begin(), springs.begin() + active_springs);
+  for (Spring& c : sp) c.a = index(c.a), c.b = index(c.b);
+  std::sort(sp.begin(), sp.end(), [](const Spring& p, const Spring& q) { return p.a < q.a; });
+  for (const Spring& c : sp) {
+    compact_springs.push_back({c.a, c.b, c.w, c.w * c.r});
+    spring_dir.push_back(c.dir);
+  }
+  std::vector<Bend> bd(bends.begin(), bends.begin() + active_bends);
+  for (Bend& c : bd) c.a = index(c.a), c.b = index(c.b), c.c = index(c.c);
+  std::sort(bd.begin(), bd.end(), [](const Bend& p, const Bend& q) { return p.b < q.b; });
+  for (const Bend& c : bd) {
+    compact_bends.push_back({c.a, c.b, c.c, c.w, c.w * c.r});
+    bend_dir.push_back(c.dir);
+  }
 }
 
 double SkinSolver::Impl::active_energy(const Eigen::Ref<const MatX3>& target,
@@ -428,8 +444,10 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
     return report;
   }
   const int nc = static_cast<int>(m.compact_vertex.size());
-  ws.rhs.resize(3 * nf);
+  ws.rhs.resize(3 * nc);
+  ws.grad.resize(3 * nc);
   ws.base.resize(3 * nf);
+  ws.t.resize(3 * nf);
   ws.scratch.resize(3 * nf);
   ws.y.resize(3 * nc);
   double* y = ws.y.data();
@@ -442,44 +460,67 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   // Constant part of the right-hand side: data pull M t minus the coupling to fixed vertices.
   for (int fi = 0; fi < nf; ++fi) {
     const int v = m.free_vertices[fi];
-    Vec3 b = m.mass[v] * target.row(v).transpose();
+    const Vec3 t = target.row(v).transpose();
+    Vec3 b = m.free_mass[fi] * t;
     for (int k = m.coupling_start[fi]; k < m.coupling_start[fi + 1]; ++k)
       b -= m.coupling_value[k] * target.row(m.coupling_vertex[k]).transpose();
-    ws.base[3 * fi] = b[0], ws.base[3 * fi + 1] = b[1], ws.base[3 * fi + 2] = b[2];
+    for (int c = 0; c < 3; ++c) ws.base[3 * fi + c] = b[c], ws.t[3 * fi + c] = t[c];
   }
 
   double* rhs = ws.rhs.data();
-  auto at = [y](int c) { return Eigen::Map<const Vec3>(y + 3 * c); };
-  auto scatter = [rhs, nf](int c, const Vec3& q) {
-    if (c >= nf) return;
-    rhs[3 * c] += q[0], rhs[3 * c + 1] += q[1], rhs[3 * c + 2] += q[2];
-  };
+  double* grad = ws.grad.data();
   const double limit2 = std::pow(m.tolerance * m.diagonal, 2);
+  bool last = false;
   for (;;) {
-    // Local step: each term's projection, scattered as w A^T q.
+    // Local step: each term's projection q, scattered as w A^T q into the right-hand side; the
+    // energy gradient w A^T (A y - q) and the energy come with it at little extra cost.
     std::copy(ws.base.begin(), ws.base.end(), ws.rhs.begin());
-    for (const Spring& s : m.compact_springs) {
-      const Vec3 q = s.w * skin::project_to_length(at(s.a) - at(s.b), s.r, s.dir);
-      scatter(s.a, q), scatter(s.b, -q);
+    std::fill(ws.rhs.begin() + 3 * nf, ws.rhs.end(), 0.0);
+    std::fill(ws.grad.begin(), ws.grad.end(), 0.0);
+    double energy = 0;
+    for (size_t k = 0; k < m.compact_springs.size(); ++k) {
+      const CompactSpring& s = m.compact_springs[k];
+      double* ya = y + 3 * s.a;
+      double* yb = y + 3 * s.b;
+      const Vec3 d(ya[0] - yb[0], ya[1] - yb[1], ya[2] - yb[2]);
+      const double len = d.norm();
+      const Vec3 wq = len > 1e-300 ? Vec3((s.wr / len) * d) : Vec3(s.wr * m.spring_dir[k]);
+      const Vec3 g = s.w * d - wq;
+      energy += 0.5 * (s.wr - s.w * len) * (s.wr - s.w * len) / s.w;
+      double *ra = rhs + 3 * s.a, *rb = rhs + 3 * s.b, *ga = grad + 3 * s.a, *gb = grad + 3 * s.b;
+      for (int c = 0; c < 3; ++c) ra[c] += wq[c], rb[c] -= wq[c], ga[c] += g[c], gb[c] -= g[c];
     }
-    for (const Bend& b : m.compact_bends) {
-      const Vec3 q = b.w * skin::project_to_length(at(b.a) - 2.0 * at(b.b) + at(b.c), b.r, b.dir);
-      scatter(b.a, q), scatter(b.b, -2.0 * q), scatter(b.c, q);
+    for (size_t k = 0; k < m.compact_bends.size(); ++k) {
+      const CompactBend& b = m.compact_bends[k];
+      const double *ya = y + 3 * b.a, *yb = y + 3 * b.b, *yc = y + 3 * b.c;
+      const Vec3 d(ya[0] - 2 * yb[0] + yc[0], ya[1] - 2 * yb[1] + yc[1], ya[2] - 2 * yb[2] + yc[2]);
+      const double len = d.norm();
+      const Vec3 wq = len > 1e-300 ? Vec3((b.wr / len) * d) : Vec3(b.wr * m.bend_dir[k]);
+      const Vec3 g = b.w * d - wq;
+      energy += 0.5 * (b.wr - b.w * len) * (b.wr - b.w * len) / b.w;
+      double *ra = rhs + 3 * b.a, *rb = rhs + 3 * b.b, *rc = rhs + 3 * b.c;
+      double *ga = grad + 3 * b.a, *gb = grad + 3 * b.b, *gc = grad + 3 * b.c;
+      for (int c = 0; c < 3; ++c) {
+        ra[c] += wq[c], rb[c] -= 2 * wq[c], rc[c] += wq[c];
+        ga[c] += g[c], gb[c] -= 2 * g[c], gc[c] += g[c];
+      }
     }
-    // Converged already? rhs - K y is minus the energy gradient; the Jacobi step it implies is
-    // a cheap stand-in for the step a global solve would take (it saves the confirming solve).
+    // Data terms (pinned and held vertices sit at their targets: theirs are zero).
     double jacobi2 = 0;
     for (int i = 0; i < nf; ++i) {
-      double r0 = rhs[3 * i], r1 = rhs[3 * i + 1], r2 = rhs[3 * i + 2];
-      for (int k = m.k_start[i]; k < m.k_start[i + 1]; ++k) {
-        const double* yj = y + 3 * m.k_index[k];
-        const double kv = m.k_value[k];
-        r0 -= kv * yj[0], r1 -= kv * yj[1], r2 -= kv * yj[2];
+      double g2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double dx = y[3 * i + c] - ws.t[3 * i + c];
+        const double gc = grad[3 * i + c] + m.free_mass[i] * dx;
+        energy += 0.5 * m.free_mass[i] * dx * dx;
+        g2 += gc * gc;
       }
-      jacobi2 =
-          std::max(jacobi2, (r0 * r0 + r1 * r1 + r2 * r2) * m.k_diag_inv[i] * m.k_diag_inv[i]);
+      jacobi2 = std::max(jacobi2, g2 * m.k_diag_inv[i] * m.k_diag_inv[i]);
     }
-    if (jacobi2 <= limit2) break;
+    report.energy = energy;
+    // Converged already? The Jacobi step implied by the gradient is a cheap stand-in for the step
+    // a global solve would take (it saves the confirming solve).
+    if (last || jacobi2 <= limit2 || report.iterations >= m.max_iterations) break;
 
     // Global step.
     m.factor.solve_in_place(rhs, ws.scratch.data());
@@ -490,11 +531,10 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
     }
     std::copy(rhs, rhs + 3 * nf, y);
     ++report.iterations;
-    if (step2 <= limit2 || report.iterations >= m.max_iterations) break;
+    last = step2 <= limit2;  // one more local step, for the final energy
   }
   for (int fi = 0; fi < nf; ++fi)
     x.row(m.free_vertices[fi]) << y[3 * fi], y[3 * fi + 1], y[3 * fi + 2];
-  report.energy = m.active_energy(target, x);
   return report;
 }
 

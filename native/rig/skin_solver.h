@@ -72,12 +72,13 @@ class SkinSolver {
   /// Pinned and held vertices are set to their target exactly. A vertex that no spring or data
   /// term ties to a pinned or weighted vertex (e.g. an undriven separate component) is held at its
   /// target too. SolveReport::energy covers the terms that touch a solved vertex plus all data
-  /// terms. Throws std::invalid_argument on a size mismatch.
+  /// terms (those of pinned and held vertices are zero). Throws std::invalid_argument on a size
+  /// mismatch.
   SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x) const;
 
   /// Scratch buffers for solve(): keep one per thread to make repeated solves allocation-free.
   struct Workspace {
-    std::vector<double> rhs, base, scratch, y;
+    std::vector<double> rhs, grad, base, t, scratch, y;
   };
   SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x,
                     Workspace& workspace) const;
