@@ -5,7 +5,7 @@ import pytest
 
 from fapmuscle.detect import check_mesh
 from fapmuscle.errors import FapmuscleError
-from test_detect_support import candide, mediapipe, rotation, sample_heads  # noqa: F401
+from test_detect_support import candide, mediapipe, rotation, sample_heads  # noqa: F401 (fixture)
 
 
 def codes(problems):

@@ -3,8 +3,6 @@
 A brow point is the most forward point (the brow ridge) of the vertical profile above the
 upper eyelid; with no ridge in reach it falls back on a typical height above the lid."""
 
-import numpy as np
-
 from .view import local_extrema, smooth1d
 
 _BROW = {1: ("4.1", "4.3", "4.5"), -1: ("4.2", "4.4", "4.6")}

@@ -133,7 +133,7 @@ def boundary_loops(polys):
         for first in nb[start]:
             if (min(start, first), max(start, first)) in used:
                 continue
-            loop, prev, cur = [start], start, first
+            loop, cur = [start], first
             used.add((min(start, first), max(start, first)))
             while cur != start:
                 loop.append(cur)
@@ -143,7 +143,7 @@ def boundary_loops(polys):
                 # at a bow-tie prefer closing the loop, else any unused edge
                 nxt = start if start in step else step[0]
                 used.add((min(cur, nxt), max(cur, nxt)))
-                prev, cur = cur, nxt
+                cur = nxt
             if len(loop) >= 3:
                 loops.append(loop)
     return loops
