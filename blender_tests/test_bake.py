@@ -351,3 +351,28 @@ def test_unsupported_faps_are_reported():
     assert str(fap) in s["unsupported_faps"], s
     rep = bake_run.bake(obj, bpy.context.scene, mode="basis")
     assert str(fap) in rep["unsupported_faps"]
+
+
+def test_a_part_the_new_track_leaves_still_loses_its_old_keys():
+    from fapmuscle.blender import bake_run, fap_import, rig_store
+    from fapmuscle.core import _core
+
+    obj = rigged_head(1200)
+    import_and_bake(obj, xface("joy.fap"), "exact")  # moves the eyeballs (yaw/pitch FAPs)
+    parts = rig_store.rig_parts(obj)
+    moved = [n for n, ob in parts.items() if ob.data.shape_keys is not None and any(
+        kb.name.startswith("fap:") for kb in ob.data.shape_keys.key_blocks)]
+    assert moved, "joy.fap moves some part"
+    values = np.zeros((4, 68))
+    values[:, 30] = [0, 100, 200, 100]  # raise_l_i_eyebrow: the skin only
+    fap_import.import_track(obj, _core.FapTrack(25.0, values), bpy.context.scene)
+    rep = bake_run.bake(obj, bpy.context.scene, mode="basis")
+    for name, ob in parts.items():
+        keys = ob.data.shape_keys
+        names = [kb.name for kb in keys.key_blocks] if keys is not None else []
+        n_bake = len([n for n in names if n.startswith("fap:")])
+        assert n_bake == rep["parts"][name]["shape_keys"], (name, names)
+        if keys is not None and keys.animation_data and keys.animation_data.action:
+            paths = [fc.data_path for fc in keys.animation_data.action.fcurves]
+            assert len([p for p in paths if 'key_blocks["fap:' in p]) == n_bake, (name, paths)
+    assert any(rep["parts"][n]["shape_keys"] == 0 for n in moved), rep["parts"]

@@ -40,6 +40,8 @@ class _Target:
 
     def build(self, obj, frames):
         ob, ks = self.ob, self.keyset
+        if not ks.names:
+            return 0, 0  # nothing moves: no keys, no action (commit still clears an old bake)
         if ob.data.shape_keys is None:
             ob.shape_key_add(name=rig_store.BASIS_KEY, from_mix=False)
             self.created_basis = True
@@ -71,6 +73,9 @@ class _Target:
 
     def commit(self):
         ob = self.ob
+        if self.action is None:
+            _remove_from(ob)
+            return
         remove_keys(ob)
         blocks = ob.data.shape_keys.key_blocks
         for temp in self.new_keys:
@@ -112,20 +117,25 @@ def write(obj, result):
     return n_keys, n_keys, int(counts[1])
 
 
+def _remove_from(ob):
+    """Remove ob's bake keys and their F-curves in place; returns the number of keys."""
+    if ob.type != "MESH" or ob.data.shape_keys is None:
+        return 0
+    key = ob.data.shape_keys
+    ad = key.animation_data
+    if ad is not None and ad.action is not None:
+        fcurves = bake_fcurves.compat.action_fcurves(ad.action, key)
+        for fc in [fc for fc in fcurves if _is_bake_curve(fc.data_path)]:
+            fcurves.remove(fc)
+    return remove_keys(ob)
+
+
 def remove(obj):
     """Remove the bake from the rig and its parts: keys, their F-curves, the record. Returns the
     number of shape keys removed."""
     n = 0
     for ob in [obj] + list(rig_store.rig_parts(obj).values()):
-        if ob.type != "MESH" or ob.data.shape_keys is None:
-            continue
-        key = ob.data.shape_keys
-        ad = key.animation_data
-        if ad is not None and ad.action is not None:
-            fcurves = bake_fcurves.compat.action_fcurves(ad.action, key)
-            for fc in [fc for fc in fcurves if _is_bake_curve(fc.data_path)]:
-                fcurves.remove(fc)
-        n += remove_keys(ob)
+        n += _remove_from(ob)
     if RECORD in obj:
         del obj[RECORD]
     return n

@@ -130,9 +130,14 @@ def summary_lines(s):
     return lines
 
 
+_ITEMS = []  # Blender keeps no reference to dynamic enum items: this module must
+
+
 def _rig_items(self, context):
-    items = [(o.name, o.name, "") for o in context.scene.objects if rig_store.is_rigged(o)]
-    return items or [("", "(no rigged face)", "")]
+    _ITEMS[:] = [(o.name, o.name, "") for o in context.scene.objects if rig_store.is_rigged(o)]
+    if not _ITEMS:
+        _ITEMS.append(("", "(no rigged face)", ""))
+    return _ITEMS
 
 
 class FAPMUSCLE_OT_import_fap(bpy.types.Operator, ImportHelper):

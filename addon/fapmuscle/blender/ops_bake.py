@@ -113,9 +113,11 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
             self._end(context)
             status, out = ops_common.run(self, self._finish, context)
             return out if out is not None else status
-        except (FapmuscleError, ValueError, RuntimeError) as exc:
+        except Exception as exc:  # noqa: BLE001  the timer and progress bar must not leak
             self._end(context)
             self.report({"ERROR"}, f"bake failed, the scene is as it was: {exc}")
+            if not isinstance(exc, (FapmuscleError, ValueError, RuntimeError)):
+                raise
             return {"CANCELLED"}
         return {"RUNNING_MODAL"}
 
