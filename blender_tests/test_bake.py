@@ -248,7 +248,7 @@ def test_a_failed_bake_leaves_the_scene_as_it_was():
     finally:
         bake_fcurves.write_curve = real
     after = snapshot(obj)
-    assert after == before, [(k, before[k], after.get(k)) for k in before if before[k] != after.get(k)]
+    assert after == before, [(k, v, after.get(k)) for k, v in before.items() if v != after.get(k)]
 
 
 def test_a_first_bake_that_fails_removes_the_shape_keys_it_created():

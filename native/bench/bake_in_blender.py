@@ -78,13 +78,17 @@ def main():
         t = time.perf_counter()
         rep = bake_run.bake(obj, scene, mode=mode)
         dt = time.perf_counter() - t
-        print(f"BENCH bake {mode}: {dt:.2f} s for {rep['frames']} frames, {rep['shape_keys']} "
-              f"shape keys, {rep['keys']} keys; max error {100 * rep['max_error']:.4f}% mean "
-              f"{100 * rep['mean_error']:.5f}% of the head diagonal" +
-              (f" (bound {100 * rep['bound']:.3f}%"
-               + (")" if rep["bound_met"] else ", NOT met at max_shapes)") if rep["bound"] else "") +
-              ("  [target < 10 s: " + ("met" if dt < 10 else "MISSED") + "]"
-               if mode == "basis" else ""))
+        bound = ""
+        if rep["bound"]:
+            bound = f" (bound {100 * rep['bound']:.3f}%" + \
+                (")" if rep["bound_met"] else ", NOT met at max_shapes)")
+        cpu = sum(p["cpu"] for p in rep["phases"].values())
+        target = f"  [target < 10 s: {'met' if dt < 10 else 'MISSED'} wall" + \
+            f", {'met' if cpu < 10 else 'MISSED'} cpu]" if mode == "basis" else ""
+        print(f"BENCH bake {mode}: {dt:.2f} s wall, {cpu:.2f} s cpu for {rep['frames']} frames, "
+              f"{rep['shape_keys']} shape keys, {rep['keys']} keys; max error "
+              f"{100 * rep['max_error']:.4f}% mean {100 * rep['mean_error']:.5f}% of the head "
+              f"diagonal{bound}{target}")
         print("BENCH   phases (wall / cpu s): " + ", ".join(
             f"{k} {v['wall']:.2f}/{v['cpu']:.2f}" for k, v in rep["phases"].items()))
 

@@ -26,7 +26,8 @@ def add_arguments(p):
                    help="exact mode: at most K shapes (default 128)")
     p.add_argument("--start-frame", type=int, default=1, help="scene frame of the first frame")
     p.add_argument("--fp-file", metavar="FP.json", help="raw face: feature points to use")
-    p.add_argument("--forward", metavar="AXIS", type=_axis, help="raw face: the axis it looks along")
+    p.add_argument("--forward", metavar="AXIS", type=_axis,
+                   help="raw face: the axis it looks along")
 
 
 def run(args):
