@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <thread>
 
 #include "rig/mesh_topology.h"
 #include "rig/virtual_threads.h"
@@ -191,6 +192,45 @@ TEST(SkinSolver, FreeRadiusHoldsFarVerticesAtTarget) {
   // Inside the zone the answer is close to the full solve: the motion has decayed at its edge.
   EXPECT_NEAR(x(centre, 2), full(centre, 2), 0.05 * full(centre, 2));
   EXPECT_GT(x(centre, 2), 0.1);
+}
+
+TEST(SkinSolver, ConcurrentSolvesAgree) {
+  // solve() is const: two threads with their own workspaces get the serial answer.
+  const Rig s = sphere_setup();
+  const SkinSolver solver = s.make();
+  const MatX3 t1 = perturbed(s.mesh.rest, 0.2, 7), t2 = perturbed(s.mesh.rest, 0.2, 8);
+  MatX3 serial1 = s.mesh.rest, serial2 = s.mesh.rest;
+  solver.solve(t1, serial1);
+  solver.solve(t2, serial2);
+  MatX3 a = s.mesh.rest, b = s.mesh.rest;
+  std::thread ta([&] {
+    SkinSolver::Workspace ws;
+    for (int i = 0; i < 20; ++i) a = s.mesh.rest, solver.solve(t1, a, ws);
+  });
+  std::thread tb([&] {
+    SkinSolver::Workspace ws;
+    for (int i = 0; i < 20; ++i) b = s.mesh.rest, solver.solve(t2, b, ws);
+  });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, serial1);
+  EXPECT_EQ(b, serial2);
+}
+
+TEST(SkinSolver, FreeZoneDoesNotCrossTheSlit) {
+  // Drive the lower lip only: with a free radius shorter than the way round the slit corners, the
+  // upper lip is held, although it touches the lower lip in space.
+  const testing::SlitGrid g = testing::slit_grid(41, 21, 5, 35);
+  const int n = static_cast<int>(g.mesh.rest.rows());
+  Eigen::VectorXd weight = Eigen::VectorXd::Zero(n);
+  weight[g.below(20)] = 1.0;
+  SkinSettings settings;
+  settings.free_radius = 8.0 / 44.7;  // 8 edges (the rest diagonal is 44.7 edges)
+  const SkinSolver solver(g.mesh, Eigen::VectorXi::Zero(n), weight, {}, {}, settings);
+  EXPECT_TRUE(solver.is_free(g.below(20)));
+  EXPECT_TRUE(solver.is_free(g.below(20) - 41 * 5));  // 5 rows down, same side
+  EXPECT_FALSE(solver.is_free(g.above(20)));          // touching, but across the slit
+  EXPECT_FALSE(solver.is_free(g.below(20) + 41));     // the row above the upper lip's copy
 }
 
 TEST(SkinSolver, UndrivenComponentIsHeldAtTarget) {
