@@ -315,6 +315,7 @@ def test_edited_fap_curves_rebake():
 def test_the_bake_operator_runs_and_reports():
     from fapmuscle.blender import bake_write, compat, fap_import
 
+    assert hasattr(bpy.types, "FAPMUSCLE_PT_animation")  # the sidebar panel is registered
     obj = rigged_head(1200)
     fap_import.import_track(obj, fap_import.read_track(xface("pride.fap")), bpy.context.scene)
     bpy.context.view_layer.objects.active = obj
