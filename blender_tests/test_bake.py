@@ -168,6 +168,10 @@ def test_scene_matches_the_solve_at_every_frame_in_both_modes():
             assert err <= limit + FLOAT_SLACK, (mode, i, err, limit)
             for name, e in parts.items():
                 assert e <= rep["parts"][name]["max_error"] + FLOAT_SLACK, (mode, name, i, e)
+    # eyeballs and teeth move as rigid bodies; the report's Kabsch residual says so
+    for name in ("eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower"):
+        if name in rep["parts"]:
+            assert rep["parts"][name]["rigid_residual"] < 1e-6, (name, rep["parts"][name])
 
 
 def test_basis_mode_makes_one_key_per_fap_used_and_reports_a_real_error():

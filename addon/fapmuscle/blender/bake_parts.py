@@ -4,6 +4,9 @@ fixed centre is exactly a mix of at most 12 displacement fields (the 9 rotation 
 translation components act linearly on the rest positions), so rigid parts cost a few keys and
 non-rigid ones (a dilating pupil, a rolling tongue) are covered by the same path."""
 
+import numpy as np
+
+from ..core import _core
 from . import rig_store
 from .bake_exact import Displacements, svd_keys
 
@@ -20,9 +23,14 @@ def collect(obj, frames, rig_output_names):
 
 
 def keysets(parts, bound, max_shapes):
-    """{part name: (Object, KeySet, stats)}; a part that never moves gets no keys."""
+    """{part name: (Object, KeySet, stats)}; a part that never moves gets no keys. stats also
+    hold rigid_residual: the largest vertex distance a rigid motion (Kabsch) leaves in any
+    frame, so the report says whether the part moved as a rigid body."""
     out = {}
     for name, (ob, disp) in parts.items():
         ks, stats = svd_keys(disp, bound, max_shapes)
+        if len(disp.neutral) >= 3:
+            fit = _core.rigid_fit(disp.neutral, disp.neutral + disp.data.astype(np.float64))
+            stats["rigid_residual"] = float(fit["max_residual"].max(initial=0.0))
         out[name] = (ob, ks, stats)
     return out

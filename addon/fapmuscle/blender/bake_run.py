@@ -172,7 +172,8 @@ def finish(obj, result, t0):
         tolerance=result.tolerance,
         unsupported_faps={str(k): v for k, v in sorted(result.unsupported.items())},
         parts={name: dict(object=ob.name, shape_keys=len(ks.names),
-                          max_error=pst["max_error"] / d, bound_met=pst["bound_met"])
+                          max_error=pst["max_error"] / d, bound_met=pst["bound_met"],
+                          rigid_residual=pst.get("rigid_residual", 0.0) / d)
                for name, (ob, ks, pst) in result.parts.items()},
         phases=result.phases.report(),
     )
