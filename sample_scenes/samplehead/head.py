@@ -130,7 +130,7 @@ def generate(vertices=20000, shape=None):
     verts = _positions(P, lay)
     polys = _faces(lay)
     from .features import feature_points
-    from .regions import hair_vertices, skin_regions
+    from .regions import hair_vertices, skin_regions, vermilion
 
     part_v, part_p, info, anchors = _parts(P, verts, lay, vertices)
     fps = feature_points(P, lay, verts, part_v, anchors)
@@ -139,7 +139,10 @@ def generate(vertices=20000, shape=None):
     cavity[lay.cavity_ids[1:].ravel()] = True
     cavity[lay.cavity_cap] = True
     hair = hair_vertices(lay, regions)
-    mats = {"skin": materials.skin_materials(polys, regions, cavity, hair)}
+    red = vermilion(P, lay)
+    red[lay.lower_ids] = red[lay.roof_ids] = True
+    red[lay.cavity_ids[0]] = True
+    mats = {"skin": materials.skin_materials(polys, regions, cavity, hair, red)}
     for k in part_v:
         mats[k] = materials.part_materials(k, part_p[k], info[k])
     return Head(verts, polys, {k: (part_v[k], part_p[k]) for k in part_v}, info, fps, regions,

@@ -22,16 +22,16 @@ def _by_size(polys):
         yield idx, np.array([polys[i] for i in idx], np.int64).reshape(len(idx), k)
 
 
-def skin_materials(polys, regions, cavity_vertex, hair_vertex):
-    """Per skin polygon: mouth inside the cavity, short hair, lips where all corners are lips,
-    brows where all but one are, else skin."""
+def skin_materials(polys, regions, cavity_vertex, hair_vertex, red_vertex):
+    """Per skin polygon: mouth inside the cavity, short hair, lips where all corners are on the
+    vermilion (red_vertex) or lip edges, brows where all but one corner are, else skin."""
     names = np.array(["skin", "brows", "lips", "hair", "mouth"])
     code = np.zeros(len(polys), np.int64)
     for idx, a in _by_size(polys):
         r = regions[a]
         c = np.zeros(len(idx), np.int64)
         c[(r == BROWS).sum(axis=1) >= a.shape[1] - 1] = 1
-        c[(r == LIPS).all(axis=1)] = 2
+        c[((r == LIPS) & red_vertex[a]).all(axis=1)] = 2
         c[hair_vertex[a].all(axis=1)] = 3
         c[cavity_vertex[a].any(axis=1)] = 4
         code[idx] = c

@@ -19,6 +19,16 @@ def brow_band(a, b, ea):
     return (np.abs(u) <= 1.05) & (np.abs(b - centre) <= half)
 
 
+def vermilion(P, lay):
+    """The red of the lips: between the slit and the lip borders (per skin vertex)."""
+    a = np.nan_to_num(lay.vert_alpha, nan=0.0)
+    b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
+    hu, hl = lip_heights(a, P)
+    db = b - P.mouth_beta
+    lips = (np.abs(a) <= mouth_corner_alpha(P) * 1.02) & (db <= hu + 0.2 * D) & (db >= -hl - 0.2 * D)
+    return np.isfinite(lay.vert_beta) & lips
+
+
 def skin_regions(P, lay, verts):
     a = np.nan_to_num(lay.vert_alpha, nan=0.0)
     b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
@@ -26,11 +36,10 @@ def skin_regions(P, lay, verts):
     reg = np.full(len(a), OTHER, np.int64)
     on_grid = np.isfinite(lay.vert_beta)
     ea = lay.holes[0].alpha
-    front = aa < 50 * D
-    reg[on_grid & front & (b > 8 * D) & (b < 46 * D)] = FOREHEAD
-    reg[on_grid & (aa > 12 * D) & (aa < 64 * D) & (b > -42 * D) & (b < 4 * D)] = CHEEKS
+    reg[on_grid & (aa < 62 * D) & (b > 6 * D) & (b < 46 * D)] = FOREHEAD
+    reg[on_grid & (aa > 8 * D) & (aa < 64 * D) & (b > -42 * D) & (b <= 6 * D)] = CHEEKS
     reg[on_grid & (aa >= 20 * D) & (aa < 100 * D) & (b <= -42 * D)] = JAW
-    reg[on_grid & (aa < 20 * D) & (b <= -44 * D)] = CHIN
+    reg[on_grid & (aa < 20 * D) & (b <= -42 * D)] = CHIN
     reg[on_grid & (b < -64 * D)] = NECK
     reg[lay.vert_kind == 1] = NECK
     reg[on_grid & brow_band(a, b, ea)] = BROWS
@@ -40,11 +49,11 @@ def skin_regions(P, lay, verts):
     for h in lay.holes:
         ring = round_rings(h, a, b)[2]
         reg[on_grid & (ring < 2.2)] = EYELIDS
-    hu, hl = lip_heights(a, P)
     amc = mouth_corner_alpha(P)
     db = b - P.mouth_beta
-    lips = (aa <= amc * 1.02) & (db <= hu + 0.2 * D) & (db >= -hl - 0.2 * D)
-    reg[on_grid & lips] = LIPS
+    # the skin between the nose and the upper lip moves with the lips (orbicularis oris)
+    reg[on_grid & (aa <= amc * 1.1) & (b < nose_beta(-27.0, P)) & (db > 0)] = LIPS
+    reg[vermilion(P, lay)] = LIPS
     # inside the mouth: the lip edges and the cavity's first ring are lips, the rest follows the
     # jaw on the floor and the head on the roof
     reg[lay.vert_kind == 2] = LIPS

@@ -148,7 +148,7 @@ def mouth_corner_alpha(P):
 
 
 def slit_fields(a, b, side, P):
-    """Roll of the lips into the slit and the opening: (radial, vertical) offsets. side is +1 for
+    """Roll of the lips into the slit and the opening: (depth, vertical) offsets. side is +1 for
     the upper lip's copy of the slit row, -1 for the lower's; elsewhere the sign of beta - mouth."""
     amc = mouth_corner_alpha(P)
     m = np.sqrt(np.clip(1 - (a / amc) ** 2, 0, 1))
@@ -199,7 +199,10 @@ def face_points(alpha, beta, side, P):
     r = base_radius(alpha, beta)
     r = r + nose(alpha, beta, P) + lips(alpha, beta, P) + features(alpha, beta, P)
     roll, lift = slit_fields(alpha, beta, side, P)
-    pts = directions(alpha, beta) * (r + roll)[..., None]
+    pts = directions(alpha, beta) * r[..., None]
+    # the roll goes straight back (not along the ray, which would also lift it) so the rows near
+    # the slit stay in order from top to bottom
+    pts[..., 1] -= roll
     pts[..., 2] += lift
     return pts
 
