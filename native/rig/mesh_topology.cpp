@@ -60,8 +60,10 @@ std::vector<std::array<int, 2>> unique_edges(const SkinMesh& mesh) {
     return x.key != y.key ? x.key < y.key : x.poly < y.poly;
   });
 
-  const Eigen::Vector3d span = mesh.rest.colwise().maxCoeff() - mesh.rest.colwise().minCoeff();
-  const double min_length = 1e-12 * std::max(span.norm(), 1e-300);
+  double diagonal = 0;
+  if (mesh.rest.rows() > 0)
+    diagonal = (mesh.rest.colwise().maxCoeff() - mesh.rest.colwise().minCoeff()).norm();
+  const double min_length = 1e-12 * diagonal;  // a zero-length edge, up to round-off
   std::vector<std::array<int, 2>> edges;
   for (size_t i = 0; i < sides.size();) {
     size_t j = i;

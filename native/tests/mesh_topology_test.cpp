@@ -40,6 +40,15 @@ TEST(MeshTopology, QuadGridCounts) {
   for (const auto& e : topo.edges()) EXPECT_LT(e[0], e[1]);
 }
 
+TEST(MeshTopology, EmptyMesh) {
+  const MeshTopology topo{SkinMesh{}};
+  EXPECT_EQ(topo.vertex_count(), 0);
+  EXPECT_EQ(topo.component_count(), 0);
+  SkinMesh m;
+  m.polys = {{0, 1, 2}};
+  EXPECT_THROW(MeshTopology{m}, std::invalid_argument);
+}
+
 TEST(MeshTopology, TrianglesHaveNoDiagonals) {
   const MeshTopology topo(grid(4, 4, 1.0, /*triangles=*/true));
   EXPECT_TRUE(topo.quad_diagonals().empty());

@@ -233,6 +233,21 @@ TEST(SkinSolver, FreeZoneDoesNotCrossTheSlit) {
   EXPECT_FALSE(solver.is_free(g.below(20) + 41));     // the row above the upper lip's copy
 }
 
+TEST(SkinSolver, EmptyAndFullyPinnedMeshes) {
+  const SkinSolver empty(SkinMesh{}, Eigen::VectorXi(), Eigen::VectorXd(), {}, {}, SkinSettings{});
+  MatX3 none(0, 3);
+  EXPECT_EQ(empty.solve(none, none).iterations, 0);
+  const SkinMesh g = grid(3, 3);
+  std::vector<int> all(9);
+  for (int v = 0; v < 9; ++v) all[v] = v;
+  const SkinSolver pinned(g, Eigen::VectorXi::Zero(9), Eigen::VectorXd::Zero(9), all, {},
+                          SkinSettings{});
+  EXPECT_EQ(pinned.free_count(), 0);
+  MatX3 target = g.rest * 2.0, x = g.rest;
+  pinned.solve(target, x);
+  EXPECT_EQ(x, target);
+}
+
 TEST(SkinSolver, UndrivenComponentIsHeldAtTarget) {
   SkinMesh two = grid(4, 4);
   SkinMesh other = grid(3, 3);
