@@ -65,12 +65,14 @@ def python_decode(text):
 
 
 def best_of(n, fn):
+    """Best CPU time of this thread over n runs: the machine may be shared, and both decoders
+    run in the calling thread (the native one with the GIL released)."""
     best = float("inf")
     out = None
     for _ in range(n):
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.thread_time() - t0)
     return best, out
 
 
@@ -88,8 +90,8 @@ def main():
         raise SystemExit("the Python and native decoders disagree")
     py_rate, nat_rate = mb / t_py, mb / t_nat
     print(f"track: {args.frames} frames x 66 FAPs, {mb:.1f} MB")
-    print(f"python decoder: {py_rate:8.1f} MB/s ({t_py:.3f} s)")
-    print(f"native decoder: {nat_rate:8.1f} MB/s ({t_nat:.3f} s)")
+    print(f"python decoder: {py_rate:8.1f} MB/s ({t_py:.3f} s CPU)")
+    print(f"native decoder: {nat_rate:8.1f} MB/s ({t_nat:.3f} s CPU)")
     print(f"ratio: {nat_rate / py_rate:.1f}x (target >= 20x)")
 
 
