@@ -72,27 +72,40 @@ def _nose_tip(surf, n, d, width):
     if len(pts) < 5:
         raise FapmuscleError("the mesh does not cross its symmetry plane: is it a whole face?")
     # candidates spread along the profile (slice points come in edge order, which can
-    # alternate between the face and the back of the head): order them by angle first
+    # alternate between the face and the back of the head): unique points ordered by angle
+    _, first = np.unique(np.round(pts / (1e-6 * width)), axis=0, return_index=True)
     u = np.cross(n, [0.0, 0.0, 1.0] if abs(n[2]) < 0.9 else [1.0, 0.0, 0.0])
     u /= np.linalg.norm(u)
-    rel = pts - pts.mean(0)
-    cand = np.argsort(np.arctan2(rel @ np.cross(n, u), rel @ u))
+    rel = pts[first] - pts.mean(0)
+    cand = first[np.argsort(np.arctan2(rel @ np.cross(n, u), rel @ u))]
     if len(cand) > 600:
         cand = cand[:: int(np.ceil(len(cand) / 600))]
-    conv = convexity(pts[cand], nrm[cand], surf.V, surf.areas, 0.15 * width)
-    # the tip is on the outside: (nearly) the furthest point of the mesh along its own normal;
-    # this rules out bumps inside the head (a mouth cavity's end, an inner cap)
     probe = surf.V[surf.used][:: max(1, int(np.count_nonzero(surf.used) // 4000))]
-    reach = np.max(nrm[cand] @ probe.T, axis=1) - np.einsum("ij,ij->i", nrm[cand], pts[cand])
-    conv = np.where(reach < 0.05 * width, conv, -np.inf)
+
+    def score(idx):
+        conv = convexity(pts[idx], nrm[idx], surf.V, surf.areas, 0.15 * width)
+        # the tip is on the outside: little of the mesh lies further along its normal (the
+        # tip's own slopes reach ~0.2 widths); this rules out bumps inside the head (a mouth
+        # cavity's end, an inner cap), which have the whole face in front of them
+        reach = np.max(nrm[idx] @ probe.T, axis=1) - np.einsum("ij,ij->i", nrm[idx], pts[idx])
+        return np.where(reach < 0.3 * width, conv, -np.inf)
+
+    conv = score(cand)
     if not np.isfinite(conv).any():
         raise FapmuscleError("no nose tip found: nothing sticks out of the midline profile")
-    k = cand[int(np.argmax(conv))]
+    # refine around the best few: the sparse pass can step over a sharp tip
+    top = cand[np.argsort(-conv)[:5]]
+    near = np.flatnonzero(np.min(np.linalg.norm(pts[first][:, None] - pts[top][None], axis=2),
+                                 axis=1) < 0.05 * width)
+    near = np.union1d(first[near], top)
+    fine = score(near)
+    k = int(near[np.argmax(fine)])
+    best = float(fine.max())
     cap = np.linalg.norm(pts - pts[k], axis=1) < 0.06 * width
     cap &= nrm @ nrm[k] > 0.3  # the same side of the surface
     mean_n = nrm[cap].sum(0)
     mean_n /= np.linalg.norm(mean_n)
-    return pts[k], mean_n, float(conv.max()), pts, nrm
+    return pts[k], mean_n, best, pts, nrm
 
 
 def _loop_stats(surf, n, d, width):
