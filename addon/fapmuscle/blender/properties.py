@@ -133,7 +133,7 @@ def _faps_annotations():
     ann["viseme_select2"] = IntProperty(name="Viseme 2", min=0, max=14, update=_faps_changed)
     ann["viseme_blend"] = FloatProperty(name="Viseme blend", min=0.0, max=63.0,
                                         update=_faps_changed,
-                                        description="0 = viseme 1 only, 63 = viseme 2 only")
+                                        description="Weight of viseme 1 on a 0..63 scale: 63 = viseme 1 only, 0 = viseme 2 only")
     ann["expression_select1"] = IntProperty(name="Expression 1", min=0, max=6, update=_faps_changed)
     ann["expression_select2"] = IntProperty(name="Expression 2", min=0, max=6, update=_faps_changed)
     ann["expression_intensity1"] = FloatProperty(name="Intensity 1", min=0.0, max=63.0,
