@@ -142,12 +142,12 @@ const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
                          {"free_radius", &RigSettings::free_radius},
                          {"skin_solve", nullptr, nullptr, &RigSettings::skin_solve}};
 
-#define FM_MUSCLE_FIELDS(X)                                                                \
-  X(zone_angle)                                                                            \
-  X(lever)                                                                                 \
-  X(spread)                                                                                \
-  X(lip_radius) X(chin_radius) X(brow_radius) X(cheek_radius) X(nose_radius) X(ear_radius) \
-      X(midline_band)
+#define FM_MUSCLE_FIELDS(X) \
+  X(zone_angle)             \
+  X(lever)                  \
+  X(spread)                 \
+  X(lip_radius)             \
+  X(chin_radius) X(brow_radius) X(cheek_radius) X(nose_radius) X(ear_radius) X(midline_band)
 #define FM_DPA_FIELDS(X) X(jaw_cheek_falloff) X(jaw_neck_falloff) X(eyelid_reach) X(neck_falloff)
 
 py::dict settings_to_dict(const RigSettings& s) {

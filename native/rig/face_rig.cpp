@@ -36,6 +36,20 @@ bool off_skin_point(const std::string& id) {
   return id == "3.5" || id == "3.6" || id == "7.1" || id.rfind("6.", 0) == 0;
 }
 
+/// t.row(v) += value * field(v) over the field's vertices (t: #V * 3 row-major).
+void accumulate(const SparseField& field, double value, double* t) {
+  if (value == 0.0) return;
+  const int* v = field.vertex.data();
+  const double* d = field.disp.data();
+  const size_t m = field.vertex.size();
+  for (size_t j = 0; j < m; ++j) {
+    double* row = t + 3 * static_cast<size_t>(v[j]);
+    row[0] += value * d[3 * j];
+    row[1] += value * d[3 * j + 1];
+    row[2] += value * d[3 * j + 2];
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& part_names() {
@@ -198,13 +212,15 @@ void FaceRig::build_solver() {
   Eigen::VectorXd reach = Eigen::VectorXd::Zero(n);
   MatX3 direction = MatX3::Zero(n, 3);
   for (const FapField& f : fields_)
-    for (size_t j = 0; j < f.vertex.size(); ++j) {
-      const int v = f.vertex[j];
-      if (f.reach[j] > reach[v]) {
-        reach[v] = f.reach[j];
-        direction.row(v) = Eigen::RowVector3d(f.disp[3 * j], f.disp[3 * j + 1], f.disp[3 * j + 2]);
+    for (const SparseField* sf : {&f.narrow, &f.wide})
+      for (size_t j = 0; j < sf->vertex.size(); ++j) {
+        const int v = sf->vertex[j];
+        if (sf->reach[j] > reach[v]) {
+          reach[v] = sf->reach[j];
+          direction.row(v) =
+              Eigen::RowVector3d(sf->disp[3 * j], sf->disp[3 * j + 1], sf->disp[3 * j + 2]);
+        }
       }
-    }
   auto add_set = [&](const WeightedSet& s, const Vec3& dir) {
     for (size_t j = 0; j < s.vertex.size(); ++j) {
       const int v = s.vertex[j];
@@ -266,15 +282,10 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
   for (const FapField& field : fields_) {
     const double value = f[field.fap - 1];
     if (value == 0.0) continue;
-    const int* v = field.vertex.data();
-    const double* d = field.disp.data();
-    const size_t m = field.vertex.size();
-    for (size_t j = 0; j < m; ++j) {
-      double* row = t + 3 * static_cast<size_t>(v[j]);
-      row[0] += value * d[3 * j];
-      row[1] += value * d[3 * j + 1];
-      row[2] += value * d[3 * j + 2];
-    }
+    const double wide =
+        field.wide.vertex.empty() ? 0.0 : wide_blend(value * field.unit, field.radius);
+    accumulate(field.narrow, value * (1.0 - wide), t);
+    accumulate(field.wide, value * wide, t);
   }
 
   bool skin_moves = jaw_.ok() && (f[2] != 0 || f[13] != 0 || f[14] != 0);

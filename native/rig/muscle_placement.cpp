@@ -179,38 +179,56 @@ FapField place_fap_muscles(const PlacementInput& in, int fap) {
   return f;
 }
 
-void compute_fap_field(const PlacementInput& in, FapField& f) {
+double wide_blend(double amount, double radius) {
+  return smoothstep(0.2 * radius, 1.2 * radius, std::abs(amount));
+}
+
+namespace {
+
+/// The field of `muscles` on the skin; returns k, the contraction per unit value.
+double muscle_field(const PlacementInput& in, const FapField& f, const std::vector<Muscle>& muscles,
+                    SparseField& out) {
   const FapInfo& info = fap_info(f.fap);
   const FaceLandmarks& marks = *in.marks;
   const MatX3& rest = *in.rest;
   const RigSettings& settings = *in.settings;
-  for (const Muscle& m : f.muscles) check_muscle(m);
 
   // How far along the skin the set may reach: the farthest insertion plus its radial falloff.
   const Vec3 p0 = rest.row(f.fp_vertex).transpose();
   double gate = 0;
-  for (const Muscle& m : f.muscles) gate = std::max(gate, (m.v2 - p0).norm() + (m.rf - m.rs));
+  for (const Muscle& m : muscles) gate = std::max(gate, (m.v2 - p0).norm() + (m.rf - m.rs));
   SurfaceDistanceOptions opt;
   opt.max_distance = gate;
   auto reached = surface_distance_sparse(*in.topology, rest, {{f.fp_vertex, 0.0}}, opt);
   std::sort(reached.begin(), reached.end());
 
   const MuscleZone zone = muscle_zone(marks, f.fap);
+  const double radius = gate;
   const double band = settings.muscles.midline_band * 1024.0 * marks.unit(Fapu::ES);
   const double xm = marks.midline_x();
   auto raw_at = [&](int v, double geo) -> Vec3 {
     const Vec3 p = rest.row(v).transpose();
     double mask = 1.0 - smoothstep(0.75 * gate, gate, geo);
     if (v != f.fp_vertex) {
-      if (zone.lip_side != 0 && marks.has_mouth() && marks.mouth_side(p) != zone.lip_side)
-        return Vec3::Zero();
-      if (p.z() < zone.below_z) return Vec3::Zero();
+      if (zone.lip_side != 0 && marks.has_mouth()) {
+        // Between the corners the slit divides the lips sharply; past them the skin is whole,
+        // so the divide blurs with the distance past the corner.
+        const double past = std::abs(p.x() - xm) - marks.mouth_half_width();
+        const double above = (p.z() - marks.mouth_z(p.x())) * zone.lip_side;
+        if (past <= 0) {
+          if (above <= 0) return Vec3::Zero();
+        } else {
+          mask *= smoothstep(-past, past, above);
+        }
+      }
+      if (zone.below_z > -1e300)
+        mask *= smoothstep(zone.below_z - 0.15 * radius, zone.below_z, p.z());
       if (zone.face_side > 0) mask *= smoothstep(xm - band, xm, p.x());
       if (zone.face_side < 0) mask *= 1.0 - smoothstep(xm, xm + band, p.x());
     }
     if (mask <= 0) return Vec3::Zero();
     Vec3 sum = Vec3::Zero();
-    for (const Muscle& m : f.muscles) {
+    for (const Muscle& m : muscles) {
       Vec3 pull;
       const double s = muscle_influence(m, p, &pull);
       if (s > 0) sum += (m.gain * s) * pull;
@@ -224,11 +242,7 @@ void compute_fap_field(const PlacementInput& in, FapField& f) {
                                 "): its muscles do not pull its feature point " + info.fdp +
                                 " the FAP's way (check phi, rs, rf and gains)");
   const double k = f.unit / at_fp;  // one unit value moves the point exactly one FAPU
-  for (Muscle& m : f.muscles) m.k = k * m.gain;
-
-  f.vertex.clear();
-  f.disp.clear();
-  f.reach.clear();
+  out = SparseField{};
   const Eigen::VectorXi& region = *in.region;
   for (const auto& [v, geo] : reached) {
     const int r = region[v];
@@ -240,9 +254,31 @@ void compute_fap_field(const PlacementInput& in, FapField& f) {
       d = k * settings.regions[r].muscle_gain * raw_at(v, geo);
       if (d.squaredNorm() == 0) continue;
     }
-    f.vertex.push_back(v);
-    f.disp.insert(f.disp.end(), {d.x(), d.y(), d.z()});
-    f.reach.push_back(std::min(1.0, d.norm() / f.unit));
+    out.vertex.push_back(v);
+    out.disp.insert(out.disp.end(), {d.x(), d.y(), d.z()});
+    out.reach.push_back(std::min(1.0, d.norm() / f.unit));
+  }
+  return k;
+}
+
+}  // namespace
+
+void compute_fap_field(const PlacementInput& in, FapField& f) {
+  for (const Muscle& m : f.muscles) check_muscle(m);
+  const double k = muscle_field(in, f, f.muscles, f.narrow);
+  for (Muscle& m : f.muscles) m.k = k * m.gain;
+  const double scale = in.settings->muscles.wide_scale;
+  f.wide = SparseField{};
+  if (scale > 1.0) {
+    const Vec3 p0 = in.rest->row(f.fp_vertex).transpose();
+    std::vector<Muscle> wide = f.muscles;
+    for (Muscle& m : wide) {
+      m.v1 = p0 + scale * (m.v1 - p0);
+      m.v2 = p0 + scale * (m.v2 - p0);
+      m.rs *= scale;
+      m.rf *= scale;
+    }
+    muscle_field(in, f, wide, f.wide);
   }
 }
 

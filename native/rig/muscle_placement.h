@@ -14,6 +14,13 @@
 
 namespace fapmuscle {
 
+/// A sparse per-unit displacement field on the skin.
+struct SparseField {
+  std::vector<int> vertex;    ///< affected vertices, ascending
+  std::vector<double> disp;   ///< 3 per affected vertex: displacement per unit value
+  std::vector<double> reach;  ///< per affected vertex: |disp| / |disp at the feature point|, <= 1
+};
+
 /// What a muscle FAP does to the skin, per unit of its value (one FAPU).
 struct FapField {
   int fap = 0;
@@ -22,9 +29,11 @@ struct FapField {
   double unit = 0;          ///< one FAPU, mesh units
   double radius = 0;        ///< R, the reach of the muscle set on the skin
   std::vector<Muscle> muscles;
-  std::vector<int> vertex;    ///< affected vertices, ascending
-  std::vector<double> disp;   ///< 3 per affected vertex: displacement per unit value
-  std::vector<double> reach;  ///< per affected vertex: |disp| / |disp at the feature point|, <= 1
+  SparseField narrow;  ///< from the muscles as placed (radius R)
+  /// The same muscles scaled about the feature point by MuscleSettings::wide_scale: large values
+  /// blend into it so that the skin's displacement never falls off faster than it can without
+  /// folding (empty when wide_scale <= 1).
+  SparseField wide;
 };
 
 /// The skin a FAP's muscles may touch, besides distance along the surface.
@@ -52,9 +61,13 @@ bool is_muscle_fap(int fap);
 /// naming the FAP if its feature point is not a skin vertex or its unit is unknown.
 FapField place_fap_muscles(const PlacementInput& in, int fap);
 
-/// Recomputes field.vertex/disp/reach from field.muscles (after an edit of phi, rs, rf or gain),
-/// renormalising k so that the feature point still moves exactly one unit per unit value.
+/// Recomputes field.narrow and field.wide from field.muscles (after an edit of phi, rs, rf or
+/// gain), renormalising k so that the feature point still moves exactly one unit per unit value.
 void compute_fap_field(const PlacementInput& in, FapField& field);
+
+/// Weight of the wide field for a displacement of `amount` (mesh units) of a FAP of radius R:
+/// 0 up to 0.2 R, 1 from 1.2 R, smooth between.
+double wide_blend(double amount, double radius);
 
 /// The zone rule of a FAP on this face.
 MuscleZone muscle_zone(const FaceLandmarks& marks, int fap);

@@ -30,7 +30,10 @@ struct MuscleSettings {
   double cheek_radius = 0.4;  ///< R of cheek FAPs, in ES0
   double nose_radius = 0.35;  ///< R of nose FAPs, in ENS0
   double ear_radius = 0.6;    ///< R of ear FAPs, in ENS0
-  double midline_band = 0.08;  ///< a one-sided FAP fades to 0 this far past the midline, in ES0
+  double midline_band = 0.08;
+  /// Large values blend into the same muscles scaled by this about their point, so that big
+  /// motions spread wider instead of folding the skin (<= 1: off).
+  double wide_scale = 3.5;  ///< a one-sided FAP fades to 0 this far past the midline, in ES0
 };
 
 /// Direct parameterized approach: jaw, eyelids, head.
