@@ -1,31 +1,19 @@
 """Builds the sample scene inside headless Blender, the way a user would in the add-on:
 import the generated head (OBJ), rig it with detected feature points, dress it (materials, lights,
 camera), import a FAP track, bake it, save the .blend.
-Usage: blender -b --factory-startup --python build_scene.py -- HEAD.obj FP.json TRACK.fap OUT.blend MODE"""
+Run by `bin/fapmuscle demo` (cli/blender_run.run_script calls main()), or from a blender_test."""
 
 import json
 import sys
-import traceback
 from pathlib import Path
 
-import addon_utils
 import bpy
+import numpy as np
+from fapmuscle.blender import bake_run, fap_import, rig_store
+from fapmuscle.blender.jobs.rig import rig_face
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "addon"))
-sys.path.insert(0, str(ROOT / "sample_scenes"))
-if __name__ == "__main__":
-    failures = []
-    if addon_utils.enable("fapmuscle", default_set=True, handle_error=failures.append) is None:
-        cause = f": {failures[-1]}" if failures else ""
-        print(f"FAPMUSCLE-ERROR: the fapmuscle add-on could not be enabled from {ROOT / 'addon'}{cause}")
-        sys.exit(2)
-
-import numpy as np  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 import scene_look  # noqa: E402
-from fapmuscle.blender import bake_run, fap_import, rig_store  # noqa: E402
-from fapmuscle.blender.jobs.rig import rig_face  # noqa: E402
-from fapmuscle.errors import FapmuscleError  # noqa: E402
 
 
 def say(msg):
@@ -33,13 +21,16 @@ def say(msg):
 
 
 def detection_error(obj, report, exact):
-    """Largest distance of a detected feature point from the generator's exact one, as a share of
-    the head's width."""
+    """Distance of each detected feature point that a FAP or FAPU needs from the generator's
+    exact one, as a share of the head's width."""
+    from fapmuscle.core import _core
+
+    needed = {f["fdp"] for f in _core.fap_table() if f["fdp"]} | {"3.5", "3.6", "9.15", "8.3", "8.4"}
     width = obj.dimensions.x
     errs = {}
     for fdp, p in report["feature_points"].items():
         e = exact["feature_points"].get(fdp)
-        if e is not None and e.get("object", "skin") == "skin":
+        if fdp in needed and e is not None and e.get("object", "skin") == "skin":
             errs[fdp] = float(np.linalg.norm(np.subtract(p["co"], e["co"]))) / width
     return errs
 
@@ -73,12 +64,6 @@ def build(head_obj, fp_json, track_path, out_path, mode="basis"):
     return dict(rep, summary=summary)
 
 
-if __name__ == "__main__":
-    try:
-        build(*sys.argv[sys.argv.index("--") + 1:][:5])
-    except FapmuscleError as exc:
-        print(f"FAPMUSCLE-ERROR: {exc}")
-        sys.exit(2)
-    except Exception:
-        traceback.print_exc()
-        sys.exit(1)
+
+def main(head_obj, fp_json, track_path, out_path, mode="basis"):
+    build(head_obj, fp_json, track_path, out_path, mode)

@@ -45,10 +45,7 @@ def _finish(proc, name, quiet):
     return 0
 
 
-def run_script(script, *args):
-    """Run a Blender Python script of the project (it enables the add-on itself) with the same
-    error protocol as run_job."""
-    cmd = [blender_binary(), "-b", "--factory-startup", "--python-exit-code", "1",
-           "--python", str(script), "--", *map(str, args)]
-    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    return _finish(proc, Path(script).name, quiet=True)
+
+def run_script(script, **kwargs):
+    """Run main(**kwargs) of one of the project's Blender scripts, as run_job does for jobs."""
+    return run_job(str(Path(script).resolve()), **kwargs)

@@ -19,7 +19,8 @@ def add_arguments(p):
     p.add_argument("--out", default="out", help="output folder (default out/)")
     p.add_argument("--vertices", type=int, default=20000, help="sample head density")
     p.add_argument("--track", default=str(ROOT / "sample_scenes" / "tracks" / "expressions.fap"))
-    p.add_argument("--mode", choices=("basis", "exact"), default="basis")
+    p.add_argument("--mode", choices=("basis", "exact"), default="exact",
+                   help="bake mode (default exact: playback matches the solve)")
     p.add_argument("--step", type=int, default=2, help="render every STEP-th frame")
     p.add_argument("--no-render", action="store_true")
 
@@ -39,8 +40,9 @@ def run(args):
     write_fp_json(head, str(fp_path))
     print(f"sample head: {len(head.skin_vertices)} skin vertices -> {obj_path}")
     blend = out / "sample.blend"
-    run_script(ROOT / "sample_scenes" / "build_scene.py", obj_path, fp_path, args.track, blend,
-               args.mode)
+    run_script(ROOT / "sample_scenes" / "build_scene.py", head_obj=str(obj_path),
+               fp_json=str(fp_path), track_path=str(Path(args.track).resolve()),
+               out_path=str(blend), mode=args.mode)
     if not args.no_render:
         run_job("render", scene_path=str(blend), out_dir=str(out), step=args.step)
     print(f"demo done in {time.perf_counter() - t0:.0f} s:")

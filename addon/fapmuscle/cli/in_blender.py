@@ -1,7 +1,9 @@
-"""Inside Blender: enable the add-on from the checkout and run fapmuscle.blender.jobs.NAME.main().
+"""Inside Blender: enable the add-on from the checkout and run fapmuscle.blender.jobs.NAME.main(),
+or main() of a script file when NAME is a path ending in .py (the project's sample-scene scripts).
 Lines the job prints with the prefix `FAPMUSCLE-OUT: ` are passed through to the user."""
 
 import importlib
+import importlib.util
 import json
 import sys
 import traceback
@@ -20,8 +22,20 @@ if addon_utils.enable("fapmuscle", default_set=True, handle_error=failures.appen
 
 from fapmuscle.errors import FapmuscleError  # noqa: E402
 
+
+
+def load(name):
+    if not name.endswith(".py"):
+        return importlib.import_module(f"fapmuscle.blender.jobs.{name}")
+    sys.path.insert(0, str(Path(name).parent))
+    spec = importlib.util.spec_from_file_location(Path(name).stem, name)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 try:
-    importlib.import_module(f"fapmuscle.blender.jobs.{name}").main(**json.loads(kwargs))
+    load(name).main(**json.loads(kwargs))
 except FapmuscleError as exc:
     print(f"FAPMUSCLE-ERROR: {exc}")
     sys.exit(2)
