@@ -89,7 +89,8 @@ def skin_points(P, lay, verts):
         fp[top] = _nearest(lay, s * (ea + 1 * D), 11.5 * D)
         fp[outer] = _nearest(lay, s * (ea + 14 * D), 8.5 * D)
     # group 5: cheeks, cheekbones
-    fp["5.1"], fp["5.2"] = _nearest(lay, 33 * D, -25 * D), _nearest(lay, -33 * D, -25 * D)
+    # cheek centres lateral to the mouth corners, a little above them (as Candide-3 places them)
+    fp["5.1"], fp["5.2"] = _nearest(lay, 30 * D, -31 * D), _nearest(lay, -30 * D, -31 * D)
     fp["5.3"], fp["5.4"] = _nearest(lay, 42 * D, -11 * D), _nearest(lay, -42 * D, -11 * D)
     # group 8: outer lip contour
     def border_up(alpha):
