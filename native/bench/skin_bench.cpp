@@ -91,15 +91,35 @@ void BM_SkinSolveFrame(benchmark::State& state) {
   state.counters["iterations"] = iterations / std::max(1, frame);
 }
 
-// One local/global iteration alone.
+// A pose from the neutral face (no warm start), as `pose` does: up to max_iterations solves.
+void BM_SkinSolvePose(benchmark::State& state) {
+  const Problem p = make_problem(static_cast<int>(state.range(0)), 0.5);
+  const SkinSettings settings = settings_for(state.range(1) / 100.0);
+  const SkinSolver solver(p.mesh, p.region, p.weight, p.pinned, p.threads, settings);
+  SkinSolver::Workspace ws;
+  MatX3 x;
+  double iterations = 0;
+  for (auto _ : state) {
+    x = p.mesh.rest;
+    iterations = solver.solve(p.target, x, ws).iterations;
+  }
+  state.counters["vertices"] = static_cast<double>(p.mesh.rest.rows());
+  state.counters["iterations"] = iterations;
+}
+
+// One local/global iteration alone, from the neutral face (a local step, a solve, a local step).
 void BM_SkinIteration(benchmark::State& state) {
   const Problem p = make_problem(static_cast<int>(state.range(0)), 0.5);
   SkinSettings settings = settings_for(state.range(1) / 100.0);
   settings.max_iterations = 1;
+  settings.tolerance = 0;
   const SkinSolver solver(p.mesh, p.region, p.weight, p.pinned, p.threads, settings);
   SkinSolver::Workspace ws;
   MatX3 x = p.mesh.rest;
-  for (auto _ : state) solver.solve(p.target, x, ws);
+  for (auto _ : state) {
+    x = p.mesh.rest;
+    benchmark::DoNotOptimize(solver.solve(p.target, x, ws).iterations);
+  }
   state.counters["vertices"] = static_cast<double>(p.mesh.rest.rows());
 }
 
@@ -115,6 +135,7 @@ BENCHMARK(BM_SkinSolveFrame)
     ->Args({316, 0})
     ->Args({316, 5})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SkinSolvePose)->Args({100, 0})->Args({316, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SkinIteration)->Args({100, 0})->Args({316, 0})->Unit(benchmark::kMillisecond);
 
 }  // namespace
