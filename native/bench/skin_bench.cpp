@@ -81,7 +81,7 @@ void BM_SkinSolveFrame(benchmark::State& state) {
   int frame = 0;
   double iterations = 0;
   for (auto _ : state) {
-    const double s = 1.0 + 0.05 * std::sin(0.3 * ++frame);
+    const double s = 1.0 + 0.3 * std::sin(0.5 * ++frame);  // a lively track
     p.target.col(2) = s * base.col(2);
     const SolveReport r = solver.solve(p.target, x, ws);
     iterations += r.iterations;
