@@ -33,17 +33,3 @@ def arc_length(points):
     """points (k, n, 3) sampled along axis 1: the mean cumulative arc length (n,)."""
     seg = np.linalg.norm(np.diff(points, axis=1), axis=2)
     return np.concatenate([[0.0], np.cumsum(seg.mean(axis=0))])
-
-
-def quad_faces(ids, wrap=True):
-    """Quads of a (rows, cols) id grid, outward for rows going down and columns going +X at the
-    front; faces touching a -1 id are left out. Returns (F, 4) int64."""
-    a = ids[:-1]
-    b = ids[1:]
-    if wrap:
-        a1 = np.roll(a, -1, axis=1)
-        b1 = np.roll(b, -1, axis=1)
-    else:
-        a, b, a1, b1 = a[:, :-1], b[:, :-1], a[:, 1:], b[:, 1:]
-    q = np.stack([a, b, b1, a1], axis=-1).reshape(-1, 4)
-    return q[(q >= 0).all(axis=1)]
