@@ -5,7 +5,7 @@
 namespace fapmuscle::skin {
 namespace {
 
-constexpr int kLeafSize = 64;  // below this, natural order (fill inside a leaf is small)
+constexpr int kLeafSize = 16;  // below this, natural order (fill inside a leaf is small)
 
 struct Dissector {
   const std::vector<int>& offset;
