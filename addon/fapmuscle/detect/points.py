@@ -95,7 +95,7 @@ def detect_in_view(view, parts=None):
     pts.update(brows.hairline(view, brow_z, pts["4.5"][0][0]))
     # cheeks, ears, head centre
     pts.update(sides.cheeks(view, {1: pts["8.3"][0], -1: pts["8.4"][0]}, eye))
-    ear = sides.ears(view)
+    ear = sides.ears(view, {s: eye[s][2] for s in (1, -1)})
     pts.update(ear)
     if not ear:
         warnings.append("no ears found (10.1, 10.2 left out)")

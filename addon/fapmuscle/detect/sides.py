@@ -38,7 +38,11 @@ def cheeks(view, mouth_corner, eye):
         else:
             pts[cheek] = (view.Q[v].copy(), v, 0.4)
         _, centre, outer, _ = eye[side]
-        v = _bump(view, centre[0], outer[0] + side * 0.12, -0.08, 0.6 * centre[2], radius=0.16)
+        # the zygoma's top lies 0.1-0.25 head widths under the outer eye corner (Candide-3:
+        # 0.23, the sample head: 0.1); above it are the lid folds, below it the cheek's own
+        # fullness, which can be more convex on a full face
+        v = _bump(view, centre[0], outer[0] + side * 0.12, outer[2] - 0.26, outer[2] - 0.08,
+                  radius=0.16)
         if v is None:
             q, v = view.surface(0.5 * (centre[0] + outer[0]), 0.4 * centre[2])
             pts[bone] = (q, v, 0.2)
@@ -59,17 +63,20 @@ def _blur(a, sigma):
     return np.where(m > 1e-6, v / np.maximum(m, 1e-12), np.inf)
 
 
-def ears(view):
+def ears(view, eye_outer=None):
     """10.1/10.2 (top of the ear): seen from the side, an ear is the one big flap sticking out
     of the head behind the face; its top is the highest point of that flap. A face mask has
-    no such flap, and gets no ear points."""
+    no such flap, and gets no ear points. eye_outer {side: outer eye corner} keeps the search
+    well behind the eye: the ear starts ~0.4 head widths behind the lateral canthus, so a
+    wide cheekbone or temple (which can stick out of a narrow skull as much) is not taken."""
     Q = view.Q
     pts = {}
     for side, name in ((1, "10.1"), (-1, "10.2")):
+        y0 = 0.15 if eye_outer is None else max(0.15, float(eye_outer[side][1]) + 0.2)
         # look at the head from this side: horizontal = y, vertical = z, depth = -side * x
         S = np.column_stack([Q[:, 1], -side * Q[:, 0], Q[:, 2]])
         facing = (view.surf.normals @ view.R.T)[view.tris].sum(axis=1)[:, 0] * side > 0
-        D = DepthMap(S, view.tris[facing], cell=0.006, x_range=(0.15, 1.2), z_range=(-0.5, 0.6))
+        D = DepthMap(S, view.tris[facing], cell=0.006, x_range=(y0, 1.2), z_range=(-0.5, 0.6))
         smooth = _blur(D.depth, 0.08 / D.cell)
         seen = np.isfinite(D.depth) & np.isfinite(smooth)
         hp = np.full(D.depth.shape, -np.inf)
