@@ -8,7 +8,7 @@ from fapmuscle.core import _core
 
 TABLE = _core.fap_table()
 # The test faces: two densities, the second with a non-default shape.
-HEADS = [(3000, None), (8000, {"face_width": 1.15, "jaw_width": 0.85, "lip_thickness": 1.2})]
+HEADS = [(2500, None), (5000, {"face_width": 1.15, "jaw_width": 0.85, "lip_thickness": 1.2})]
 
 
 @functools.lru_cache(maxsize=None)

@@ -1,0 +1,163 @@
+"""Each low-level FAP on the sample head (two densities and shapes): where its feature point
+lands, how the skin around it moves, locality, mirror symmetry, no inverted polygons."""
+
+import numpy as np
+import pytest
+
+from rig_support import (HEADS, TABLE, commanded, head_for, inverted_polygons, mirror_map, one,
+                         point_of, rest_of, rig_for, translation_faps)
+
+IDS = [f"{n}v" + ("" if s is None else "-shaped") for n, s in HEADS]
+# Eyelids slide over the eyeball (spherical mapping about the eye centre): their feature point
+# lands at the commanded height, and moves in depth as the sphere requires.
+LIDS = {19, 20, 21, 22}
+
+
+@pytest.fixture(params=HEADS, ids=IDS, scope="module")
+def face(request):
+    return head_for(request.param), rig_for(request.param)
+
+
+def half_range_values(fap):
+    lo, hi = TABLE[fap - 1]["range"]
+    return [v for v in (0.5 * hi, 0.5 * lo) if v != 0]
+
+
+def test_every_fap_is_supported_on_the_sample_head(face):
+    h, rig = face
+    assert rig.unsupported_faps == {}
+
+
+def test_feature_point_lands_on_the_commanded_displacement(face):
+    h, rig = face
+    failures = []
+    for fap in translation_faps(rig):
+        obj, vi = point_of(h, TABLE[fap - 1]["fdp"])
+        for value in half_range_values(fap):
+            out = rig.evaluate(one(fap, value))
+            moved = out[obj][vi] - rest_of(h, obj)[vi]
+            want = commanded(rig, fap, value)
+            if fap in LIDS:
+                axis = TABLE[fap - 1]["axis"]
+                err = abs(moved[axis] - want[axis]) / np.linalg.norm(want)
+                centre = np.array(rig.eye_centers["eyeball_l" if fap % 2 else "eyeball_r"])
+                r0 = np.linalg.norm(rest_of(h, obj)[vi] - centre)
+                assert np.linalg.norm(out[obj][vi] - centre) == pytest.approx(r0, rel=1e-9)
+            else:
+                err = np.linalg.norm(moved - want) / np.linalg.norm(want)
+            if err > 0.02:
+                failures.append((fap, TABLE[fap - 1]["name"], value, round(err, 4)))
+    assert failures == []
+
+
+def test_skin_around_the_point_moves_the_same_way(face):
+    h, rig = face
+    rest = h.skin_vertices
+    for fap in translation_faps(rig):
+        obj, vi = point_of(h, TABLE[fap - 1]["fdp"])
+        if obj != "skin":
+            continue
+        value = half_range_values(fap)[0]
+        moved = rig.evaluate(one(fap, value))["skin"] - rest
+        want = commanded(rig, fap, value)
+        unit = want / np.linalg.norm(want)
+        # The ring of skin around the point (polygons sharing it) follows it, less than fully.
+        ring = sorted({v for poly in h.skin_polygons if vi in poly for v in poly} - {vi})
+        along = moved[ring] @ unit
+        assert len(ring) >= 3, fap
+        assert (along > 0).mean() > 0.8, (fap, TABLE[fap - 1]["name"])
+        if fap != 3:  # the jaw rotates: skin farther from its pivot than 2.1 moves farther
+            assert along.max() <= np.linalg.norm(want) * 1.05, fap
+
+
+def test_one_sided_faps_leave_the_other_half_alone(face):
+    h, rig = face
+    rest = h.skin_vertices
+    margin = 0.1 * 1024 * rig.fapu["ES"]
+    for row in TABLE[2:]:
+        fap = row["number"]
+        if not row["mirror"] or not row["fdp"] or fap in rig.unsupported_faps:
+            continue
+        side = np.sign(h.feature_points[row["fdp"]]["co"][0])
+        for value in half_range_values(fap):
+            d = np.linalg.norm(rig.evaluate(one(fap, value))["skin"] - rest, axis=1)
+            if d.max() == 0:
+                continue  # eyeball FAPs move parts only
+            far = rest[:, 0] * side < -margin
+            assert d[far].max() <= 0.05 * d.max(), (fap, row["name"], value)
+
+
+def test_lower_lip_faps_do_not_move_the_upper_lip_points(face):
+    h, rig = face
+    rest = h.skin_vertices
+    upper = [h.feature_points[p]["vertex"] for p in ("2.2", "2.6", "2.7", "8.1", "8.5", "8.6")]
+    for fap in (5, 10, 11, 16, 52, 57, 58):
+        for value in half_range_values(fap):
+            out = rig.evaluate(one(fap, value))["skin"]
+            worst = np.linalg.norm(out[upper] - rest[upper], axis=1).max()
+            assert worst < 0.02 * np.linalg.norm(commanded(rig, fap, value)), (fap, value)
+
+
+def test_mirrored_faps_give_mirrored_faces(face):
+    h, rig = face
+    rest = h.skin_vertices
+    idx, dist = mirror_map(rest)
+    assert dist.max() < 1e-9 * np.abs(rest).max()  # the sample head is symmetric
+    for row in TABLE[2:]:
+        fap, other = row["number"], row["mirror"]
+        if not other or other < fap or fap in rig.unsupported_faps:
+            continue
+        value = half_range_values(fap)[0]
+        a = rig.evaluate(one(fap, value))["skin"].copy()
+        b = rig.evaluate(one(other, value))["skin"].copy()
+        b = b[idx]
+        b[:, 0] *= -1
+        scale = max(np.linalg.norm(a - rest, axis=1).max(), 1e-9 * np.abs(rest).max())
+        assert np.linalg.norm(a - b, axis=1).max() <= 0.01 * scale, (fap, other)
+
+
+def test_zero_faps_give_exactly_the_neutral_face(face):
+    h, rig = face
+    rig.evaluate(one(3, 500))
+    out = rig.evaluate(np.zeros(68))
+    assert np.array_equal(out["skin"], h.skin_vertices)
+    for name, (verts, _) in h.parts.items():
+        assert np.array_equal(out[name], verts), name
+
+
+def test_same_input_same_output(face):
+    h, rig = face
+    f = np.zeros(68)
+    for row in TABLE[2:]:
+        f[row["number"] - 1] = 0.2 * row["range"][1]
+    first = rig.evaluate(f)["skin"].copy()
+    again = type(rig)(h.skin_vertices, h.skin_polygons, h.feature_points, regions=h.regions,
+                      parts=h.parts).evaluate(f)["skin"]
+    assert np.array_equal(first, again)
+
+
+def inverted_cases(h, rig, fraction):
+    rest = h.skin_vertices
+    bad = {}
+    for row in TABLE[2:]:
+        fap = row["number"]
+        for end in row["range"]:
+            if end == 0:
+                continue
+            out = rig.evaluate(one(fap, fraction * end))["skin"]
+            inv = inverted_polygons(rest, out, h.skin_polygons)
+            if len(inv):
+                bad[(fap, fraction * end)] = len(inv)
+    return bad
+
+
+def test_no_inverted_polygon_at_a_twentieth_of_the_range(face):
+    h, rig = face
+    assert inverted_cases(h, rig, 0.05) == {}
+
+
+@pytest.mark.xfail(strict=True, reason="known gap: at half the (Greta editor) range some lip, brow "
+                   "and jaw-shift FAPs still fold a few polygons next to their zone's edge")
+def test_no_inverted_polygon_at_half_range(face):
+    h, rig = face
+    assert inverted_cases(h, rig, 0.5) == {}
