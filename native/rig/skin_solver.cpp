@@ -44,11 +44,11 @@ struct Bend {  // w/2 (|p_a - 2 p_b + p_c| - r)^2
 // The hot-loop forms: compact indices, w and w r; the fallback directions are kept apart.
 struct CompactSpring {
   int a, b;
-  double w, wr;
+  double w, r, wr;
 };
 struct CompactBend {
   int a, b, c;
-  double w, wr;
+  double w, r, wr;
 };
 
 enum Status : char { kFree = 0, kPinned = 1, kHeld = 2 };
@@ -375,14 +375,14 @@ void SkinSolver::Impl::build_compact_terms() {
   for (Spring& c : sp) c.a = index(c.a), c.b = index(c.b);
   std::sort(sp.begin(), sp.end(), [](const Spring& p, const Spring& q) { return p.a < q.a; });
   for (const Spring& c : sp) {
-    compact_springs.push_back({c.a, c.b, c.w, c.w * c.r});
+    compact_springs.push_back({c.a, c.b, c.w, c.r, c.w * c.r});
     spring_dir.push_back(c.dir);
   }
   std::vector<Bend> bd(bends.begin(), bends.begin() + active_bends);
   for (Bend& c : bd) c.a = index(c.a), c.b = index(c.b), c.c = index(c.c);
   std::sort(bd.begin(), bd.end(), [](const Bend& p, const Bend& q) { return p.b < q.b; });
   for (const Bend& c : bd) {
-    compact_bends.push_back({c.a, c.b, c.c, c.w, c.w * c.r});
+    compact_bends.push_back({c.a, c.b, c.c, c.w, c.r, c.w * c.r});
     bend_dir.push_back(c.dir);
   }
 }
@@ -486,7 +486,7 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
       const double len = d.norm();
       const Vec3 wq = len > 1e-300 ? Vec3((s.wr / len) * d) : Vec3(s.wr * m.spring_dir[k]);
       const Vec3 g = s.w * d - wq;
-      energy += 0.5 * (s.wr - s.w * len) * (s.wr - s.w * len) / s.w;
+      energy += 0.5 * s.w * (len - s.r) * (len - s.r);
       double *ra = rhs + 3 * s.a, *rb = rhs + 3 * s.b, *ga = grad + 3 * s.a, *gb = grad + 3 * s.b;
       for (int c = 0; c < 3; ++c) ra[c] += wq[c], rb[c] -= wq[c], ga[c] += g[c], gb[c] -= g[c];
     }
@@ -497,7 +497,7 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
       const double len = d.norm();
       const Vec3 wq = len > 1e-300 ? Vec3((b.wr / len) * d) : Vec3(b.wr * m.bend_dir[k]);
       const Vec3 g = b.w * d - wq;
-      energy += 0.5 * (b.wr - b.w * len) * (b.wr - b.w * len) / b.w;
+      energy += 0.5 * b.w * (len - b.r) * (len - b.r);
       double *ra = rhs + 3 * b.a, *rb = rhs + 3 * b.b, *rc = rhs + 3 * b.c;
       double *ga = grad + 3 * b.a, *gb = grad + 3 * b.b, *gc = grad + 3 * b.c;
       for (int c = 0; c < 3; ++c) {
