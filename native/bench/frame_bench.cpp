@@ -1,0 +1,170 @@
+// A full rig frame and the rig build on the sample head at 10k and 100k vertices.
+//
+// The head comes from the Python generator, dumped beforehand (C++ cannot run it):
+//   /usr/bin/python3 native/bench/frame_bench_heads.py /tmp/heads
+//   FAPMUSCLE_BENCH_HEADS=/tmp/heads build/frame_bench
+// A frame: every low-level FAP the rig supports at a mid value, plus a viseme blend and an
+// expression. Frames alternate between 50% and 45% of each FAP's range maximum, like consecutive
+// frames of a lively track: a repeated identical frame would be already converged and cost no
+// solve, which would flatter the figure.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "fap/fap_table.h"
+#include "rig/face_rig.h"
+
+namespace fapmuscle {
+namespace {
+
+struct Head {
+  MatX3 rest;
+  std::vector<std::vector<int>> polys;
+  Eigen::VectorXi regions;
+  std::map<std::string, FeaturePointInput> points;
+  std::vector<RigPart> parts;
+};
+
+MatX3 to_matrix(const std::vector<double>& xyz) {
+  MatX3 m(static_cast<Eigen::Index>(xyz.size() / 3), 3);
+  std::copy(xyz.begin(), xyz.end(), m.data());
+  return m;
+}
+
+// Reads frame_bench_heads.py's dump (format in its docstring).
+Head read_head(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw std::runtime_error("cannot open " + path + " (run native/bench/frame_bench_heads.py)");
+  Head h;
+  std::vector<double> skin, part;
+  std::vector<int> regions;
+  std::vector<std::vector<int>>* polys = &h.polys;
+  std::vector<double>* verts = &skin;
+  std::string line, tag;
+  int lineno = 0;
+  auto close_part = [&] {
+    if (!h.parts.empty()) h.parts.back().rest = to_matrix(part);
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    std::istringstream s(line);
+    s >> tag;
+    if (tag == "v") {
+      double x, y, z;
+      s >> x >> y >> z;
+      verts->insert(verts->end(), {x, y, z});
+    } else if (tag == "f") {
+      std::vector<int> p;
+      for (int i; s >> i;) p.push_back(i);
+      if (!s.eof() || p.size() < 3)
+        s.setstate(std::ios::failbit);
+      else
+        s.clear();
+      polys->push_back(std::move(p));
+    } else if (tag == "r") {
+      int r;
+      s >> r;
+      regions.push_back(r);
+    } else if (tag == "fp") {
+      std::string id, kind;
+      s >> id >> kind;
+      FeaturePointInput fp;
+      if (kind == "vertex") {
+        s >> fp.vertex;
+      } else {
+        Vec3 c;
+        s >> c.x() >> c.y() >> c.z();
+        fp.co = c;
+      }
+      h.points[id] = fp;
+    } else if (tag == "p") {
+      close_part();
+      part.clear();
+      h.parts.push_back(RigPart{});
+      s >> h.parts.back().name;
+      verts = &part;
+      polys = &h.parts.back().polys;
+    }
+    if (s.fail()) throw std::runtime_error(path + ":" + std::to_string(lineno) + ": bad record");
+  }
+  close_part();
+  h.rest = to_matrix(skin);
+  h.regions =
+      Eigen::Map<Eigen::VectorXi>(regions.data(), static_cast<Eigen::Index>(regions.size()));
+  return h;
+}
+
+const Head& head(int n) {
+  static std::map<int, Head> cache;
+  auto it = cache.find(n);
+  if (it != cache.end()) return it->second;
+  const char* dir = std::getenv("FAPMUSCLE_BENCH_HEADS");
+  if (!dir)
+    throw std::runtime_error("set FAPMUSCLE_BENCH_HEADS (see native/bench/frame_bench.cpp)");
+  return cache[n] = read_head(std::string(dir) + "/head_" + std::to_string(n) + ".rig");
+}
+
+FaceRig build(const Head& h) {
+  return FaceRig(h.rest, h.polys, h.points, h.regions, h.parts, RigSettings{});
+}
+
+// Every low-level FAP at `fraction` of its range maximum (unsupported ones the rig zeroes).
+std::array<double, kNumFaps> all_faps(double fraction) {
+  std::array<double, kNumFaps> f{};
+  for (int fap = 3; fap <= kNumFaps; ++fap) f[fap - 1] = fraction * fap_info(fap).range_max;
+  return f;
+}
+
+void BM_RigFrame(benchmark::State& state) {
+  const Head* h;
+  try {
+    h = &head(static_cast<int>(state.range(0)));
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  FaceRig rig = build(*h);
+  const auto a = all_faps(0.5), b = all_faps(0.45);
+  const double viseme[3] = {4, 9, 40}, expression[4] = {2, 40, 0, 0};  // blend of two, joy
+  long frame = 0, iterations = 0;
+  for (auto _ : state) {
+    rig.evaluate((frame++ % 2 ? b : a).data(), viseme, expression);
+    iterations += rig.last_report().iterations;
+    benchmark::DoNotOptimize(rig.skin().data());
+  }
+  state.counters["vertices"] = rig.vertex_count();
+  state.counters["solves_per_frame"] = static_cast<double>(iterations) / frame;
+  state.counters["unsupported_faps"] = static_cast<double>(rig.unsupported().size());
+}
+BENCHMARK(BM_RigFrame)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+void BM_RigBuild(benchmark::State& state) {
+  const Head* h;
+  try {
+    h = &head(static_cast<int>(state.range(0)));
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  for (auto _ : state) {
+    FaceRig rig = build(*h);
+    benchmark::DoNotOptimize(rig.skin().data());
+  }
+  state.counters["vertices"] = static_cast<double>(h->rest.rows());
+}
+BENCHMARK(BM_RigBuild)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+}  // namespace
+}  // namespace fapmuscle
