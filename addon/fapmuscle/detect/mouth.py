@@ -172,13 +172,29 @@ def _lip_side_vertex(view, q, v, lip):
     return int(cand[np.argmin(score)])
 
 
-def outer_lips(view, inner, prof):
-    """Outer lip points 8.1-8.8 from the inner corners and the midline profile."""
+def _off_opening(view, q, v, opening):
+    """The vertex for an outer lip point: the nearest one to q that is not on the mouth
+    opening (the outer contour is never the slit's edge; on a coarse mesh the nearest vertex
+    to a border a third of an edge above the slit can be the slit's own)."""
+    if v < 0 or v not in opening:
+        return v
+    cand = np.flatnonzero(view.front)
+    cand = cand[~np.isin(cand, list(opening))]
+    if not len(cand):
+        return v
+    return int(cand[np.argmin(np.linalg.norm(view.Q[cand] - q, axis=1))])
+
+
+def outer_lips(view, inner, prof, opening=()):
+    """Outer lip points 8.1-8.8 from the inner corners and the midline profile; opening: the
+    mouth loop's vertices, which the outer contour's points stay off."""
     pts = {}
+    opening = set(int(v) for v in opening)
     for name, key in (("8.1", "upper_lip"), ("8.2", "lower_lip")):
         if key in prof:
             z, _, c = prof[key]
             q, v = view.surface(0.0, z)
+            v = _off_opening(view, q, v, opening)
             pts[name] = (q, v, c)
     for name, src, side in (("8.3", "2.4", 1), ("8.4", "2.5", -1)):
         q0 = inner[src][0]
@@ -186,11 +202,13 @@ def outer_lips(view, inner, prof):
         q, v = view.surface(q0[0] + side * 0.015, q0[2])
         pts[name] = (q, v, inner[src][2] * 0.9)
     if "8.1" in pts and "8.2" in pts:
-        z81, z82 = pts["8.1"][0][2], pts["8.2"][0][2]
+        # level with the mid points as reported (their vertices), so a coarse mesh keeps
+        # the contour on one row of vertices
+        z81, z82 = (view.Q[pts[k][1], 2] if pts[k][1] >= 0 else pts[k][0][2] for k in ("8.1", "8.2"))
         # the outer contour half way to the corners: level with its mid points
         for name, corner, z in (("8.5", "2.4", z81), ("8.6", "2.5", z81),
                                 ("8.7", "2.4", z82), ("8.8", "2.5", z82)):
             x = 0.5 * inner[corner][0][0]
             q, v = view.surface(x, z)
-            pts[name] = (q, v, 0.45)
+            pts[name] = (q, _off_opening(view, q, v, opening), 0.45)
     return pts

@@ -51,7 +51,7 @@ def detect_in_view(view, parts=None):
                         "crease (lower confidence) - use cut_mouth to open the mouth")
         inner, lipline = mouth.from_crease(view, prof["lipline"][0])
     pts.update(inner)
-    pts.update(mouth.outer_lips(view, inner, prof))
+    pts.update(mouth.outer_lips(view, inner, prof, ops["mouth"] if ops["mouth"] is not None else ()))
     # midline landmarks
     for fdp, key in (("2.10", "chin"), ("2.1", "chin_bottom"), ("9.15", "subnasale")):
         if key in prof:

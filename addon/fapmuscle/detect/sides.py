@@ -31,12 +31,11 @@ def cheeks(view, mouth_corner, eye):
     pts = {}
     for side, (cheek, bone) in ((1, ("5.1", "5.3")), (-1, ("5.2", "5.4"))):
         mc = mouth_corner[side]
-        v = _bump(view, mc[0] + side * 0.06, mc[0] + side * 0.22, mc[2] - 0.03, mc[2] + 0.08)
-        if v is None:
-            q, v = view.surface(mc[0] + side * 0.12, mc[2])
-            pts[cheek] = (q, v, 0.2)
-        else:
-            pts[cheek] = (view.Q[v].copy(), v, 0.4)
+        # the cheek beside the mouth has no landmark of its own (its convexity maximum drifts
+        # with the face's fullness): an eighth of the head width lateral to the lip corner,
+        # a little above it (Candide-3 puts it level, MPEG-4 drawings slightly above)
+        q, v = view.surface(mc[0] + side * 0.11, mc[2] + 0.035)
+        pts[cheek] = (q, v, 0.3)
         _, centre, outer, _ = eye[side]
         # the zygoma's top lies 0.1-0.25 head widths under the outer eye corner (Candide-3:
         # 0.23, the sample head: 0.1); above it are the lid folds, below it the cheek's own
