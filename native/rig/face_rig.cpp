@@ -212,7 +212,7 @@ void FaceRig::build_solver() {
   Eigen::VectorXd reach = Eigen::VectorXd::Zero(n);
   MatX3 direction = MatX3::Zero(n, 3);
   for (const FapField& f : fields_)
-    for (const SparseField* sf : {&f.narrow, &f.wide})
+    for (const SparseField* sf : {&f.narrow})  // wide-only skin is held at its target
       for (size_t j = 0; j < sf->vertex.size(); ++j) {
         const int v = sf->vertex[j];
         if (sf->reach[j] > reach[v]) {

@@ -223,8 +223,8 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
       }
       if (zone.below_z > -1e300)
         mask *= smoothstep(zone.below_z - 0.15 * radius, zone.below_z, p.z());
-      if (zone.face_side > 0) mask *= smoothstep(xm - band, xm, p.x());
-      if (zone.face_side < 0) mask *= 1.0 - smoothstep(xm, xm + band, p.x());
+      if (zone.face_side > 0) mask *= smoothstep(xm - 0.5 * band, xm + 0.5 * band, p.x());
+      if (zone.face_side < 0) mask *= 1.0 - smoothstep(xm - 0.5 * band, xm + 0.5 * band, p.x());
     }
     if (mask <= 0) return Vec3::Zero();
     Vec3 sum = Vec3::Zero();
