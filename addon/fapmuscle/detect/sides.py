@@ -27,7 +27,8 @@ def cheeks(view, mouth_corner, eye):
     """5.1/5.2 cheeks: the most convex point of the cheek beside the mouth corner, at about
     its height (as Candide-3 places them for MPEG-4); 5.3/5.4 cheekbones: the most convex
     point below the eye, between its centre and a little beyond its outer corner, measured
-    at a large radius so the zygoma's broad prominence wins over the small lid folds."""
+    at a large radius (an eighth of the head width) so the zygoma's broad prominence wins
+    over the small lid folds."""
     pts = {}
     for side, (cheek, bone) in ((1, ("5.1", "5.3")), (-1, ("5.2", "5.4"))):
         mc = mouth_corner[side]
@@ -41,7 +42,7 @@ def cheeks(view, mouth_corner, eye):
         # 0.23, the sample head: 0.1); above it are the lid folds, below it the cheek's own
         # fullness, which can be more convex on a full face
         v = _bump(view, centre[0], outer[0] + side * 0.12, outer[2] - 0.26, outer[2] - 0.08,
-                  radius=0.16)
+                  radius=0.12)
         if v is None:
             q, v = view.surface(0.5 * (centre[0] + outer[0]), 0.4 * centre[2])
             pts[bone] = (q, v, 0.2)
@@ -84,10 +85,12 @@ def ears(view, eye_outer=None):
         if not np.isfinite(hp[j, i]) or hp[j, i] < 0.03:
             continue
         flap = _component(hp > 0.3 * hp[j, i], j, i)
-        rows = np.flatnonzero(flap.any(axis=1))
-        top = rows.max()
-        cols = np.flatnonzero(flap[top])
-        y = D.x0 + cols.mean() * D.cell
+        # the top above the flap's middle column (the top row alone can be a stray corner
+        # of the rim on a coarse mesh)
+        jj, ii = np.nonzero(flap)
+        col = int(round(ii.mean()))
+        top = jj[np.abs(ii - col) <= 1].max()
+        y = D.x0 + col * D.cell
         z = D.z0 + top * D.cell
         v = D.vertex_at(y, z)
         if v < 0:
