@@ -72,7 +72,7 @@ void JawDpa::compute_weights(const MatX3& rest) {
 RigidMotion JawDpa::motion(double open, double thrust, double shift) const {
   RigidMotion m;
   m.pivot = pivot_;
-  if (!ok()) return m;
+  if (!ok() || (open == 0 && thrust == 0 && shift == 0)) return m;
   const double drop = open * marks_->unit(Fapu::MNS);
   const double a = angle_for_shift(chin_, pivot_, 0, 2, -drop);
   m.R = axis_rotation(0, a);
