@@ -130,14 +130,19 @@ def errors(result, truth, width, M=None):
 
 ALT_SHAPE = {"face_width": 1.3, "nose_length": 0.7, "eye_spacing": 1.2, "lip_thickness": 1.4,
              "jaw_width": 0.8}
+# a wide face on a narrow jaw with a long nose: its temples stick out as far as its ears
+WIDE_SHAPE = {"face_width": 1.15, "jaw_width": 0.9, "nose_length": 1.2}
 
 
 @pytest.fixture(scope="session")
 def sample_heads():
-    """The project's sample head at two densities and two shapes (skips if not importable)."""
+    """The project's sample head at two densities and two shapes, and a third shape at a middle
+    density (skips if not importable)."""
     try:
         from samplehead import generate
     except ImportError as exc:  # the generator lives in sample_scenes/, beside this checkout
         pytest.skip(f"sample_scenes/samplehead is not importable: {exc}")
-    return {(n, name): generate(vertices=n, shape=shape)
-            for n in (5000, 20000) for name, shape in (("default", {}), ("alt", ALT_SHAPE))}
+    heads = {(n, name): generate(vertices=n, shape=shape)
+             for n in (5000, 20000) for name, shape in (("default", {}), ("alt", ALT_SHAPE))}
+    heads[(12000, "wide")] = generate(vertices=12000, shape=WIDE_SHAPE)
+    return heads

@@ -94,7 +94,7 @@ def detect_in_view(view, parts=None):
     brow_z = max(pts["4.3"][0][2], pts["4.4"][0][2])
     pts.update(brows.hairline(view, brow_z, pts["4.5"][0][0]))
     # cheeks, ears, head centre
-    pts.update(sides.cheeks(view, {1: pts["8.3"][0], -1: pts["8.4"][0]}, eye))
+    pts.update(sides.cheeks(view, {1: pts["2.4"][0], -1: pts["2.5"][0]}, eye))
     ear = sides.ears(view, {s: eye[s][2] for s in (1, -1)})
     pts.update(ear)
     if not ear:

@@ -24,8 +24,8 @@ def _bump(view, x0, x1, z0, z1, radius=0.08):
 
 
 def cheeks(view, mouth_corner, eye):
-    """5.1/5.2 cheeks: the most convex point of the cheek beside the mouth corner, at about
-    its height (as Candide-3 places them for MPEG-4); 5.3/5.4 cheekbones: the most convex
+    """mouth_corner: {side: inner lip corner (2.4, 2.5)}. 5.1/5.2 cheeks: beside the mouth
+    corner, a little above it (see below); 5.3/5.4 cheekbones: the most convex
     point below the eye, between its centre and a little beyond its outer corner, measured
     at a large radius (an eighth of the head width) so the zygoma's broad prominence wins
     over the small lid folds."""
@@ -33,9 +33,9 @@ def cheeks(view, mouth_corner, eye):
     for side, (cheek, bone) in ((1, ("5.1", "5.3")), (-1, ("5.2", "5.4"))):
         mc = mouth_corner[side]
         # the cheek beside the mouth has no landmark of its own (its convexity maximum drifts
-        # with the face's fullness): an eighth of the head width lateral to the lip corner,
-        # a little above it (Candide-3 puts it level, MPEG-4 drawings slightly above)
-        q, v = view.surface(mc[0] + side * 0.11, mc[2] + 0.035)
+        # with the face's fullness): an eighth of the head width lateral to the (inner) lip
+        # corner, a little above it (Candide-3 puts it level, MPEG-4 drawings slightly above)
+        q, v = view.surface(mc[0] + side * 0.125, mc[2] + 0.035)
         pts[cheek] = (q, v, 0.3)
         _, centre, outer, _ = eye[side]
         # the zygoma's top lies 0.1-0.25 head widths under the outer eye corner (Candide-3:
