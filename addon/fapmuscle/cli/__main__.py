@@ -9,7 +9,7 @@ VERBS = {
     "info": "info",
     "sample-head": "sample_head",
     "pose": "pose",
-    "bench": "bench",
+    "bench": "benchmark",
     "rig": "rig",
     "bake": "bake",
     "export": "export",
