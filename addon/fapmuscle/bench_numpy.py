@@ -15,8 +15,14 @@ brow masks, region gain and the FAP's k: one scalar, found once by dividing the 
 by the numpy eq. 1-3 sum, and checked to be a pure scale); the DPA base (jaw, eyelids).
 The comparison therefore runs the core with settings that use only what numpy reproduces:
 no anti-bending (k_b = 0: the virtual threads are not exposed), free_radius = 0 (solve all
-skin) and no DPA FAPs (whose data weights on the jaw and lids numpy cannot see); see
-`comparison_settings`.
+skin) and muscle FAPs only (no DPA motion); see `comparison_settings`.
+
+Agreement (`agreement`): the targets match the core's to rounding (1e-16) and the eq. 1-3 sum
+is the core's field up to one scalar per vertex (residual 1e-15), pinned points match exactly;
+the solved skin does NOT yet match (rms difference about 8% of the largest displacement).
+Known causes: the core also gives data weight to the jaw and eyelid DPA zones (not exposed, so
+numpy leaves them 0); and vertices reached only by a FAP's wide field are not held to their
+target by the core as their reach would suggest (seen with data_weight 1e7), unexplained yet.
 """
 
 import time
