@@ -273,12 +273,12 @@ class NumpyFrame:
 
 
 def _timed(fn, repeats):
-    """Median wall and thread-CPU ms of fn(i) over repeats calls."""
+    """Median wall and process-CPU ms (all threads: numpy may use BLAS threads) of fn(i) over repeats calls."""
     wall, cpu = [], []
     for i in range(repeats):
-        w0, c0 = time.perf_counter(), time.thread_time()
+        w0, c0 = time.perf_counter(), time.process_time()
         fn(i)
-        cpu.append(time.thread_time() - c0)
+        cpu.append(time.process_time() - c0)
         wall.append(time.perf_counter() - w0)
     return 1e3 * float(np.median(wall)), 1e3 * float(np.median(cpu))
 
@@ -306,10 +306,10 @@ EXPRESSION = (2, 40, 0, 0)  # joy at 40/63
 def run(head, repeats=5, numpy=True):
     """The figures of `bin/fapmuscle bench` for one sample head (see cli/benchmark.py)."""
     out = {"vertices": int(len(head.skin_vertices)), "repeats": int(repeats)}
-    w0, c0 = time.perf_counter(), time.thread_time()
+    w0, c0 = time.perf_counter(), time.process_time()
     rig = _rig(head, _core.RigSettings())
     out["build_ms"] = 1e3 * (time.perf_counter() - w0)
-    out["build_cpu_ms"] = 1e3 * (time.thread_time() - c0)
+    out["build_cpu_ms"] = 1e3 * (time.process_time() - c0)
     frames = [all_faps(f) for f in FRACTIONS]
     rig.evaluate(frames[1], VISEME, EXPRESSION)  # the first frame is a jump from neutral
     out["core_ms"], out["core_cpu_ms"] = _timed(

@@ -130,6 +130,7 @@ void BM_RigFrame(benchmark::State& state) {
   FaceRig rig = build(*h);
   const auto a = all_faps(0.5), b = all_faps(0.45);
   const double viseme[3] = {4, 9, 40}, expression[4] = {2, 40, 0, 0};  // blend of two, joy
+  rig.evaluate(b.data(), viseme, expression);  // the jump from neutral, not timed
   long frame = 0, iterations = 0;
   for (auto _ : state) {
     rig.evaluate((frame++ % 2 ? b : a).data(), viseme, expression);

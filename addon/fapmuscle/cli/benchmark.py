@@ -6,7 +6,7 @@ Prints one JSON object: `vertices`, `core_ms` (median wall ms per frame: every l
 about half its range plus a viseme blend and an expression, default settings; frames alternate
 between 50% and 45% like a lively track), `numpy_ms` (median ms of bench_numpy's frame: the same
 muscle equations and skin energy in plain numpy; null with --no-numpy), and extras: `build_ms`,
-CPU (thread) times beside the wall times, `core_same_ms` (the core on exactly the frame and
+CPU (process) times beside the wall times, `core_same_ms` (the core on exactly the frame and
 settings numpy computes: muscle FAPs only, no anti-bending, all skin solved), `ratio`
 (numpy_ms / core_same_ms) and `agreement` (how far numpy's result is from the core's).
 """
