@@ -67,21 +67,16 @@ def check_mesh(vertices, polygons):
 
 
 def _flipped(polys, n):
-    """Polygons whose winding orient_polygons had to reverse (the smaller set per component)."""
-    fixed = mesh.orient_polygons(polys)
-    changed = [i for i, (a, b) in enumerate(zip(polys, fixed)) if a != b]
-    if not changed:
+    """Polygons whose winding orient_polygons would reverse (the smaller set per component)."""
+    ch = mesh.winding_flips(polys)
+    if not ch.any():
         return []
     labels, count = mesh.components(n, polys)
-    poly_label = np.array([labels[p[0]] for p in polys])
-    out = []
-    ch = np.zeros(len(polys), dtype=bool)
-    ch[changed] = True
-    for k in range(count):
-        m = poly_label == k
-        sel = np.flatnonzero(m & ch) if (m & ch).sum() <= (m & ~ch).sum() else np.flatnonzero(m & ~ch)
-        out.extend(int(i) for i in sel)
-    return sorted(out)
+    poly_label = labels[np.fromiter((p[0] for p in polys), np.int64, len(polys))]
+    flipped = np.bincount(poly_label, weights=ch, minlength=count)
+    total = np.bincount(poly_label, minlength=count)
+    minority = flipped <= total - flipped  # per component: are the flipped ones the fewer?
+    return np.flatnonzero(ch == minority[poly_label]).tolist()
 
 
 def _openings(V, polys):

@@ -2,6 +2,8 @@
 
 `polygons` everywhere is a list of vertex-index lists (triangles, quads, n-gons mixed)."""
 
+import itertools
+
 import numpy as np
 
 from ..errors import FapmuscleError
@@ -30,12 +32,17 @@ def as_arrays(vertices, polygons):
 
 def half_edges(polys):
     """(H, 2) directed edges (a -> b) in polygon order, and (H,) owning polygon index."""
-    src, dst, own = [], [], []
-    for i, p in enumerate(polys):
-        src.extend(p)
-        dst.extend(p[1:] + p[:1])
-        own.extend([i] * len(p))
-    return np.column_stack([src, dst]).astype(np.int64), np.asarray(own, dtype=np.int64)
+    src, lens, start = _flat(polys)
+    nxt = np.arange(len(src)) + 1
+    nxt[start + lens - 1] = start  # each polygon's last corner closes back to its first
+    own = np.repeat(np.arange(len(polys), dtype=np.int64), lens)
+    return np.column_stack([src, src[nxt]]).reshape(-1, 2), own
+
+
+def _edge_keys(e):
+    """One int64 per sorted (a, b) row, ordered as the rows sort lexicographically."""
+    n = int(e.max()) + 1 if len(e) else 1
+    return e[:, 0] * n + e[:, 1], n
 
 
 def undirected_edges(polys):
@@ -43,18 +50,27 @@ def undirected_edges(polys):
     he, _ = half_edges(polys)
     e = np.sort(he, axis=1)
     e = e[e[:, 0] != e[:, 1]]
-    uniq, counts = np.unique(e, axis=0, return_counts=True)
-    return uniq, counts
+    key, n = _edge_keys(e)
+    uniq, counts = np.unique(key, return_counts=True)
+    return np.column_stack([uniq // n, uniq % n]).reshape(-1, 2), counts
+
+
+def _flat(polys):
+    """All corners in polygon order (H,), each polygon's corner count and first corner."""
+    lens = np.fromiter(map(len, polys), np.int64, len(polys))
+    flat = np.fromiter(itertools.chain.from_iterable(polys), np.int64, int(lens.sum()))
+    return flat, lens, np.cumsum(lens) - lens
 
 
 def triangulate(polys):
     """Fan triangulation (T, 3) and the source polygon of each triangle."""
-    tris, src = [], []
-    for i, p in enumerate(polys):
-        for k in range(1, len(p) - 1):
-            tris.append((p[0], p[k], p[k + 1]))
-            src.append(i)
-    return np.asarray(tris, dtype=np.int64).reshape(-1, 3), np.asarray(src, dtype=np.int64)
+    flat, lens, start = _flat(polys)
+    own = np.repeat(np.arange(len(polys), dtype=np.int64), lens)
+    local = np.arange(len(flat)) - start[own]
+    j = np.flatnonzero((local >= 1) & (local <= lens[own] - 2))  # corner k of fan (0, k, k+1)
+    src = own[j]
+    tris = np.column_stack([flat[start[src]], flat[j], flat[j + 1]]).reshape(-1, 3)
+    return tris, src
 
 
 def polygon_areas(V, polys):
@@ -90,30 +106,29 @@ def vertex_normals(V, polys):
 
 
 def components(n, polys):
-    """Connected components of the vertices used by polygons: (labels (n,) with -1 for unused, count)."""
+    """Connected components of the vertices used by polygons: (labels (n,) with -1 for unused, count).
+
+    Labels count up from the component of the lowest used vertex. Vectorised union-find: each
+    round hooks every edge's larger root under its smaller one, then jumps pointers to the
+    roots (a root ends as its component's lowest vertex)."""
+    he, _ = half_edges(polys)
+    a, b = he[:, 0], he[:, 1]
     parent = np.arange(n)
-
-    def find(a):
-        root = a
-        while parent[root] != root:
-            root = parent[root]
-        while parent[a] != root:
-            parent[a], a = root, parent[a]
-        return root
-
+    while True:
+        pa, pb = parent[a], parent[b]
+        diff = pa != pb
+        if not diff.any():
+            break
+        np.minimum.at(parent, np.maximum(pa, pb)[diff], np.minimum(pa, pb)[diff])
+        while True:
+            pp = parent[parent]
+            if np.array_equal(pp, parent):
+                break
+            parent = pp
     used = np.zeros(n, dtype=bool)
-    for p in polys:
-        used[p] = True
-        r0 = find(p[0])
-        for x in p[1:]:
-            r = find(x)
-            if r != r0:
-                parent[r] = r0
+    used[a] = True
     labels = np.full(n, -1, dtype=np.int64)
-    roots = {}
-    for v in np.flatnonzero(used):
-        r = find(v)
-        labels[v] = roots.setdefault(r, len(roots))
+    roots, labels[used] = np.unique(parent[used], return_inverse=True)
     return labels, len(roots)
 
 
@@ -177,41 +192,61 @@ def nearest(points, queries, chunk=2048):
     return out, dist
 
 
-def orient_polygons(polys):
-    """Polygons rewound so neighbours agree (breadth-first over shared edges, per component).
-
-    Imported faces (Candide-3 for one) mix windings; normals and boundary directions need one.
-    Returns a new list; non-manifold edges (3+ polygons) do not propagate orientation."""
-    edge_faces = {}
-    for i, p in enumerate(polys):
-        for a, b in zip(p, p[1:] + p[:1]):
-            edge_faces.setdefault((min(a, b), max(a, b)), []).append(i)
-    out = [list(p) for p in polys]
-    done = np.zeros(len(polys), dtype=bool)
-
-    def directed(p):
-        return set(zip(p, p[1:] + p[:1]))
-
-    for seed in range(len(polys)):
-        if done[seed]:
-            continue
+def winding_flips(polys):
+    """Which polygons to reverse so neighbours agree: bool (P,). Breadth-first over edges
+    shared by exactly two polygons, from the lowest-index polygon of each connected patch
+    (which keeps its winding); non-manifold edges (3+ polygons) do not propagate."""
+    n = len(polys)
+    flip = np.zeros(n, dtype=bool)
+    if not n:
+        return flip
+    he, own = half_edges(polys)
+    fwd = he[:, 0] < he[:, 1]
+    key, _ = _edge_keys(np.sort(he, axis=1))
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    first = np.flatnonzero(np.r_[True, ks[1:] != ks[:-1]])
+    count = np.diff(np.r_[first, len(ks)])
+    pair = first[count == 2]
+    h0, h1 = order[pair], order[pair + 1]
+    keep = own[h0] != own[h1]
+    f0, f1 = own[h0][keep], own[h1][keep]
+    same = fwd[h0][keep] == fwd[h1][keep]  # same direction on the shared edge: opposite windings
+    # adjacency in CSR form, both directions
+    src, dst, rel = np.r_[f0, f1], np.r_[f1, f0], np.r_[same, same]
+    o = np.argsort(src, kind="stable")
+    dst, rel = dst[o], rel[o]
+    ptr = np.r_[0, np.cumsum(np.bincount(src, minlength=n))]
+    done = np.zeros(n, dtype=bool)
+    seed = 0
+    while True:
+        while seed < n and done[seed]:
+            seed += 1
+        if seed == n:
+            return flip
         done[seed] = True
-        stack = [seed]
-        while stack:
-            f = stack.pop()
-            mine = directed(out[f])
-            for a, b in mine:
-                nb = edge_faces[(min(a, b), max(a, b))]
-                if len(nb) != 2:
-                    continue
-                g = nb[0] if nb[1] == f else nb[1]
-                if done[g]:
-                    continue
-                if (a, b) in directed(out[g]):  # same direction on a shared edge: flip g
-                    out[g] = out[g][::-1]
-                done[g] = True
-                stack.append(g)
-    return out
+        front = np.array([seed])
+        while len(front):
+            lo, cnt = ptr[front], ptr[front + 1] - ptr[front]
+            tot = int(cnt.sum())
+            if not tot:
+                break
+            idx = np.repeat(lo - (np.cumsum(cnt) - cnt), cnt) + np.arange(tot)
+            g, r, f = dst[idx], rel[idx], np.repeat(front, cnt)
+            new = ~done[g]
+            g, r, f = g[new], r[new], f[new]
+            g, k = np.unique(g, return_index=True)  # reached from several: the first decides
+            flip[g] = flip[f[k]] ^ r[k]
+            done[g] = True
+            front = g
+
+
+def orient_polygons(polys):
+    """Polygons rewound so neighbours agree (see winding_flips), as a new list.
+
+    Imported faces (Candide-3 for one) mix windings; normals and boundary directions need one."""
+    flip = winding_flips(polys)
+    return [list(p[::-1]) if f else list(p) for p, f in zip(polys, flip)]
 
 
 def outward_normals(V, polys, oriented=False):
