@@ -273,7 +273,7 @@ class NumpyFrame:
 
 
 def _timed(fn, repeats):
-    """Median wall and process-CPU ms (all threads: numpy may use BLAS threads) of fn(i) over repeats calls."""
+    """Median wall and process-CPU ms of fn(i) over repeats calls (process time: all threads)."""
     wall, cpu = [], []
     for i in range(repeats):
         w0, c0 = time.perf_counter(), time.process_time()
@@ -332,6 +332,8 @@ def run(head, repeats=5, numpy=True):
     np_repeats = max(3, min(repeats, 5))  # numpy frames take seconds on big heads
     out["numpy_ms"], out["numpy_cpu_ms"] = _timed(lambda i: nf.frame(mframes[i % 2]), np_repeats)
     out["numpy_repeats"] = np_repeats
+    out["core_same_iterations"] = int(same.last_report["iterations"])
+    out["numpy_iterations"] = int(nf.iterations)  # global steps of the last timed frame
     out["ratio"] = out["numpy_ms"] / out["core_same_ms"]
     out["ratio_cpu"] = out["numpy_cpu_ms"] / out["core_same_cpu_ms"]
     out["agreement"] = agreement(nf, same, mframes[0])
