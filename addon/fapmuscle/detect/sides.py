@@ -27,7 +27,7 @@ def cheeks(view, mouth_corner, eye):
     """mouth_corner: {side: inner lip corner (2.4, 2.5)}. 5.1/5.2 cheeks: beside the mouth
     corner, a little above it (see below); 5.3/5.4 cheekbones: the most convex
     point below the eye, between its centre and a little beyond its outer corner, measured
-    at a large radius (an eighth of the head width) so the zygoma's broad prominence wins
+    at a large radius (0.13 head widths) so the zygoma's broad prominence wins
     over the small lid folds."""
     pts = {}
     for side, (cheek, bone) in ((1, ("5.1", "5.3")), (-1, ("5.2", "5.4"))):
@@ -42,7 +42,7 @@ def cheeks(view, mouth_corner, eye):
         # 0.23, the sample head: 0.1); above it are the lid folds, below it the cheek's own
         # fullness, which can be more convex on a full face
         v = _bump(view, centre[0], outer[0] + side * 0.12, outer[2] - 0.26, outer[2] - 0.08,
-                  radius=0.12)
+                  radius=0.13)
         if v is None:
             q, v = view.surface(0.5 * (centre[0] + outer[0]), 0.4 * centre[2])
             pts[bone] = (q, v, 0.2)
