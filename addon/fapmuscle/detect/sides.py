@@ -8,7 +8,7 @@ from .profile import convexity
 
 def _bump(view, x0, x1, z0, z1, radius=0.08):
     """Most convex front vertex in a window (x0 < x < x1, z0 < z < z1, not far behind the
-    nose tip), or None."""
+    nose tip), or None; radius: one or a tuple of radii (convexities summed)."""
     Q = view.Q
     lo, hi = min(x0, x1), max(x0, x1)
     m = view.front & (Q[:, 1] < 0.35) & (Q[:, 0] > lo) & (Q[:, 0] < hi)
@@ -19,15 +19,21 @@ def _bump(view, x0, x1, z0, z1, radius=0.08):
     if len(idx) > 400:
         idx = idx[:: int(np.ceil(len(idx) / 400))]
     s = view.surf
-    cv = convexity(s.V[idx], s.normals[idx], s.V, s.areas, radius * view.w)
+    radii = radius if isinstance(radius, tuple) else (radius,)
+    cv = sum(convexity(s.V[idx], s.normals[idx], s.V, s.areas, r * view.w) for r in radii)
     return int(idx[np.argmax(cv)])
+
+
+# the cheekbone's convexity summed over three radii: one radius's maximum wanders by a grid
+# step or two on a coarse mesh, the three scales together hold it on the prominence
+BONE_RADII = (0.1, 0.13, 0.16)
 
 
 def cheeks(view, mouth_corner, eye):
     """mouth_corner: {side: inner lip corner (2.4, 2.5)}. 5.1/5.2 cheeks: beside the mouth
     corner, a little above it (see below); 5.3/5.4 cheekbones: the most convex
     point below the eye, between its centre and a little beyond its outer corner, measured
-    at a large radius (0.13 head widths) so the zygoma's broad prominence wins
+    at large radii (0.1-0.16 head widths) so the zygoma's broad prominence wins
     over the small lid folds."""
     pts = {}
     for side, (cheek, bone) in ((1, ("5.1", "5.3")), (-1, ("5.2", "5.4"))):
@@ -42,7 +48,7 @@ def cheeks(view, mouth_corner, eye):
         # 0.23, the sample head: 0.1); above it are the lid folds, below it the cheek's own
         # fullness, which can be more convex on a full face
         v = _bump(view, centre[0], outer[0] + side * 0.12, outer[2] - 0.26, outer[2] - 0.08,
-                  radius=0.13)
+                  radius=BONE_RADII)
         if v is None:
             q, v = view.surface(0.5 * (centre[0] + outer[0]), 0.4 * centre[2])
             pts[bone] = (q, v, 0.2)
