@@ -82,3 +82,26 @@ def test_bad_polygons_raise():
     with pytest.raises(FapmuscleError, match="polygon 0 has 2 vertices"):
         check_mesh(np.zeros((3, 3)), [[0, 1]])
     assert codes(check_mesh(np.zeros((3, 3)), []))["no_polygons"]
+
+
+def test_winding_and_components_per_patch(head):
+    """Two loose copies of the head, some polygons of each reversed: every patch keeps its
+    first polygon's winding, the reversed ones (the fewer) are reported, labels count up."""
+    from fapmuscle.detect import mesh
+
+    V0, P, _ = head
+    n = len(V0)
+    rng = np.random.default_rng(3)
+    rev = rng.random(2 * len(P)) < 0.2
+    rev[0] = rev[len(P)] = False
+    both = P + [[v + n for v in p] for p in P]
+    mixed = [p[::-1] if r else p for p, r in zip(both, rev)]
+    assert np.array_equal(mesh.winding_flips(mixed), rev)
+    assert mesh.orient_polygons(mixed) == both
+    labels, count = mesh.components(2 * n + 1, mixed)
+    assert count == 2 and labels[-1] == -1
+    used = labels[:n] >= 0
+    assert set(labels[:n][used]) == {0} and set(labels[n:2 * n][used]) == {1}
+    V = np.vstack([V0, V0 + 10.0])
+    found = {p["code"]: p for p in check_mesh(V, mixed)}
+    assert found["inconsistent_winding"]["elements"] == np.flatnonzero(rev).tolist()
