@@ -48,7 +48,7 @@ def label_object(scene, face):
     lo, hi = render_setup.bounds(face)
     size = hi[2] - lo[2]
     curve.size = size * 0.075
-    obj.location = ((lo[0] + hi[0]) / 2, lo[1] - size * 0.05, lo[2] + size * 0.03)
+    obj.location = ((lo[0] + hi[0]) / 2, lo[1] - size * 0.05, lo[2] + size * 0.07)
     obj.rotation_euler = (np.pi / 2, 0.0, 0.0)
     mat = bpy.data.materials.new("fm_label")
     mat.use_nodes = True
@@ -169,7 +169,7 @@ def animation(scene, face, out_dir, step):
     return mp4
 
 
-def main(scene_path, out_dir, size=256, samples=12, anim_size=256, anim_samples=8, step=1,
+def main(scene_path, out_dir, size=256, samples=20, anim_size=256, anim_samples=10, step=1,
          stills=True, anim=True):
     scene_path, out_dir = Path(scene_path), Path(out_dir)
     if not scene_path.exists():
