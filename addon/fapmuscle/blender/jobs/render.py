@@ -16,10 +16,11 @@ from ...core import _core
 from ...errors import FapmuscleError
 from .. import render_setup, rig_store
 
-# One telling FAP per group 2..10, with the value shown (FAPU units).
-GROUP_SHOTS = [("open_jaw", 700), ("close_t_l_eyelid", 900), ("raise_l_m_eyebrow", 600),
-               ("lift_l_cheek", 600), ("raise_tongue_tip", 600), ("head_yaw", 20000),
-               ("stretch_l_cornerlip_o", 350), ("stretch_l_nose", 400), ("raise_l_ear", 500)]
+# One telling FAP per group 2..10, with the value shown (FAPU units): strong but within what real
+# tracks send (the shared Xface/Greta files reach about 100-150 for brows, cheeks and nose).
+GROUP_SHOTS = [("open_jaw", 500), ("close_t_l_eyelid", 900), ("raise_l_m_eyebrow", 250),
+               ("lift_l_cheek", 250), ("raise_tongue_tip", 400), ("head_yaw", 20000),
+               ("stretch_l_cornerlip_o", 200), ("stretch_l_nose", 200), ("raise_l_ear", 300)]
 FAP_NUMBER = {f["name"]: f["number"] for f in _core.fap_table()}
 
 
