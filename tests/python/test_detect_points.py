@@ -13,16 +13,13 @@ TOL = 5.0  # % of the head's width
 # The FDPs the FAPs move (fap_table.csv) plus those the FAPU need (3.5, 3.6, 9.15).
 POSES = {"as-is": np.eye(3), "obj-y-up-x100": rotation("x", -90) * 100.0}
 # Known disagreements and weak spots, each with its own looser bound (all else: TOL):
-# - 5.1/5.2 on the 5k head: the cheek has no landmark, so the point is a proportion (beside
-#   the lip corner, a little above) that lands between grid vertices ~3% of the head width
-#   apart; snapping to the nearer one is up to 5.9% off there (within 5% at 3k, 12k, 20k).
 # - 6.2: the sample head's tongue has a grooved top and its 6.2 sits on one of the two ridges
 #   (~5% of the head width off the midline); detection puts the tongue's body point on the
 #   midline (in the groove), the MPEG-4 meaning.
 # - 9.1/9.2 and 2.10 on the coarse full-lipped head: the sample head places the nostril point
 #   at a fixed angle (on the ala's bulge or its side wall depending on the shape) and the chin
 #   point on a flat chin front; measured up to 5.3%, so 6% here.
-SAMPLE_LOOSE = {"5.1": 6.5, "5.2": 6.5, "6.2": 8.0, "9.1": 6.0, "9.2": 6.0, "2.10": 6.0}
+SAMPLE_LOOSE = {"6.2": 8.0, "9.1": 6.0, "9.2": 6.0, "2.10": 6.0}
 
 
 def fap_fdps(shared_data):

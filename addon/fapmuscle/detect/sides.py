@@ -41,7 +41,7 @@ def cheeks(view, mouth_corner, eye):
         # the cheek beside the mouth has no landmark of its own (its convexity maximum drifts
         # with the face's fullness): an eighth of the head width lateral to the (inner) lip
         # corner, a little above it (Candide-3 puts it level, MPEG-4 drawings slightly above)
-        q, v = view.surface(mc[0] + side * 0.125, mc[2] + 0.035)
+        q, v = view.surface(mc[0] + side * 0.125, mc[2] + 0.04)
         pts[cheek] = (q, v, 0.3)
         _, centre, outer, _ = eye[side]
         # the zygoma's top lies 0.1-0.25 head widths under the outer eye corner (Candide-3:
