@@ -19,10 +19,10 @@ skin) and muscle FAPs only (no DPA motion); see `comparison_settings`.
 
 Agreement (`agreement`): the targets match the core's to rounding (1e-16) and the eq. 1-3 sum
 is the core's field up to one scalar per vertex (residual 1e-15), pinned points match exactly;
-the solved skin does NOT yet match (rms difference about 8% of the largest displacement).
-Known causes: the core also gives data weight to the jaw and eyelid DPA zones (not exposed, so
-numpy leaves them 0); and vertices reached only by a FAP's wide field are not held to their
-target by the core as their reach would suggest (seen with data_weight 1e7), unexplained yet.
+the solved skin matches to the figures `agreement` reports (see native/bench/frame_vs_numpy.py).
+Data weights follow FaceRig::build_solver: the narrow fields' reach and the jaw DPA's weights
+(recovered from a thrust_jaw probe); the eyelid DPA's weights are not recoverable from outside
+and stay 0 in numpy (a known, local difference around the eyes).
 """
 
 import time
@@ -119,12 +119,30 @@ class NumpyFrame:
             # Unit fields from the core: narrow where the wide blend is 0, wide where it is 1.
             small = 0.1 * f.radius / f.unit
             big = 2.0 * f.radius / f.unit
-            f.narrow = self._zone(probe, fap, small, muscles, f)
-            f.wide = self._zone(probe, fap, big, f.wide_muscles, f)
+            # Data weight (the solver's reach) comes from the narrow field only, as in
+            # FaceRig::build_solver (wide-only skin is held by free_radius there).
+            f.narrow = self._zone(probe, fap, small, muscles, f, weights=True)
+            f.wide = self._zone(probe, fap, big, f.wide_muscles, f, weights=False)
             self.faps.append(f)
+        self._add_jaw_weights(probe, table)
         self._build_skin(polygons, feature_points, fp_vertex, regions)
 
-    def _zone(self, probe, fap, value, muscles, f):
+    def _add_jaw_weights(self, probe, table):
+        """The jaw DPA's blend weights are data weights too (FaceRig::build_solver). thrust_jaw
+        alone is a pure translation T blended by weight w: disp = w T, so w = disp.T / |T|^2."""
+        if 14 in probe.unsupported_faps:
+            return
+        row = table[13]
+        value = 10.0
+        faps = np.zeros(68)
+        faps[13] = value
+        disp = np.asarray(probe.evaluate(faps)["skin"]) - self.rest
+        T = np.zeros(3)
+        T[row["axis"]] = row["sign"] * value * probe.fapu[row["unit"]]
+        self.jaw_weight = np.clip(disp @ T / (T @ T), 0.0, 1.0)
+        np.maximum(self.reach, self.jaw_weight, out=self.reach)
+
+    def _zone(self, probe, fap, value, muscles, f, weights):
         faps = np.zeros(68)
         faps[fap - 1] = value
         field = (np.asarray(probe.evaluate(faps)["skin"]) - self.rest) / value
@@ -138,8 +156,10 @@ class NumpyFrame:
         # The core's field must be the numpy eq. 1-3 sum times one scalar per vertex.
         resid = np.abs(field[idx] - c[:, None] * raw).max(initial=0.0)
         self.max_factor_residual = max(self.max_factor_residual, resid / f.unit)
-        np.maximum.at(self.reach, idx, np.minimum(1.0, np.linalg.norm(field[idx], axis=1) / f.unit))
-        self.reach[f.vertex] = 1.0
+        if weights:
+            reach = np.minimum(1.0, np.linalg.norm(field[idx], axis=1) / f.unit)
+            np.maximum.at(self.reach, idx, reach)
+            self.reach[f.vertex] = 1.0
         return idx, c
 
     def _build_skin(self, polygons, feature_points, fp_vertex, regions):

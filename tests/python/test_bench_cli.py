@@ -42,9 +42,10 @@ def test_numpy_computes_the_cores_muscles(with_numpy):
 
 
 def test_numpy_skin_solve_stays_near_the_core(with_numpy):
-    # Known, unexplained difference (see bench_numpy's docstring): bounded, not zero.
+    # Not exact: the eyelid DPA's data weights are not visible to numpy (bench_numpy's
+    # docstring); measured 1.6% of the largest displacement at 2000 vertices.
     a = with_numpy["agreement"]
-    assert a["skin_rms_diff"] < 0.15 * a["max_displacement"]
+    assert a["skin_rms_diff"] < 0.04 * a["max_displacement"]
 
 
 def test_no_numpy_gives_null():
