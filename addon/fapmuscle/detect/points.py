@@ -9,6 +9,7 @@ import numpy as np
 
 from . import brows, eyes, midline, mouth, nose, openings, sides, tongue
 from .frame import Surface, frame_of
+from .symmetric import symmetrize
 from .view import FaceView
 
 
@@ -122,6 +123,7 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None):
         tip = _nose_tip_in(surf, frame["R"])
     view = FaceView(surf, frame, tip)
     pts, warnings, extra = detect_in_view(view, parts)
+    symmetrize(view, pts)
     out = {}
     for fdp, (q, v, c) in pts.items():
         on_skin = v is not None and v >= 0
