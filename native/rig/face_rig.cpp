@@ -203,6 +203,7 @@ int FaceRig::part_index(const std::string& name) const {
 
 void FaceRig::build_solver() {
   solver_dirty_ = false;
+  coupling_.build(fields_);
   if (!settings_.skin_solve) {
     solver_.reset();
     return;
@@ -279,13 +280,21 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
 
   target_ = base_;
   double* t = target_.data();
-  for (const FapField& field : fields_) {
-    const double value = f[field.fap - 1];
+  const size_t nf = fields_.size();
+  field_value_.resize(nf), field_wide_.resize(nf), field_scale_.resize(nf);
+  for (size_t k = 0; k < nf; ++k) {
+    const FapField& field = fields_[k];
+    field_value_[k] = f[field.fap - 1];
+    field_wide_[k] = field.wide.vertex.empty() || field_value_[k] == 0.0
+                         ? 0.0
+                         : wide_blend(field_value_[k] * field.unit, field.radius);
+  }
+  coupling_.scales(field_value_.data(), field_wide_.data(), field_scale_.data());
+  for (size_t k = 0; k < nf; ++k) {
+    const double value = field_value_[k] * field_scale_[k];
     if (value == 0.0) continue;
-    const double wide =
-        field.wide.vertex.empty() ? 0.0 : wide_blend(value * field.unit, field.radius);
-    accumulate(field.narrow, value * (1.0 - wide), t);
-    accumulate(field.wide, value * wide, t);
+    accumulate(fields_[k].narrow, value * (1.0 - field_wide_[k]), t);
+    accumulate(fields_[k].wide, value * field_wide_[k], t);
   }
 
   bool skin_moves = jaw_.ok() && (f[2] != 0 || f[13] != 0 || f[14] != 0);

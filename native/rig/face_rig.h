@@ -22,6 +22,7 @@
 #include "rig/dpa_jaw.h"
 #include "rig/dpa_tongue.h"
 #include "rig/face_landmarks.h"
+#include "rig/fap_coupling.h"
 #include "rig/mesh_topology.h"
 #include "rig/muscle_placement.h"
 #include "rig/rig_settings.h"
@@ -100,6 +101,8 @@ class FaceRig {
   Eigen::VectorXi region_;
   FaceLandmarks marks_;
   std::vector<FapField> fields_;
+  FapCoupling coupling_;  ///< joint scaling of fields active together
+  std::vector<double> field_value_, field_wide_, field_scale_;  ///< per-frame scratch
   std::map<int, std::string> unsupported_;
   std::array<char, kNumFaps> active_{};  // FAP i+1 is supported
   JawDpa jaw_;

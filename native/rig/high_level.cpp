@@ -57,7 +57,9 @@ const std::array<std::vector<FapAmount>, kNumVisemes>& visemes() {
   return t;
 }
 
-// Expressions at intensity 63. Brows (31-36) in ENS, + up; squeeze (37, 38) in ES, + toward the
+// Expressions at intensity 63. Brow travel stays within about twice what real tracks send (the
+// Xface and Greta files reach 70-100 ENS): larger values drag the lids off the eyeballs.
+// Brows (31-36) in ENS, + up; squeeze (37, 38) in ES, + toward the
 // midline; eyelids (19-22) in IRISD, + closing; cheeks (39-42) in ES/ENS; corners raise (12) in
 // MNS, + up; nose (61-63) in ENS.
 const std::array<std::vector<FapAmount>, kNumExpressions>& expressions() {
@@ -66,12 +68,12 @@ const std::array<std::vector<FapAmount>, kNumExpressions>& expressions() {
       // 1 joy: corners up and out, cheeks lifted, lower lids pushed up, lips parted a little
       sym({{12, 260}, {6, 180}, {41, 180}, {21, 140}, {3, 60}, {4, -50}}),
       // 2 sadness: corners down, inner brows up and together, upper lids lowered
-      sym({{12, -200}, {31, 260}, {33, 60}, {35, -60}, {37, 80}, {19, 160}, {5, 60}}),
+      sym({{12, -200}, {31, 150}, {33, 40}, {35, -40}, {37, 50}, {19, 160}, {5, 60}}),
       // 3 anger: brows down and together, lids narrowed, lips pressed, nostrils flared
-      sym({{31, -260},
-           {33, -200},
-           {35, -100},
-           {37, 200},
+      sym({{31, -150},
+           {33, -120},
+           {35, -60},
+           {37, 90},
            {19, -80},
            {21, 160},
            {4, 60},
@@ -79,19 +81,19 @@ const std::array<std::vector<FapAmount>, kNumExpressions>& expressions() {
            {6, -60},
            {61, 90}}),
       // 4 fear: brows up and together, eyes wide, jaw dropped, lips stretched
-      sym({{31, 320}, {33, 220}, {35, 120}, {37, 100}, {19, -220}, {3, 200}, {6, 150}, {12, -90}}),
+      sym({{31, 180}, {33, 130}, {35, 70}, {37, 60}, {19, -150}, {3, 200}, {6, 150}, {12, -90}}),
       // 5 disgust: upper lip raised, nose wrinkled, brows lowered, lower lids up
       sym({{4, -200},
            {8, -150},
            {63, 140},
            {61, 90},
-           {31, -150},
-           {33, -100},
+           {31, -90},
+           {33, -60},
            {21, 200},
            {12, -100},
            {41, 100}}),
       // 6 surprise: brows high, eyes wide, jaw dropped
-      sym({{31, 400}, {33, 380}, {35, 320}, {19, -250}, {21, -60}, {3, 420}, {6, -50}}),
+      sym({{31, 220}, {33, 210}, {35, 170}, {19, -150}, {21, -60}, {3, 420}, {6, -50}}),
   }};
   return t;
 }

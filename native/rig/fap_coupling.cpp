@@ -1,0 +1,85 @@
+#include "rig/fap_coupling.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <map>
+#include <string>
+
+#include "fap/fap_table.h"
+
+namespace fapmuscle {
+namespace {
+
+Vec3 at(const SparseField& f, int vertex) {
+  auto it = std::lower_bound(f.vertex.begin(), f.vertex.end(), vertex);
+  if (it == f.vertex.end() || *it != vertex) return Vec3(0, 0, 0);
+  const size_t k = static_cast<size_t>(it - f.vertex.begin());
+  return Vec3(f.disp[3 * k], f.disp[3 * k + 1], f.disp[3 * k + 2]);
+}
+
+}  // namespace
+
+void FapCoupling::build(const std::vector<FapField>& fields) {
+  n_ = static_cast<int>(fields.size());
+  narrow_.assign(static_cast<size_t>(n_) * n_, Vec3(0, 0, 0));
+  wide_ = narrow_;
+  own_.assign(n_, Vec3(0, 0, 0));
+  point_.assign(n_, -1);
+  coupled_.assign(n_, false);
+  std::map<std::string, int> ids;
+  for (int i = 0; i < n_; ++i) {
+    const std::string fdp = fap_info(fields[i].fap).fdp;
+    point_[i] = ids.emplace(fdp, static_cast<int>(ids.size())).first->second;
+  }
+  for (int i = 0; i < n_; ++i) {
+    const int v = fields[i].fp_vertex;
+    if (v < 0) continue;
+    for (int j = 0; j < n_; ++j) {
+      Vec3& nw = narrow_[static_cast<size_t>(i) * n_ + j];
+      nw = at(fields[j].narrow, v);
+      Vec3& wd = wide_[static_cast<size_t>(i) * n_ + j];
+      wd = fields[j].wide.vertex.empty() ? nw : at(fields[j].wide, v);
+      if (j == i) own_[i] = nw;
+      if (point_[j] != point_[i] && (nw.norm() > 0 || wd.norm() > 0)) coupled_[j] = true;
+    }
+  }
+}
+
+void FapCoupling::scales(const double* value, const double* wide, double* scale) const {
+  std::vector<int> act;
+  bool any_coupled = false;
+  for (int j = 0; j < n_; ++j) {
+    scale[j] = 1.0;
+    if (value[j] != 0.0 && own_[j].norm() > 0) {
+      act.push_back(j);
+      any_coupled = any_coupled || coupled_[j];
+    }
+  }
+  const int m = static_cast<int>(act.size());
+  if (m < 2 || !any_coupled) return;
+  // Rows: the active feature points (3 each); columns: the active fields at their values.
+  Eigen::MatrixXd A(3 * m, m);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(3 * m);
+  for (int r = 0; r < m; ++r) {
+    const int i = act[r];
+    for (int k = 0; k < m; ++k) {
+      const int j = act[k];
+      const size_t ij = static_cast<size_t>(i) * n_ + j;
+      const Vec3 a = value[j] * ((1.0 - wide[j]) * narrow_[ij] + wide[j] * wide_[ij]);
+      A.block<3, 1>(3 * r, k) = a;
+      if (point_[j] == point_[i]) c.segment<3>(3 * r) += value[j] * own_[j];  // they add
+    }
+  }
+  Eigen::MatrixXd M = A.transpose() * A;
+  Eigen::VectorXd rhs = A.transpose() * c;
+  for (int k = 0; k < m; ++k) {
+    const double d = damping * (value[act[k]] * own_[act[k]]).squaredNorm();
+    M(k, k) += d;
+    rhs(k) += d;
+  }
+  const Eigen::VectorXd s = M.ldlt().solve(rhs);
+  for (int k = 0; k < m; ++k)
+    scale[act[k]] = std::isfinite(s(k)) ? std::clamp(s(k), 0.0, 2.0) : 1.0;
+}
+
+}  // namespace fapmuscle
