@@ -42,6 +42,11 @@ test-fuzz:
 bench: build
 	$(BUILD)/fap_decode_bench
 	$(PY) native/bench/fap_decode_vs_python.py
+	$(PY) native/bench/frame_bench_heads.py $(BUILD)/bench_heads 10000 100000
+	FAPMUSCLE_BENCH_HEADS=$(BUILD)/bench_heads $(BUILD)/frame_bench
+	$(BUILD)/skin_bench
+	$(BUILD)/bake_bench
+	$(PY) native/bench/frame_vs_numpy.py 10000
 
 demo: build
 	bin/fapmuscle demo --out out
