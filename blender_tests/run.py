@@ -3,7 +3,6 @@
 `N passed, N failed`. Exit status 1 when any test fails. Usage: run.py [-k SUBSTRING] [FILES]"""
 
 import argparse
-import os
 import re
 import subprocess
 import sys

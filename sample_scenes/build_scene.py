@@ -10,6 +10,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 from fapmuscle.blender import bake_run, fap_import, rig_store
+from fapmuscle.blender.jobs import save_blend
 from fapmuscle.blender.jobs.rig import rig_face
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -58,8 +59,7 @@ def build(head_obj, fp_json, track_path, out_path, mode="basis"):
     say(bake_run.summary(rep))
     rig_store.reset_preview(obj)
     scene.frame_set(scene.frame_start)
-    Path(out_path).parent.mkdir(parents=True, exist_ok=True)
-    bpy.ops.wm.save_as_mainfile(filepath=str(Path(out_path).resolve()))
+    save_blend(out_path)
     say(f"saved {out_path}")
     return dict(rep, summary=summary)
 

@@ -1,12 +1,12 @@
 """`bin/fapmuscle bake` inside Blender: open the rig (or import and rig a raw face first), import
 the track (scene rate and range set to the track's), bake, save, write the report."""
 
-import json
 from pathlib import Path
 
 import bpy
 
 from ...errors import FapmuscleError
+from . import save_blend, write_report
 from .. import bake_run, face_import, fap_import, rig_store
 
 
@@ -43,16 +43,8 @@ def main(face, track, out, mode="basis", json_out=None, tolerance=None, max_shap
     if rig_report is not None:
         rep["rigged"] = {k: rig_report[k] for k in ("vertices", "muscles", "warnings")}
     scene.frame_set(scene.frame_start)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        bpy.ops.wm.save_as_mainfile(filepath=str(out.resolve()))
-    except (OSError, RuntimeError) as exc:
-        raise FapmuscleError(f"{out}: cannot be saved ({exc})") from exc
-    if json_out:
-        try:
-            Path(json_out).write_text(json.dumps(rep, indent=1, sort_keys=True))
-        except OSError as exc:
-            raise FapmuscleError(f"{json_out}: cannot be written ({exc})") from exc
+    save_blend(out)
+    write_report(json_out, rep)
     print("FAPMUSCLE-OUT: " + bake_run.summary(rep) + f" -> {out}")
     for k, why in rep["unsupported_faps"].items():
         print(f"FAPMUSCLE-OUT: FAP {k} cannot be shown on this rig: {why}")

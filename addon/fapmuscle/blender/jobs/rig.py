@@ -1,12 +1,11 @@
 """`bin/fapmuscle rig` inside Blender: import the face, check it (cutting a joined mouth open),
 detect feature points (or read them), build the rig, save the .blend, write the report."""
 
-import json
 from pathlib import Path
 
-import bpy
 
 from ...errors import FapmuscleError
+from . import save_blend, write_report
 from .. import face_import, fp_files, mesh_check, mouth_cut, rig_store, workflow
 
 
@@ -67,16 +66,8 @@ def main(face, out, json_out=None, fp_file=None, forward=None):
     if out.suffix.lower() != ".blend":
         raise FapmuscleError(f"{out}: the rig is saved as a .blend file")
     rig_store.reset_preview(obj)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        bpy.ops.wm.save_as_mainfile(filepath=str(out.resolve()))
-    except (OSError, RuntimeError) as exc:
-        raise FapmuscleError(f"{out}: cannot be saved ({exc})") from exc
-    if json_out:
-        try:
-            Path(json_out).write_text(json.dumps(rep, indent=1))
-        except OSError as exc:
-            raise FapmuscleError(f"{json_out}: cannot be written ({exc})") from exc
+    save_blend(out)
+    write_report(json_out, rep)
     print(f"FAPMUSCLE-OUT: rigged '{rep['object']}': {rep['vertices']} vertices, "
           f"{len(rep['feature_points'])} feature points, {rep['muscles']} muscle vectors -> {out}")
     for w in rep["warnings"]:
