@@ -3,7 +3,6 @@ detect feature points (or read them), build the rig, save the .blend, write the 
 
 from pathlib import Path
 
-
 from ...errors import FapmuscleError
 from . import save_blend, write_report
 from .. import face_import, fp_files, mesh_check, mouth_cut, rig_store, workflow
