@@ -355,3 +355,19 @@ def test_plain_point_files_are_in_the_face_files_axes():
         assert np.allclose(world["9.3"], tip["co"], atol=1e-5), (world["9.3"], tip["co"])
         assert obj.fapmuscle.feature_points["9.3"].vertex == tip["vertex"]  # snapped onto it
         assert np.allclose(world["2.1"], head.feature_points["2.1"]["co"], atol=1e-5)
+
+
+def test_moving_the_pivot_empties_moves_the_rig():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, parts, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
+        rig = obj.fapmuscle
+        assert rig.eye_center_l is not None and rig.jaw_pivot is not None
+        before = rig_store.face_rig(obj).eye_centers["eyeball_l"]
+        m = rig.eye_center_l.matrix_world.copy()
+        m.translation.z += 0.003  # 3 mm up in the world (the empty is parented to the head)
+        rig.eye_center_l.matrix_world = m
+        bpy.context.view_layer.update()
+        after = rig_store.face_rig(obj).eye_centers["eyeball_l"]
+        assert abs((after[2] - before[2]) - 0.003) < 1e-6, (before, after)

@@ -492,6 +492,13 @@ void bind_rig(py::module_& m) {
                                  d[py::str(k)] = py::make_tuple(c.x(), c.y(), c.z());
                                return d;
                              })
+      .def(
+          "set_eye_center",
+          [](FaceRig& r, const std::string& part, const py::object& p) {
+            r.set_eye_center(part, to_vec3(p, "eye center"));
+          },
+          "part"_a, "center"_a,
+          "Move the centre eyeball_l/eyeball_r turns about and its lids slide about (x, y, z)")
       .def_property_readonly("vertex_count", &FaceRig::vertex_count);
 }
 

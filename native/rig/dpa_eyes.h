@@ -43,6 +43,8 @@ class EyeDpa {
   bool lids_ok() const { return lid_problem_.empty(); }
   const std::string& lid_problem() const { return lid_problem_; }
   const Vec3& centre() const { return centre_; }
+  /// Moves the centre the lids slide about and the eyeball turns about (a user's override).
+  void set_centre(const Vec3& centre) { centre_ = centre; }
   double radius() const { return radius_; }
   const WeightedSet& upper() const { return upper_; }
   const WeightedSet& lower() const { return lower_; }

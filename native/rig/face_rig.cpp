@@ -430,4 +430,13 @@ std::map<std::string, Vec3> FaceRig::eye_centers() const {
   return out;
 }
 
+void FaceRig::set_eye_center(const std::string& part, const Vec3& centre) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!centre.allFinite()) fail("the centre of " + part + " must be finite");
+  const int s = part == "eyeball_l" ? 0 : part == "eyeball_r" ? 1 : -1;
+  if (s < 0) fail("eye centre: part '" + part + "' is neither eyeball_l nor eyeball_r");
+  if (eye_[s].radius() <= 0) fail("this rig has no " + part + " part to move the centre of");
+  eye_[s].set_centre(centre);
+}
+
 }  // namespace fapmuscle

@@ -87,6 +87,8 @@ class FaceRig {
   void set_jaw_pivot(const Vec3& pivot);
   /// Eye centres by part name (eyeball_l / eyeball_r) where known.
   std::map<std::string, Vec3> eye_centers() const;
+  /// Overrides the centre of eyeball `part` ("eyeball_l" or "eyeball_r").
+  void set_eye_center(const std::string& part, const Vec3& centre);
 
  private:
   void build_solver();

@@ -206,3 +206,19 @@ def test_build_rig_checks_inputs(h):
         build_rig(h.skin_vertices, h.skin_polygons, h.feature_points, settings={"bogus": 1})
     with pytest.raises(FapmuscleError, match="no FAPU feature points"):
         build_rig(h.skin_vertices, h.skin_polygons, {"11.1": 0})
+
+
+def test_eye_center_override_moves_the_turning_point(core, h):
+    rig = core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, parts=h.parts)
+    centre = np.array(rig.eye_centers["eyeball_l"])
+    yaw = one(23, 20000)  # yaw_l_eyeball, 0.2 rad
+    moved = centre + np.array([0.0, 0.004, 0.0])  # 4 mm deeper
+    rig.set_eye_center("eyeball_l", tuple(moved))
+    assert np.allclose(rig.eye_centers["eyeball_l"], moved)
+    ball_rest = np.asarray(h.parts["eyeball_l"][0])
+    ball = rig.evaluate(yaw)["eyeball_l"]
+    # a rotation about the new centre keeps every vertex's distance from it
+    assert np.allclose(np.linalg.norm(ball - moved, axis=1),
+                       np.linalg.norm(ball_rest - moved, axis=1), atol=1e-9)
+    with pytest.raises(ValueError, match="eyeball_x"):
+        rig.set_eye_center("eyeball_x", (0, 0, 0))

@@ -283,6 +283,12 @@ def make_rig(obj, **overrides):
     pivot = obj.fapmuscle.jaw_pivot
     if pivot is not None:
         face.set_jaw_pivot(tuple(world_to_face(obj, [tuple(pivot.matrix_world.translation)])[0]))
+    eyes = dict(face.eye_centers)
+    for empty_name, part in (("eye_center_l", "eyeball_l"), ("eye_center_r", "eyeball_r")):
+        empty = getattr(obj.fapmuscle, empty_name)
+        if empty is not None and part in eyes:
+            centre = world_to_face(obj, [tuple(empty.matrix_world.translation)])[0]
+            face.set_eye_center(part, tuple(centre))
     return face
 
 
