@@ -18,6 +18,7 @@ from ..errors import FapmuscleError
 from ..io.axes import to_blender
 from ..io.fp_files import read_points
 from ..io.obj import ObjFile
+from ..rigging import build_rig
 
 PART_NAMES = ("eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue")
 
@@ -132,8 +133,8 @@ def run(args):
     parts_bl = {n: (bl[ids], polys) for n, (ids, polys) in parts.items()}
     points, source = feature_points(args, obj, skin_ids, bl[skin_ids], skin_polys, R, parts_bl)
     try:
-        rig = _core.FaceRig(bl[skin_ids], skin_polys, points, parts=parts_bl or None)
-    except (ValueError, RuntimeError) as exc:
+        rig = build_rig(bl[skin_ids], skin_polys, points, parts=parts_bl or None)
+    except FapmuscleError as exc:
         raise FapmuscleError(f"{args.face}: the face cannot be rigged: {exc}") from exc
     vis = None if viseme is None else (viseme[0], viseme[0], viseme[1])
     expr = None if expression is None else (expression[0], expression[1], 0, 0)
