@@ -126,6 +126,49 @@ class NumpyFrame:
             self.faps.append(f)
         self._add_jaw_weights(probe, table)
         self._build_skin(polygons, feature_points, fp_vertex, regions)
+        self._build_coupling(table)
+
+    def _build_coupling(self, table):
+        """Each FAP's unit field (narrow and wide) at every FAP's feature point, for the joint
+        scaling of FAPs active together (docs/model.md, "FAPs active together")."""
+        n = len(self.faps)
+        self.cross = np.zeros((2, n, n, 3))  # [narrow/wide, point i, field j]
+        for j, f in enumerate(self.faps):
+            f.fdp = table[f.fap - 1]["fdp"]
+            for w, ((idx, c), muscles) in enumerate(((f.narrow, f.muscles),
+                                                     (f.wide, f.wide_muscles))):
+                for i, g in enumerate(self.faps):
+                    if g.vertex == f.vertex:
+                        self.cross[w, i, j] = f.unit * f.direction
+                        continue
+                    k = np.searchsorted(idx, g.vertex)
+                    if k < len(idx) and idx[k] == g.vertex:
+                        self.cross[w, i, j] = c[k] * muscle_sum(muscles, self.rest[[g.vertex]])[0]
+            if len(f.wide[0]) == 0:  # no wide field: the core uses the narrow one
+                self.cross[1, :, j] = self.cross[0, :, j]
+
+    def coupling_scales(self, values, shares):
+        """Per FAP the factor on its value: the damped least squares that lands every active
+        feature point where its own FAPs command (FapCoupling in native/rig)."""
+        act = [j for j, v in enumerate(values) if v != 0]
+        scale = np.ones(len(values))
+        if len(act) < 2:
+            return scale
+        v = values[act]
+        b = shares[act]
+        A = np.empty((len(act), 3, len(act)))
+        c = np.zeros((len(act), 3))
+        for r, i in enumerate(act):
+            A[r] = (v * ((1 - b) * self.cross[0, i, act].T + b * self.cross[1, i, act].T))
+            for k, j in enumerate(act):
+                if self.faps[j].fdp == self.faps[i].fdp:
+                    c[r] += v[k] * self.faps[j].unit * self.faps[j].direction
+        A = A.reshape(3 * len(act), len(act))
+        M, rhs = A.T @ A, A.T @ c.ravel()
+        d = 0.05 * (v * np.array([self.faps[j].unit for j in act])) ** 2
+        M[np.diag_indices_from(M)] += d
+        scale[act] = np.clip(np.linalg.solve(M, rhs + d), 0.0, 2.0)
+        return scale
 
     def _add_jaw_weights(self, probe, table):
         """The jaw DPA's blend weights are data weights too (FaceRig::build_solver). thrust_jaw
@@ -204,11 +247,13 @@ class NumpyFrame:
     def targets(self, faps, base):
         """Muscle targets: base + sum over FAPs of value x (narrow (1 - b) + wide b)."""
         t = np.array(base, float)
-        for f in self.faps:
-            v = faps[f.fap - 1]
+        values = np.array([faps[f.fap - 1] for f in self.faps], float)
+        shares = np.array([float(smoothstep(0.2 * f.radius, 1.2 * f.radius, abs(v * f.unit)))
+                           for f, v in zip(self.faps, values)])
+        scales = self.coupling_scales(values, shares)
+        for f, v, b in zip(self.faps, values * scales, shares):
             if v == 0:
                 continue
-            b = float(smoothstep(0.2 * f.radius, 1.2 * f.radius, abs(v * f.unit)))
             for (idx, c), share, muscles in ((f.narrow, 1 - b, f.muscles),
                                              (f.wide, b, f.wide_muscles)):
                 if share == 0 or len(idx) == 0:
