@@ -238,8 +238,8 @@ void FaceRig::build_solver() {
   }
   // The solver scales these by data_weight; skin beyond free_radius of driven skin is held.
   const std::vector<Thread> threads = virtual_threads(*topology_, rest_, direction);
-  solver_ = std::make_unique<SkinSolver>(SkinMesh{rest_, polys_}, region_, reach, pinned_, threads,
-                                         settings_.skin_settings());
+  solver_ = std::make_unique<SkinSolver>(topology_, SkinMesh{rest_, polys_}, region_, reach, pinned_,
+                                         threads, settings_.skin_settings());
 }
 
 void FaceRig::check_faps(const double* faps) const {

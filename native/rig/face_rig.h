@@ -98,7 +98,7 @@ class FaceRig {
   RigSettings settings_;
   MatX3 rest_;
   std::vector<std::vector<int>> polys_;
-  std::unique_ptr<MeshTopology> topology_;
+  std::shared_ptr<const MeshTopology> topology_;  ///< shared with the skin solver
   MatX3 normals_;
   Eigen::VectorXi region_;
   FaceLandmarks marks_;

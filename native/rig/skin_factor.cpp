@@ -71,15 +71,23 @@ void Ldlt3::solve_in_place(double* b, double* y) const {
     const double s = diag_inv_[j];
     y[3 * j] *= s, y[3 * j + 1] *= s, y[3 * j + 2] *= s;
   }
-  // L^T z = y (backward, dot products down each column)
+  // L^T z = y (backward, dot products down each column; two sets of sums halve the add chain)
   for (int j = n - 1; j >= 0; --j) {
-    double s0 = y[3 * j], s1 = y[3 * j + 1], s2 = y[3 * j + 2];
-    for (int k = col_start_[j]; k < col_start_[j + 1]; ++k) {
+    double s0 = y[3 * j], s1 = y[3 * j + 1], s2 = y[3 * j + 2], t0 = 0, t1 = 0, t2 = 0;
+    int k = col_start_[j];
+    const int end = col_start_[j + 1];
+    for (; k + 1 < end; k += 2) {
+      const double *ya = y + 3 * row_[k], *yb = y + 3 * row_[k + 1];
+      const double va = value_[k], vb = value_[k + 1];
+      s0 -= va * ya[0], s1 -= va * ya[1], s2 -= va * ya[2];
+      t0 -= vb * yb[0], t1 -= vb * yb[1], t2 -= vb * yb[2];
+    }
+    if (k < end) {
       const double* yr = y + 3 * row_[k];
       const double v = value_[k];
       s0 -= v * yr[0], s1 -= v * yr[1], s2 -= v * yr[2];
     }
-    y[3 * j] = s0, y[3 * j + 1] = s1, y[3 * j + 2] = s2;
+    y[3 * j] = s0 + t0, y[3 * j + 1] = s1 + t1, y[3 * j + 2] = s2 + t2;
   }
   // x = P^-1 z
   for (int i = 0; i < n; ++i) {

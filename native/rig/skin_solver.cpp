@@ -5,12 +5,15 @@
 // global step, minimise sum w/2 |A p - q|^2 + data terms over the solved vertices, a linear system
 // whose matrix K = sum w A^T A + M does not depend on p: it is factored once in the constructor.
 // Every iteration cannot increase the energy, and warm-starting from the previous frame means few
-// iterations are needed when the face moves a little between frames.
+// iterations are needed when the face moves a little between frames. Anderson acceleration
+// (skin_anderson.h) extrapolates the iterates; a proposal that does not lower the energy is
+// replaced by the plain step, so the energy still never rises.
 #include "rig/skin_solver.h"
 
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -50,6 +53,9 @@ struct CompactBend {
   int a, b, c;
   double w, r, wr;
 };
+
+// Secant pairs Anderson acceleration keeps (more cost per iteration, fewer iterations).
+constexpr int kAndersonWindow = 2;
 
 enum Status : char { kFree = 0, kPinned = 1, kHeld = 2 };
 
@@ -134,6 +140,8 @@ struct SkinSolver::Impl {
   std::vector<double> free_mass;           // m_i in system order
   int max_iterations = 10;
   double tolerance = 1e-4;
+  mutable std::mutex workspace_mutex;  // guards workspace, the solver's own scratch
+  mutable Workspace workspace;
 
   void build(const SkinMesh& mesh, const Eigen::VectorXi& region, const Eigen::VectorXd& weight,
              const std::vector<int>& pinned, const std::vector<Thread>& threads,
@@ -147,6 +155,7 @@ struct SkinSolver::Impl {
   void build_compact_terms();
   double active_energy(const Eigen::Ref<const MatX3>& target,
                        const Eigen::Ref<const MatX3>& x) const;
+  double local_step(const double* y, Workspace& ws, double* jacobi2) const;
 };
 
 void SkinSolver::Impl::build(const SkinMesh& mesh, const Eigen::VectorXi& region,
@@ -402,6 +411,59 @@ double SkinSolver::Impl::active_energy(const Eigen::Ref<const MatX3>& target,
   return e;
 }
 
+// Local step at y: each term's projection q, scattered as w A^T q into ws.rhs (the global step's
+// right-hand side); the energy at y, its gradient w A^T (A y - q) and the largest Jacobi step
+// |grad_i| / K_ii (squared, into jacobi2) come with it at little extra cost.
+double SkinSolver::Impl::local_step(const double* y, Workspace& ws, double* jacobi2) const {
+  const int nf = static_cast<int>(free_vertices.size());
+  double* rhs = ws.rhs.data();
+  double* grad = ws.grad.data();
+  std::copy(ws.base.begin(), ws.base.end(), ws.rhs.begin());
+  std::fill(ws.rhs.begin() + 3 * nf, ws.rhs.end(), 0.0);
+  std::fill(ws.grad.begin(), ws.grad.end(), 0.0);
+  double energy = 0;
+  for (size_t k = 0; k < compact_springs.size(); ++k) {
+    const CompactSpring& s = compact_springs[k];
+    const double *ya = y + 3 * s.a, *yb = y + 3 * s.b;
+    const Vec3 d(ya[0] - yb[0], ya[1] - yb[1], ya[2] - yb[2]);
+    const double len = d.norm();
+    const Vec3 wq = len > 1e-300 ? Vec3((s.wr / len) * d) : Vec3(s.wr * spring_dir[k]);
+    const Vec3 g = s.w * d - wq;
+    energy += 0.5 * s.w * (len - s.r) * (len - s.r);
+    double *ra = rhs + 3 * s.a, *rb = rhs + 3 * s.b, *ga = grad + 3 * s.a, *gb = grad + 3 * s.b;
+    for (int c = 0; c < 3; ++c) ra[c] += wq[c], rb[c] -= wq[c], ga[c] += g[c], gb[c] -= g[c];
+  }
+  for (size_t k = 0; k < compact_bends.size(); ++k) {
+    const CompactBend& b = compact_bends[k];
+    const double *ya = y + 3 * b.a, *yb = y + 3 * b.b, *yc = y + 3 * b.c;
+    const Vec3 d(ya[0] - 2 * yb[0] + yc[0], ya[1] - 2 * yb[1] + yc[1], ya[2] - 2 * yb[2] + yc[2]);
+    const double len = d.norm();
+    const Vec3 wq = len > 1e-300 ? Vec3((b.wr / len) * d) : Vec3(b.wr * bend_dir[k]);
+    const Vec3 g = b.w * d - wq;
+    energy += 0.5 * b.w * (len - b.r) * (len - b.r);
+    double *ra = rhs + 3 * b.a, *rb = rhs + 3 * b.b, *rc = rhs + 3 * b.c;
+    double *ga = grad + 3 * b.a, *gb = grad + 3 * b.b, *gc = grad + 3 * b.c;
+    for (int c = 0; c < 3; ++c) {
+      ra[c] += wq[c], rb[c] -= 2 * wq[c], rc[c] += wq[c];
+      ga[c] += g[c], gb[c] -= 2 * g[c], gc[c] += g[c];
+    }
+  }
+  // Data terms (pinned and held vertices sit at their targets: theirs are zero).
+  double worst = 0;
+  for (int i = 0; i < nf; ++i) {
+    double g2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double dx = y[3 * i + c] - ws.t[3 * i + c];
+      const double gc = grad[3 * i + c] + free_mass[i] * dx;
+      energy += 0.5 * free_mass[i] * dx * dx;
+      g2 += gc * gc;
+    }
+    worst = std::max(worst, g2 * k_diag_inv[i] * k_diag_inv[i]);
+  }
+  *jacobi2 = worst;
+  return energy;
+}
+
 SkinSolver::SkinSolver(const SkinMesh& mesh, const Eigen::VectorXi& region,
                        const Eigen::VectorXd& weight, const std::vector<int>& pinned,
                        const std::vector<Thread>& threads, const SkinSettings& settings)
@@ -426,6 +488,10 @@ SkinSolver::~SkinSolver() = default;
 SkinSolver::SkinSolver(SkinSolver&&) noexcept = default;
 
 SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x) const {
+  // The solver's own workspace keeps repeated solves allocation-free; a concurrent caller gets a
+  // fresh one (the answer does not depend on which).
+  std::unique_lock<std::mutex> lock(impl_->workspace_mutex, std::try_to_lock);
+  if (lock.owns_lock()) return solve(target, x, impl_->workspace);
   Workspace workspace;
   return solve(target, x, workspace);
 }
@@ -450,6 +516,7 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   ws.t.resize(3 * nf);
   ws.scratch.resize(3 * nf);
   ws.y.resize(3 * nc);
+  ws.g.resize(3 * nf);
   double* y = ws.y.data();
   for (int c = 0; c < nc; ++c) {
     const int v = m.compact_vertex[c];
@@ -468,70 +535,42 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   }
 
   double* rhs = ws.rhs.data();
-  double* grad = ws.grad.data();
+  double* g = ws.g.data();
   const double limit2 = std::pow(m.tolerance * m.diagonal, 2);
-  bool last = false;
+  ws.anderson.reset(3 * nf, kAndersonWindow);
+  // accelerated: y is Anderson's proposal, kept only if it lowers the energy below that of the
+  // last accepted point (the plain step G(y) never raises it); otherwise y falls back to G(y).
+  bool last = false, accelerated = false;
+  double accepted = 0;
   for (;;) {
-    // Local step: each term's projection q, scattered as w A^T q into the right-hand side; the
-    // energy gradient w A^T (A y - q) and the energy come with it at little extra cost.
-    std::copy(ws.base.begin(), ws.base.end(), ws.rhs.begin());
-    std::fill(ws.rhs.begin() + 3 * nf, ws.rhs.end(), 0.0);
-    std::fill(ws.grad.begin(), ws.grad.end(), 0.0);
-    double energy = 0;
-    for (size_t k = 0; k < m.compact_springs.size(); ++k) {
-      const CompactSpring& s = m.compact_springs[k];
-      double* ya = y + 3 * s.a;
-      double* yb = y + 3 * s.b;
-      const Vec3 d(ya[0] - yb[0], ya[1] - yb[1], ya[2] - yb[2]);
-      const double len = d.norm();
-      const Vec3 wq = len > 1e-300 ? Vec3((s.wr / len) * d) : Vec3(s.wr * m.spring_dir[k]);
-      const Vec3 g = s.w * d - wq;
-      energy += 0.5 * s.w * (len - s.r) * (len - s.r);
-      double *ra = rhs + 3 * s.a, *rb = rhs + 3 * s.b, *ga = grad + 3 * s.a, *gb = grad + 3 * s.b;
-      for (int c = 0; c < 3; ++c) ra[c] += wq[c], rb[c] -= wq[c], ga[c] += g[c], gb[c] -= g[c];
-    }
-    for (size_t k = 0; k < m.compact_bends.size(); ++k) {
-      const CompactBend& b = m.compact_bends[k];
-      const double *ya = y + 3 * b.a, *yb = y + 3 * b.b, *yc = y + 3 * b.c;
-      const Vec3 d(ya[0] - 2 * yb[0] + yc[0], ya[1] - 2 * yb[1] + yc[1], ya[2] - 2 * yb[2] + yc[2]);
-      const double len = d.norm();
-      const Vec3 wq = len > 1e-300 ? Vec3((b.wr / len) * d) : Vec3(b.wr * m.bend_dir[k]);
-      const Vec3 g = b.w * d - wq;
-      energy += 0.5 * b.w * (len - b.r) * (len - b.r);
-      double *ra = rhs + 3 * b.a, *rb = rhs + 3 * b.b, *rc = rhs + 3 * b.c;
-      double *ga = grad + 3 * b.a, *gb = grad + 3 * b.b, *gc = grad + 3 * b.c;
-      for (int c = 0; c < 3; ++c) {
-        ra[c] += wq[c], rb[c] -= 2 * wq[c], rc[c] += wq[c];
-        ga[c] += g[c], gb[c] -= 2 * g[c], gc[c] += g[c];
-      }
-    }
-    // Data terms (pinned and held vertices sit at their targets: theirs are zero).
     double jacobi2 = 0;
-    for (int i = 0; i < nf; ++i) {
-      double g2 = 0;
-      for (int c = 0; c < 3; ++c) {
-        const double dx = y[3 * i + c] - ws.t[3 * i + c];
-        const double gc = grad[3 * i + c] + m.free_mass[i] * dx;
-        energy += 0.5 * m.free_mass[i] * dx * dx;
-        g2 += gc * gc;
-      }
-      jacobi2 = std::max(jacobi2, g2 * m.k_diag_inv[i] * m.k_diag_inv[i]);
+    const double energy = m.local_step(y, ws, &jacobi2);
+    if (accelerated && !(energy < accepted)) {
+      std::copy(g, g + 3 * nf, y);
+      accelerated = false;
+      continue;
     }
-    report.energy = energy;
+    accepted = report.energy = energy;
     // Converged already? The Jacobi step implied by the gradient is a cheap stand-in for the step
     // a global solve would take (it saves the confirming solve).
     if (last || jacobi2 <= limit2 || report.iterations >= m.max_iterations) break;
 
-    // Global step.
+    // Global step: g = G(y).
     m.factor.solve_in_place(rhs, ws.scratch.data());
     double step2 = 0;
     for (int i = 0; i < 3 * nf; i += 3) {
       const double d0 = rhs[i] - y[i], d1 = rhs[i + 1] - y[i + 1], d2 = rhs[i + 2] - y[i + 2];
       step2 = std::max(step2, d0 * d0 + d1 * d1 + d2 * d2);
     }
-    std::copy(rhs, rhs + 3 * nf, y);
+    std::copy(rhs, rhs + 3 * nf, g);
     ++report.iterations;
-    last = step2 <= limit2;  // one more local step, for the final energy
+    if (step2 <= limit2) {  // one more local step, for the final energy
+      std::copy(g, g + 3 * nf, y);
+      last = true;
+      accelerated = false;
+    } else {
+      accelerated = ws.anderson.step(y, g, y);
+    }
   }
   for (int fi = 0; fi < nf; ++fi)
     x.row(m.free_vertices[fi]) << y[3 * fi], y[3 * fi + 1], y[3 * fi + 2];

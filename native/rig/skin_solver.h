@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rig/regions.h"
+#include "rig/skin_anderson.h"
 
 namespace fapmuscle {
 
@@ -77,8 +78,10 @@ class SkinSolver {
   SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x) const;
 
   /// Scratch buffers for solve(): keep one per thread to make repeated solves allocation-free.
+  /// (The overload without one reuses the solver's own while no other thread holds it.)
   struct Workspace {
-    std::vector<double> rhs, grad, base, t, scratch, y;
+    std::vector<double> rhs, grad, base, t, scratch, y, g;
+    skin::Anderson anderson;
   };
   SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x,
                     Workspace& workspace) const;
