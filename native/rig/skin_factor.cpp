@@ -8,16 +8,28 @@ namespace fapmuscle::skin {
 
 namespace {
 
+// Eigen's LDL^T, with the factor's column counts (known after analyzePattern) exposed.
 template <typename Ordering>
-using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Ordering>;
+struct Ldlt : Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Ordering> {
+  long factor_nonzeros() const { return this->m_nonZerosPerCol.template cast<long>().sum(); }
+};
 
 }  // namespace
 
-Ldlt3::Ldlt3(const Eigen::SparseMatrix<double>& k, bool amd) {
-  if (amd)
-    init(Ldlt<Eigen::AMDOrdering<int>>(k));
-  else
-    init(Ldlt<Eigen::NaturalOrdering<int>>(k));
+Ldlt3::Ldlt3(const Eigen::SparseMatrix<double>& k, Order order) {
+  Ldlt<Eigen::AMDOrdering<int>> amd;
+  Ldlt<Eigen::NaturalOrdering<int>> given;
+  if (order != Order::kAsGiven) amd.analyzePattern(k);
+  if (order != Order::kAmd) given.analyzePattern(k);
+  if (order == Order::kSparser)
+    order = amd.factor_nonzeros() < given.factor_nonzeros() ? Order::kAmd : Order::kAsGiven;
+  if (order == Order::kAmd) {
+    amd.factorize(k);
+    init(amd);
+  } else {
+    given.factorize(k);
+    init(given);
+  }
 }
 
 template <typename Factor>

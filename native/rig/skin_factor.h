@@ -1,4 +1,4 @@
-// A sparse LDL^T factorisation (Eigen's, AMD-ordered) solved for 3 interleaved right-hand sides.
+// A sparse LDL^T factorisation (Eigen's simplicial one) solved for 3 interleaved right-hand sides.
 #pragma once
 
 #include <Eigen/SparseCore>
@@ -11,9 +11,15 @@ namespace fapmuscle::skin {
 class Ldlt3 {
  public:
   Ldlt3() = default;
-  /// Throws std::runtime_error if k is not positive definite. amd: reorder with Eigen's AMD
-  /// (false: k is already in a fill-reducing order, e.g. nested_dissection_order()).
-  explicit Ldlt3(const Eigen::SparseMatrix<double>& k, bool amd = true);
+  /// How k's rows are ordered for elimination.
+  enum class Order {
+    kAmd,      ///< Eigen's approximate minimum degree
+    kAsGiven,  ///< k is already in a fill-reducing order, e.g. nested_dissection_order()
+    kSparser,  ///< whichever of the two gives the factor fewer nonzeros (the symbolic analysis
+               ///< of both is cheap next to one numeric factorisation)
+  };
+  /// Throws std::runtime_error if k is not positive definite.
+  explicit Ldlt3(const Eigen::SparseMatrix<double>& k, Order order = Order::kAmd);
 
   int size() const { return static_cast<int>(diag_inv_.size()); }
   long factor_nonzeros() const { return static_cast<long>(value_.size()); }

@@ -155,6 +155,7 @@ struct SkinSolver::Impl {
   void build_compact_terms();
   double active_energy(const Eigen::Ref<const MatX3>& target,
                        const Eigen::Ref<const MatX3>& x) const;
+  template <bool kFull>
   double local_step(const double* y, Workspace& ws, double* jacobi2) const;
 };
 
@@ -358,7 +359,7 @@ void SkinSolver::Impl::assemble_and_factor() {
   if (nf == 0) return;
   Eigen::SparseMatrix<double> k(nf, nf);
   k.setFromTriplets(inner.begin(), inner.end());
-  factor = skin::Ldlt3(k, /*amd=*/false);
+  factor = skin::Ldlt3(k, skin::Ldlt3::Order::kSparser);
   k_diag_inv.resize(nf);
   free_mass.resize(nf);
   for (int i = 0; i < nf; ++i) {
@@ -413,23 +414,28 @@ double SkinSolver::Impl::active_energy(const Eigen::Ref<const MatX3>& target,
 
 // Local step at y: each term's projection q, scattered as w A^T q into ws.rhs (the global step's
 // right-hand side); the energy at y, its gradient w A^T (A y - q) and the largest Jacobi step
-// |grad_i| / K_ii (squared, into jacobi2) come with it at little extra cost.
+// |grad_i| / K_ii (squared, into jacobi2) come with it at little extra cost. kFull false: the
+// energy alone (the last step of a solve).
+template <bool kFull>
 double SkinSolver::Impl::local_step(const double* y, Workspace& ws, double* jacobi2) const {
   const int nf = static_cast<int>(free_vertices.size());
   double* rhs = ws.rhs.data();
   double* grad = ws.grad.data();
-  std::copy(ws.base.begin(), ws.base.end(), ws.rhs.begin());
-  std::fill(ws.rhs.begin() + 3 * nf, ws.rhs.end(), 0.0);
-  std::fill(ws.grad.begin(), ws.grad.end(), 0.0);
+  if (kFull) {
+    std::copy(ws.base.begin(), ws.base.end(), ws.rhs.begin());
+    std::fill(ws.rhs.begin() + 3 * nf, ws.rhs.end(), 0.0);
+    std::fill(ws.grad.begin(), ws.grad.end(), 0.0);
+  }
   double energy = 0;
   for (size_t k = 0; k < compact_springs.size(); ++k) {
     const CompactSpring& s = compact_springs[k];
     const double *ya = y + 3 * s.a, *yb = y + 3 * s.b;
     const Vec3 d(ya[0] - yb[0], ya[1] - yb[1], ya[2] - yb[2]);
     const double len = d.norm();
+    energy += 0.5 * s.w * (len - s.r) * (len - s.r);
+    if (!kFull) continue;
     const Vec3 wq = len > 1e-300 ? Vec3((s.wr / len) * d) : Vec3(s.wr * spring_dir[k]);
     const Vec3 g = s.w * d - wq;
-    energy += 0.5 * s.w * (len - s.r) * (len - s.r);
     double *ra = rhs + 3 * s.a, *rb = rhs + 3 * s.b, *ga = grad + 3 * s.a, *gb = grad + 3 * s.b;
     for (int c = 0; c < 3; ++c) ra[c] += wq[c], rb[c] -= wq[c], ga[c] += g[c], gb[c] -= g[c];
   }
@@ -438,9 +444,10 @@ double SkinSolver::Impl::local_step(const double* y, Workspace& ws, double* jaco
     const double *ya = y + 3 * b.a, *yb = y + 3 * b.b, *yc = y + 3 * b.c;
     const Vec3 d(ya[0] - 2 * yb[0] + yc[0], ya[1] - 2 * yb[1] + yc[1], ya[2] - 2 * yb[2] + yc[2]);
     const double len = d.norm();
+    energy += 0.5 * b.w * (len - b.r) * (len - b.r);
+    if (!kFull) continue;
     const Vec3 wq = len > 1e-300 ? Vec3((b.wr / len) * d) : Vec3(b.wr * bend_dir[k]);
     const Vec3 g = b.w * d - wq;
-    energy += 0.5 * b.w * (len - b.r) * (len - b.r);
     double *ra = rhs + 3 * b.a, *rb = rhs + 3 * b.b, *rc = rhs + 3 * b.c;
     double *ga = grad + 3 * b.a, *gb = grad + 3 * b.b, *gc = grad + 3 * b.c;
     for (int c = 0; c < 3; ++c) {
@@ -454,13 +461,15 @@ double SkinSolver::Impl::local_step(const double* y, Workspace& ws, double* jaco
     double g2 = 0;
     for (int c = 0; c < 3; ++c) {
       const double dx = y[3 * i + c] - ws.t[3 * i + c];
-      const double gc = grad[3 * i + c] + free_mass[i] * dx;
       energy += 0.5 * free_mass[i] * dx * dx;
-      g2 += gc * gc;
+      if (kFull) {
+        const double gc = grad[3 * i + c] + free_mass[i] * dx;
+        g2 += gc * gc;
+      }
     }
-    worst = std::max(worst, g2 * k_diag_inv[i] * k_diag_inv[i]);
+    if (kFull) worst = std::max(worst, g2 * k_diag_inv[i] * k_diag_inv[i]);
   }
-  *jacobi2 = worst;
+  if (kFull) *jacobi2 = worst;
   return energy;
 }
 
@@ -544,7 +553,8 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   double accepted = 0;
   for (;;) {
     double jacobi2 = 0;
-    const double energy = m.local_step(y, ws, &jacobi2);
+    const double energy =
+        last ? m.local_step<false>(y, ws, &jacobi2) : m.local_step<true>(y, ws, &jacobi2);
     if (accelerated && !(energy < accepted)) {
       std::copy(g, g + 3 * nf, y);
       accelerated = false;

@@ -121,8 +121,8 @@ TEST(SkinFactor, ThreeColumnSolveMatchesEigen) {
   k.setFromTriplets(t.begin(), t.end());
   Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 3);
   const Eigen::MatrixXd expected = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(k).solve(b);
-  for (bool amd : {true, false}) {
-    const Ldlt3 f(k, amd);
+  for (Ldlt3::Order order : {Ldlt3::Order::kAmd, Ldlt3::Order::kAsGiven, Ldlt3::Order::kSparser}) {
+    const Ldlt3 f(k, order);
     std::vector<double> x(3 * n), scratch(3 * n);
     for (int i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) x[3 * i + c] = b(i, c);
