@@ -5,9 +5,9 @@
 // global step, minimise sum w/2 |A p - q|^2 + data terms over the solved vertices, a linear system
 // whose matrix K = sum w A^T A + M does not depend on p: it is factored once in the constructor.
 // Every iteration cannot increase the energy, and warm-starting from the previous frame means few
-// iterations are needed when the face moves a little between frames. Anderson acceleration
-// (skin_anderson.h) extrapolates the iterates; a proposal that does not lower the energy is
-// replaced by the plain step, so the energy still never rises.
+// iterations are needed when the face moves a little between frames. Optionally, Anderson
+// acceleration (skin_anderson.h) extrapolates the iterates; a proposal that does not lower the
+// energy is replaced by the plain step, so the energy still never rises.
 #include "rig/skin_solver.h"
 
 #include <Eigen/SparseCore>
@@ -53,9 +53,6 @@ struct CompactBend {
   int a, b, c;
   double w, r, wr;
 };
-
-// Secant pairs Anderson acceleration keeps (more cost per iteration, fewer iterations).
-constexpr int kAndersonWindow = 2;
 
 enum Status : char { kFree = 0, kPinned = 1, kHeld = 2 };
 
@@ -104,6 +101,8 @@ void check_inputs(const SkinMesh& mesh, const Eigen::VectorXi& region,
   if (settings.max_iterations < 1) fail("skin settings: max_iterations must be >= 1");
   if (!(settings.tolerance >= 0)) fail("skin settings: tolerance must be >= 0");
   if (!(settings.free_radius >= 0)) fail("skin settings: free_radius must be >= 0");
+  if (settings.anderson_window < 0 || settings.anderson_window > skin::Anderson::kMaxWindow)
+    fail("skin settings: anderson_window must be 0.." + std::to_string(skin::Anderson::kMaxWindow));
 }
 
 int find_root(std::vector<int>& parent, int v) {
@@ -140,6 +139,7 @@ struct SkinSolver::Impl {
   std::vector<double> free_mass;           // m_i in system order
   int max_iterations = 10;
   double tolerance = 1e-4;
+  int anderson_window = 0;
   mutable std::mutex workspace_mutex;  // guards workspace, the solver's own scratch
   mutable Workspace workspace;
 
@@ -165,6 +165,7 @@ void SkinSolver::Impl::build(const SkinMesh& mesh, const Eigen::VectorXi& region
   n = static_cast<int>(mesh.rest.rows());
   max_iterations = settings.max_iterations;
   tolerance = settings.tolerance;
+  anderson_window = settings.anderson_window;
   if (n > 0) {
     diagonal = (mesh.rest.colwise().maxCoeff() - mesh.rest.colwise().minCoeff()).norm();
     if (!(diagonal > 0)) diagonal = 1.0;
@@ -546,7 +547,7 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   double* rhs = ws.rhs.data();
   double* g = ws.g.data();
   const double limit2 = std::pow(m.tolerance * m.diagonal, 2);
-  ws.anderson.reset(3 * nf, kAndersonWindow);
+  if (m.anderson_window > 0) ws.anderson.reset(3 * nf, m.anderson_window);
   // accelerated: y is Anderson's proposal, kept only if it lowers the energy below that of the
   // last accepted point (the plain step G(y) never raises it); otherwise y falls back to G(y).
   bool last = false, accelerated = false;
@@ -579,7 +580,10 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
       last = true;
       accelerated = false;
     } else {
-      accelerated = ws.anderson.step(y, g, y);
+      if (m.anderson_window > 0)
+        accelerated = ws.anderson.step(y, g, y);
+      else
+        std::copy(g, g + 3 * nf, y);
     }
   }
   for (int fi = 0; fi < nf; ++fi)
