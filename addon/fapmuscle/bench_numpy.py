@@ -40,6 +40,7 @@ def comparison_settings():
     for name in _core.REGIONS:
         s.set_region(name, k_b=0.0)
     s.free_radius = 0.0
+    s.fold_rounds = 0  # numpy has no fold relaxation; folded polygons are only counted
     return s
 
 

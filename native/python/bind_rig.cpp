@@ -140,7 +140,9 @@ const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
                          {"max_iterations", nullptr, &RigSettings::max_iterations},
                          {"tolerance", &RigSettings::tolerance},
                          {"free_radius", &RigSettings::free_radius},
-                         {"skin_solve", nullptr, nullptr, &RigSettings::skin_solve}};
+                         {"skin_solve", nullptr, nullptr, &RigSettings::skin_solve},
+                         {"fold_rounds", nullptr, &RigSettings::fold_rounds},
+                         {"fold_rings", nullptr, &RigSettings::fold_rings}};
 
 #define FM_MUSCLE_FIELDS(X) \
   X(zone_angle)             \
@@ -380,6 +382,10 @@ void bind_rig(py::module_& m) {
                      "solve skin within this surface distance (x bbox diagonal) of driven skin")
       .def_readwrite("skin_solve", &RigSettings::skin_solve,
                      "False: muscle and DPA targets without the skin energy")
+      .def_readwrite("fold_rounds", &RigSettings::fold_rounds,
+                     "fold relaxation rounds per frame (0: only count folded polygons)")
+      .def_readwrite("fold_rings", &RigSettings::fold_rings,
+                     "rings around folded polygons smoothed in the first relaxation round")
       .def("to_dict", &settings_to_dict)
       .def_static("from_dict", &settings_from_dict, "d"_a)
       .def("validate", &RigSettings::validate);
@@ -473,8 +479,11 @@ void bind_rig(py::module_& m) {
       .def_property_readonly("last_report",
                              [](const FaceRig& r) {
                                const SolveReport rep = r.last_report();
-                               return py::dict("iterations"_a = rep.iterations,
-                                               "energy"_a = rep.energy);
+                               const FoldReport folds = r.last_folds();
+                               return py::dict(
+                                   "iterations"_a = rep.iterations, "energy"_a = rep.energy,
+                                   "folds_found"_a = folds.found, "folds_left"_a = folds.left,
+                                   "fold_rounds"_a = folds.rounds);
                              })
       .def_property(
           "jaw_pivot",

@@ -185,6 +185,11 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
     if (p.vertex >= 0) pinned_.push_back(p.vertex);
   std::sort(pinned_.begin(), pinned_.end());
   pinned_.erase(std::unique(pinned_.begin(), pinned_.end()), pinned_.end());
+  for (int fap = 1; fap <= kNumFaps; ++fap) {
+    const char* fdp = fap_info(fap).fdp;
+    fap_vertex_[fap - 1] = fdp && *fdp && marks_.has(fdp) ? marks_.at(fdp).vertex : -1;
+  }
+  fold_ = FoldRelax(*topology_, rest_, polys_);
 
   base_ = rest_;
   target_ = rest_;
@@ -238,8 +243,8 @@ void FaceRig::build_solver() {
   }
   // The solver scales these by data_weight; skin beyond free_radius of driven skin is held.
   const std::vector<Thread> threads = virtual_threads(*topology_, rest_, direction);
-  solver_ = std::make_unique<SkinSolver>(topology_, SkinMesh{rest_, polys_}, region_, reach, pinned_,
-                                         threads, settings_.skin_settings());
+  solver_ = std::make_unique<SkinSolver>(topology_, SkinMesh{rest_, polys_}, region_, reach,
+                                         pinned_, threads, settings_.skin_settings());
 }
 
 void FaceRig::check_faps(const double* faps) const {
@@ -269,6 +274,7 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
     skin_out_ = rest_;
     for (size_t i = 0; i < parts_.size(); ++i) part_out_[i] = parts_[i].rest;
     report_ = SolveReport{};
+    fold_report_ = FoldReport{};
     return;
   }
 
@@ -327,6 +333,7 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
     report_ = SolveReport{};
   }
   skin_out_ = x_;
+  relax_folds(f);
   const Mat3 head = head_.rotation(f[47], f[48], f[49]);
   head_.apply_skin(head, skin_out_);
 
@@ -353,6 +360,19 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
     }
     head_.apply_part(head, out);
   }
+}
+
+void FaceRig::relax_folds(const double* f) {
+  std::vector<int> bad = fold_.folded(skin_out_);
+  fold_report_ = FoldReport{};
+  fold_report_.found = fold_report_.left = static_cast<int>(bad.size());
+  if (bad.empty() || settings_.fold_rounds == 0) return;
+  // The active FAPs' feature points stay exactly where their FAPs put them.
+  fixed_.assign(rest_.rows(), 0);
+  for (int i = 0; i < kNumFaps; ++i)
+    if (f[i] != 0.0 && fap_vertex_[i] >= 0) fixed_[fap_vertex_[i]] = 1;
+  fold_report_ =
+      fold_.relax(skin_out_, std::move(bad), fixed_, settings_.fold_rounds, settings_.fold_rings);
 }
 
 void FaceRig::evaluate_track(const FapTrack& track, double* skin_out,

@@ -23,6 +23,7 @@
 #include "rig/dpa_tongue.h"
 #include "rig/face_landmarks.h"
 #include "rig/fap_coupling.h"
+#include "rig/fold_relax.h"
 #include "rig/mesh_topology.h"
 #include "rig/muscle_placement.h"
 #include "rig/rig_settings.h"
@@ -74,6 +75,8 @@ class FaceRig {
   const FapuValues& fapu() const { return marks_.fapu(); }
   const std::map<int, std::string>& unsupported() const { return unsupported_; }
   SolveReport last_report() const { return report_; }
+  /// Folded polygons of the last frame, before and after fold relaxation (fold_relax.h).
+  FoldReport last_folds() const { return fold_report_; }
   const FaceLandmarks& landmarks() const { return marks_; }
   const Eigen::VectorXi& regions() const { return region_; }
 
@@ -93,6 +96,7 @@ class FaceRig {
  private:
   void build_solver();
   void check_faps(const double* faps) const;
+  void relax_folds(const double* faps);
   int part_index(const std::string& name) const;
 
   RigSettings settings_;
@@ -122,6 +126,10 @@ class FaceRig {
   MatX3 base_, target_, prev_target_, x_, skin_out_;
   std::vector<MatX3> part_out_;
   SolveReport report_;
+  FoldRelax fold_;
+  FoldReport fold_report_;
+  std::array<int, kNumFaps> fap_vertex_;  ///< skin vertex of FAP i+1's feature point, or -1
+  std::vector<char> fixed_;               ///< relaxation scratch
   std::mutex mutex_;
 };
 

@@ -55,6 +55,8 @@ void RigSettings::validate() const {
   check(data_weight > 0 && std::isfinite(data_weight), "data_weight must be > 0");
   check(max_iterations >= 1, "max_iterations must be >= 1");
   check(tolerance > 0, "tolerance must be > 0");
+  check(fold_rounds >= 0 && fold_rounds <= 100, "fold_rounds must be in 0..100");
+  check(fold_rings >= 0 && fold_rings <= 1000, "fold_rings must be in 0..1000");
   check(free_radius >= 0 && std::isfinite(free_radius), "free_radius must be >= 0");
 }
 

@@ -136,28 +136,45 @@ def test_same_input_same_output(face):
     assert np.array_equal(first, again)
 
 
-def inverted_cases(h, rig, fraction):
+def fold_counts(h, rig, fraction):
+    """{(fap, value): (folded before relaxation, folded after)} over both ends of every range,
+    checking the rig's own count against the test's."""
     rest = h.skin_vertices
-    bad = {}
+    out = {}
     for row in TABLE[2:]:
         fap = row["number"]
         for end in row["range"]:
             if end == 0:
                 continue
-            out = rig.evaluate(one(fap, fraction * end))["skin"]
-            inv = inverted_polygons(rest, out, h.skin_polygons)
-            if len(inv):
-                bad[(fap, fraction * end)] = len(inv)
-    return bad
+            posed = rig.evaluate(one(fap, fraction * end))["skin"]
+            rep = rig.last_report
+            assert rep["folds_left"] == len(inverted_polygons(rest, posed, h.skin_polygons))
+            out[(fap, fraction * end)] = (rep["folds_found"], rep["folds_left"])
+    return out
 
 
 def test_no_inverted_polygon_at_a_twentieth_of_the_range(face):
     h, rig = face
-    assert inverted_cases(h, rig, 0.05) == {}
+    counts = fold_counts(h, rig, 0.05)
+    assert {k: v for k, v in counts.items() if v != (0, 0)} == {}
 
 
-@pytest.mark.xfail(strict=True, reason="known gap: at half the (Greta editor) range some lip, brow "
-                   "and jaw-shift FAPs still fold a few polygons next to their zone's edge")
+def test_fold_relaxation_unfolds_most_polygons_at_a_quarter_and_half_range(face):
+    h, rig = face
+    for fraction, left_at_most in ((0.25, 0.15), (0.5, 0.3)):
+        counts = fold_counts(h, rig, fraction).values()
+        found = sum(c[0] for c in counts)
+        left = sum(c[1] for c in counts)
+        assert found > 0  # the muscle fields do fold here: relaxation has work to do
+        assert left <= left_at_most * found, (fraction, found, left)
+
+
+@pytest.mark.xfail(strict=True, reason="known gap: at half the (Greta editor) range some FAPs move "
+                   "their point past a neighbouring structure that must stay (a lower lip raised "
+                   "1.8 cm through the upper lip, an inner brow squeezed onto the other one); "
+                   "relaxation keeps the other lip and the other half still, so a few polygons "
+                   "stay folded")
 def test_no_inverted_polygon_at_half_range(face):
     h, rig = face
-    assert inverted_cases(h, rig, 0.5) == {}
+    counts = fold_counts(h, rig, 0.5)
+    assert {k: v for k, v in counts.items() if v[1]} == {}

@@ -161,6 +161,8 @@ def run(args):
         "feature_point_source": source,
         "iterations": rig.last_report["iterations"],
         "energy": rig.last_report["energy"],
+        "folded_polygons": rig.last_report["folds_left"],
+        "folded_polygons_relaxed": rig.last_report["folds_found"] - rig.last_report["folds_left"],
         "evaluate_ms": statistics.median(times),
         "repeat": args.repeat,
         "unsupported_faps": unsupported,

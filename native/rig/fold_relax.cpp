@@ -1,0 +1,132 @@
+#include "rig/fold_relax.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+
+#include "rig/mesh_topology.h"
+
+namespace fapmuscle {
+
+namespace {
+
+// Rounds without fewer folds before giving up: progress is not monotone (a wider patch can
+// first fold a polygon elsewhere), but a frame that cannot be unfolded should not cost more.
+constexpr int kStallLimit = 4;
+// Skin displaced by less than this fraction of the frame's largest displacement counts as still.
+constexpr double kStill = 0.01;
+
+Eigen::RowVector3d newell(const MatX3& x, const std::vector<int>& poly) {
+  Eigen::RowVector3d a = Eigen::RowVector3d::Zero();
+  for (size_t i = 0; i < poly.size(); ++i)
+    a += x.row(poly[i]).cross(x.row(poly[(i + 1) % poly.size()]));
+  return a;
+}
+
+}  // namespace
+
+FoldRelax::FoldRelax(const MeshTopology& topology, const MatX3& rest,
+                     const std::vector<std::vector<int>>& polys)
+    : topology_(&topology), rest_(&rest), polys_(&polys), rest_normal_(polys.size(), 3) {
+  for (size_t p = 0; p < polys.size(); ++p) rest_normal_.row(p) = newell(rest, polys[p]);
+  double sum = 0;
+  for (const auto& e : topology.edges()) sum += (rest.row(e[0]) - rest.row(e[1])).norm();
+  edge_ = topology.edges().empty() ? 1.0 : sum / topology.edges().size();
+}
+
+std::vector<int> FoldRelax::folded(const MatX3& x) const {
+  std::vector<int> out;
+  if (!polys_) return out;
+  for (size_t p = 0; p < polys_->size(); ++p)
+    if (newell(x, (*polys_)[p]).dot(rest_normal_.row(p)) < 0) out.push_back(static_cast<int>(p));
+  return out;
+}
+
+FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<char>& fixed,
+                            int rounds, int rings) const {
+  FoldReport rep;
+  rep.found = rep.left = static_cast<int>(bad.size());
+  const MeshTopology& topo = *topology_;
+  const int n = topo.vertex_count();
+  std::vector<int> ring(n), col(n);
+  MatX3 best = x;
+  int stalled = 0;
+  const double reach_max = (x - *rest_).rowwise().norm().maxCoeff();
+  const double still = kStill * reach_max;  // ring: -1 outside the patch, else rings from the folds
+  using Sparse = Eigen::SparseMatrix<double>;
+  for (int round = 0; round < rounds && !bad.empty(); ++round) {
+    // The patch: the folded polygons' corners grown by rings x 1.6^round, where the first
+    // ring count spans the folded skin's displacement (a narrower patch cannot unfold it).
+    std::fill(ring.begin(), ring.end(), -1);
+    std::vector<int> patch;
+    for (int p : bad)
+      for (int v : (*polys_)[p])
+        if (ring[v] < 0) ring[v] = 0, patch.push_back(v);
+    if (round == 0) {
+      double reach = 0;
+      for (int v : patch) reach = std::max(reach, (x.row(v) - rest_->row(v)).norm());
+      rings = std::max(rings, static_cast<int>(std::ceil(reach / edge_)));
+    }
+    const int grow = static_cast<int>(std::lround(rings * std::pow(1.6, round)));
+    for (size_t head = 0; head < patch.size(); ++head) {
+      const int v = patch[head];
+      if (ring[v] >= grow + 1) continue;  // one extra ring: rows of the Laplacian, not unknowns
+      for (const int* u = topo.neighbours_begin(v); u != topo.neighbours_end(v); ++u)
+        if (ring[*u] < 0) ring[*u] = ring[v] + 1, patch.push_back(*u);
+    }
+    // Unknowns: patch vertices within `grow` rings that are not fixed and that the frame moves
+    // (skin a FAP leaves still, such as the other half of the face or the other lip, stays so).
+    // Rows: every patch vertex.
+    int m = 0;
+    for (int v : patch)
+      col[v] = ring[v] <= grow && !fixed[v] &&
+                       (x.row(v) - rest_->row(v)).squaredNorm() > still * still
+                   ? m++
+                   : -1;
+    if (m == 0) break;
+    std::vector<Eigen::Triplet<double>> trip;
+    Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(patch.size()), 3);
+    for (size_t r = 0; r < patch.size(); ++r) {
+      const int v = patch[r];
+      const double w = -1.0 / topo.valence(v);
+      auto add = [&](int u, double c) {
+        if (ring[u] >= 0 && col[u] >= 0)
+          trip.emplace_back(static_cast<int>(r), col[u], c);
+        else
+          b.row(r) -= c * (x.row(u) - rest_->row(u));
+      };
+      add(v, 1.0);
+      for (const int* u = topo.neighbours_begin(v); u != topo.neighbours_end(v); ++u) add(*u, w);
+    }
+    Sparse a(static_cast<Eigen::Index>(patch.size()), m);
+    a.setFromTriplets(trip.begin(), trip.end());
+    const Sparse normal = Sparse(a.transpose()) * a;
+    Eigen::SimplicialLDLT<Sparse> ldlt(normal);
+    if (ldlt.info() != Eigen::Success) break;
+    const Eigen::MatrixXd d = ldlt.solve(a.transpose() * b);
+    for (int v : patch) {
+      if (col[v] < 0) continue;
+      // Smoothing spreads motion, it never adds any: no vertex goes farther than the frame's
+      // largest displacement (a thin plate overshoots near a fixed point).
+      const double len = d.row(col[v]).norm();
+      x.row(v) = rest_->row(v) + (len > reach_max ? reach_max / len : 1.0) * d.row(col[v]);
+    }
+    ++rep.rounds;
+    bad = folded(x);
+    // A frame whose FAPs cross two fixed points (a lip raised through the other) cannot be
+    // unfolded: after kStallLimit rounds without progress keep the best result.
+    if (static_cast<int>(bad.size()) < rep.left) {
+      rep.left = static_cast<int>(bad.size());
+      best = x;
+      stalled = 0;
+    } else if (++stalled == kStallLimit) {
+      break;
+    }
+  }
+  x = best;
+  return rep;
+}
+
+}  // namespace fapmuscle

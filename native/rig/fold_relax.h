@@ -1,0 +1,46 @@
+// Fold relaxation: a frame whose skin turned polygons inside out is smoothed where they are.
+#pragma once
+
+#include <vector>
+
+#include "rig/skin_solver.h"
+
+namespace fapmuscle {
+
+class MeshTopology;
+
+struct FoldReport {
+  int found = 0;   ///< folded polygons after the muscles and the skin solve
+  int left = 0;    ///< folded polygons after relaxation
+  int rounds = 0;  ///< relaxation rounds done
+};
+
+/// Muscle fields are designed for the values a face makes; a FAP far beyond them (half the
+/// editor range of some FAPs moves a point past its neighbours) folds the skin where the field
+/// falls off. Relaxation replaces the displacement around the folded polygons by the smoothest
+/// one (least squares of its umbrella Laplacian, i.e. thin-plate) that agrees with the skin
+/// outside and keeps the fixed vertices (the active FAPs' feature points) exactly; each round
+/// widens the smoothed patch by two rings.
+class FoldRelax {
+ public:
+  FoldRelax() = default;
+  FoldRelax(const MeshTopology& topology, const MatX3& rest,
+            const std::vector<std::vector<int>>& polys);
+
+  /// Folded polygons of x: those whose normal turned by more than 90 degrees from the neutral.
+  std::vector<int> folded(const MatX3& x) const;
+  /// Relaxes x in place, starting from its folded polygons `bad` (as folded() gives them):
+  /// up to `rounds` rounds, the first smoothing at least `rings` rings around them. fixed[v] != 0
+  /// keeps vertex v where it is.
+  FoldReport relax(MatX3& x, std::vector<int> bad, const std::vector<char>& fixed, int rounds,
+                   int rings) const;
+
+ private:
+  const MeshTopology* topology_ = nullptr;
+  const MatX3* rest_ = nullptr;
+  const std::vector<std::vector<int>>* polys_ = nullptr;
+  MatX3 rest_normal_;  ///< per polygon (Newell, not normalised)
+  double edge_ = 1.0;  ///< mean rest edge length
+};
+
+}  // namespace fapmuscle

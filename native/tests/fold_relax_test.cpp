@@ -1,0 +1,75 @@
+// Fold relaxation: folded polygons are found, unfolded around a fixed point, still skin stays.
+#include "rig/fold_relax.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rig/mesh_topology.h"
+#include "skin_test_meshes.h"
+
+namespace fapmuscle {
+namespace {
+
+using testing::grid;
+
+/// A 21 x 21 grid whose centre is displaced by `amount` along +x with a field that falls off
+/// within `width` (slope amount * pi / (2 width): above 1 it folds the quads in front of the
+/// point, and it can unfold while the amount stays within the width).
+MatX3 pulled(const SkinMesh& m, double amount, double width) {
+  MatX3 x = m.rest;
+  const Eigen::RowVector3d c(10, 10, 0);
+  for (int v = 0; v < x.rows(); ++v) {
+    const double r = (m.rest.row(v) - c).norm();
+    if (r < width) x(v, 0) += amount * std::pow(std::cos(0.5 * M_PI * r / width), 2);
+  }
+  return x;
+}
+
+TEST(FoldRelax, FindsNoFoldAtRestAndTheFoldedQuadsOfASteepPull) {
+  const SkinMesh m = grid(21, 21);
+  const MeshTopology topo(m);
+  const FoldRelax fold(topo, m.rest, m.polys);
+  EXPECT_TRUE(fold.folded(m.rest).empty());
+  EXPECT_TRUE(fold.folded(pulled(m, 1.0, 6.0)).empty());  // gentle: slope below 1
+  EXPECT_FALSE(fold.folded(pulled(m, 2.5, 3.0)).empty());
+}
+
+TEST(FoldRelax, UnfoldsKeepingTheFixedPointAndTheStillSkin) {
+  const SkinMesh m = grid(21, 21);
+  const MeshTopology topo(m);
+  const FoldRelax fold(topo, m.rest, m.polys);
+  MatX3 x = pulled(m, 2.5, 3.0);
+  const MatX3 before = x;
+  const int centre = 10 * 21 + 10;
+  std::vector<char> fixed(x.rows(), 0);
+  fixed[centre] = 1;
+  const FoldReport rep = fold.relax(x, fold.folded(x), fixed, 10, 3);
+  EXPECT_GT(rep.found, 0);
+  EXPECT_EQ(rep.left, 0);
+  EXPECT_EQ(rep.left, static_cast<int>(fold.folded(x).size()));
+  EXPECT_GE(rep.rounds, 1);
+  EXPECT_EQ(x.row(centre), before.row(centre));
+  const double reach = (before - m.rest).rowwise().norm().maxCoeff();
+  for (int v = 0; v < x.rows(); ++v) {
+    const double moved = (before.row(v) - m.rest.row(v)).norm();
+    if (moved <= 0.01 * reach) EXPECT_EQ(x.row(v), before.row(v)) << v;  // still skin stays
+    EXPECT_LE((x.row(v) - m.rest.row(v)).norm(), reach * (1 + 1e-12)) << v;
+  }
+}
+
+TEST(FoldRelax, ZeroRoundsOnlyCounts) {
+  const SkinMesh m = grid(21, 21);
+  const MeshTopology topo(m);
+  const FoldRelax fold(topo, m.rest, m.polys);
+  MatX3 x = pulled(m, 2.5, 3.0);
+  const MatX3 before = x;
+  const FoldReport rep = fold.relax(x, fold.folded(x), std::vector<char>(x.rows(), 0), 0, 3);
+  EXPECT_GT(rep.found, 0);
+  EXPECT_EQ(rep.left, rep.found);
+  EXPECT_EQ(rep.rounds, 0);
+  EXPECT_EQ(x, before);
+}
+
+}  // namespace
+}  // namespace fapmuscle
