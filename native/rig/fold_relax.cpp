@@ -14,7 +14,7 @@ namespace {
 
 // Rounds without fewer folds before giving up: progress is not monotone (a wider patch can
 // first fold a polygon elsewhere), but a frame that cannot be unfolded should not cost more.
-constexpr int kStallLimit = 4;
+constexpr int kStallLimit = 2;
 // Skin displaced by less than this fraction of the frame's largest displacement counts as still.
 constexpr double kStill = 0.01;
 
