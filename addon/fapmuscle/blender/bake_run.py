@@ -98,11 +98,14 @@ class Bake:
         yield 0.1
 
         rig.evaluate(np.zeros(68))
+        folded = []  # frames that keep folded polygons after the rig's fold relaxation
         for a in range(0, n, chunk):
             b = min(n, a + chunk)
             ph.start("solve")
             for f in range(a, b):
                 pos = rig.evaluate(values[f], viseme[f], expression[f])
+                if rig.last_report["folds_left"]:
+                    folded.append(int(frames[f]))
                 if basis:
                     exact[f - a] = pos["skin"]
                 else:
@@ -133,6 +136,7 @@ class Bake:
             mode=s["mode"], frames=frames, fps=bake_source.scene_fps(self.scene), skin=skin,
             parts=part_keys, diag=diag, stats=stats, frame_max=frame_max,
             tolerance=s["tolerance"], unsupported=_unsupported(rig, values, src["mask"]),
+            folded_frames=folded,
             compute_seconds=time.perf_counter() - t0, phases=ph)
         yield 1.0
 
@@ -171,6 +175,7 @@ def finish(obj, result, t0):
         bound=None if result.mode == "BASIS" else result.tolerance, bound_met=st["bound_met"],
         tolerance=result.tolerance,
         unsupported_faps={str(k): v for k, v in sorted(result.unsupported.items())},
+        folded_frames=list(result.folded_frames),
         parts={name: dict(object=ob.name, shape_keys=len(ks.names),
                           max_error=pst["max_error"] / d, bound_met=pst["bound_met"],
                           rigid_residual=pst.get("rigid_residual", 0.0) / d)
@@ -197,4 +202,7 @@ def summary(rep):
         s += f", bound {100 * rep['bound']:.3f}%" + ("" if rep["bound_met"] else " NOT met")
     if rep["unsupported_faps"]:
         s += f"; {len(rep['unsupported_faps'])} FAPs this rig cannot show"
+    if rep.get("folded_frames"):
+        s += (f"; {len(rep['folded_frames'])} frames keep folded polygons (first: frame "
+              f"{rep['folded_frames'][0]}; FAP values beyond what the face can make)")
     return s

@@ -67,7 +67,7 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
 
     def _finish(self, context):
         rep = bake_run.finish(self._obj, self._bake.result, self._t0)
-        self.report({"INFO"}, bake_run.summary(rep))
+        self.report({"WARNING"} if rep["folded_frames"] else {"INFO"}, bake_run.summary(rep))
         return {"FINISHED"}
 
     def execute(self, context):

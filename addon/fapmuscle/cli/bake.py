@@ -5,7 +5,7 @@ FACE_OR_RIG is a rigged .blend (from `fapmuscle rig`) or a raw face (.obj, .ply,
 range are set to the track's. Mode "basis": one shape key per FAP used; "exact": an SVD basis of
 the per-frame solve to --tolerance. The JSON report gives frames, fps, shape_keys, fcurves,
 seconds, max_error and mean_error (relative to the head's bounding-box diagonal) and
-unsupported_faps."""
+unsupported_faps, and folded_frames (frames that keep folded polygons after fold relaxation)."""
 
 from pathlib import Path
 
