@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "rig/high_level.h"
+#include "rig/orient_polygons.h"
 #include "rig/region_labels.h"
 #include "rig/virtual_threads.h"
 
@@ -71,6 +72,8 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
   check_finite(rest_, "skin");
   if (polys_.empty()) fail("the skin has no polygons");
   check_polys(polys_, n, "skin");
+  const OrientResult orient = orient_polygons(polys_);
+  if (!orient.problem.empty()) fail("the skin: " + orient.problem);
   topology_ = std::make_unique<MeshTopology>(SkinMesh{rest_, polys_});
   normals_ = vertex_normals(rest_, polys_);
 

@@ -17,6 +17,8 @@ namespace {
 constexpr int kStallLimit = 2;
 // Skin displaced by less than this fraction of the frame's largest displacement counts as still.
 constexpr double kStill = 0.01;
+// Polygons whose rest area is below this times their longest edge squared are slivers.
+constexpr double kSliver = 0.01;
 
 Eigen::RowVector3d newell(const MatX3& x, const std::vector<int>& poly) {
   Eigen::RowVector3d a = Eigen::RowVector3d::Zero();
@@ -30,7 +32,16 @@ Eigen::RowVector3d newell(const MatX3& x, const std::vector<int>& poly) {
 FoldRelax::FoldRelax(const MeshTopology& topology, const MatX3& rest,
                      const std::vector<std::vector<int>>& polys)
     : topology_(&topology), rest_(&rest), polys_(&polys), rest_normal_(polys.size(), 3) {
-  for (size_t p = 0; p < polys.size(); ++p) rest_normal_.row(p) = newell(rest, polys[p]);
+  for (size_t p = 0; p < polys.size(); ++p) {
+    rest_normal_.row(p) = newell(rest, polys[p]);
+    // A sliver (Candide-3 has some) has no meaningful normal: a tiny motion flips it unseen.
+    double longest = 0;
+    for (size_t i = 0; i < polys[p].size(); ++i)
+      longest = std::max(
+          longest,
+          (rest.row(polys[p][i]) - rest.row(polys[p][(i + 1) % polys[p].size()])).squaredNorm());
+    if (0.5 * rest_normal_.row(p).norm() < kSliver * longest) rest_normal_.row(p).setZero();
+  }
   double sum = 0;
   for (const auto& e : topology.edges()) sum += (rest.row(e[0]) - rest.row(e[1])).norm();
   edge_ = topology.edges().empty() ? 1.0 : sum / topology.edges().size();
@@ -81,10 +92,10 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
     // Rows: every patch vertex.
     int m = 0;
     for (int v : patch)
-      col[v] = ring[v] <= grow && !fixed[v] &&
-                       (x.row(v) - rest_->row(v)).squaredNorm() > still * still
-                   ? m++
-                   : -1;
+      col[v] =
+          ring[v] <= grow && !fixed[v] && (x.row(v) - rest_->row(v)).squaredNorm() > still * still
+              ? m++
+              : -1;
     if (m == 0) break;
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(patch.size()), 3);

@@ -27,7 +27,8 @@ class FoldRelax {
   FoldRelax(const MeshTopology& topology, const MatX3& rest,
             const std::vector<std::vector<int>>& polys);
 
-  /// Folded polygons of x: those whose normal turned by more than 90 degrees from the neutral.
+  /// Folded polygons of x: those whose normal turned by more than 90 degrees from the neutral
+  /// (slivers, whose area is under 1% of their longest edge squared, are never counted).
   std::vector<int> folded(const MatX3& x) const;
   /// Relaxes x in place, starting from its folded polygons `bad` (as folded() gives them):
   /// up to `rounds` rounds, the first smoothing at least `rings` rings around them. fixed[v] != 0
