@@ -363,8 +363,11 @@ def all_faps(fraction):
 
 
 # Frames alternate between these fractions of each FAP's range maximum, like consecutive frames
-# of a lively track (an identical repeated frame is already converged and costs no solve).
-FRACTIONS = (0.5, 0.45)
+# of a lively track (an identical repeated frame is already converged and costs no solve). A
+# tenth of the (Greta editor) range is what the shared Xface and Greta tracks reach; at half of
+# it every FAP at once drives the lips through each other and the brows past the eyes, a frame
+# whose cost is that of fold relaxation giving up (docs/model.md, Folded polygons).
+FRACTIONS = (0.1, 0.09)
 VISEME = (4, 9, 40)  # a blend of two visemes
 EXPRESSION = (2, 40, 0, 0)  # joy at 40/63
 
