@@ -6,7 +6,8 @@
 // A frame: every low-level FAP the rig supports at a mid value, plus a viseme blend and an
 // expression. Frames alternate between 50% and 45% of each FAP's range maximum, like consecutive
 // frames of a lively track: a repeated identical frame would be already converged and cost no
-// solve, which would flatter the figure.
+// solve, which would flatter the figure. Second argument 0: fold relaxation off (fold_rounds = 0,
+// folds only counted), to time the muscles, DPA and skin solve alone.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -108,8 +109,10 @@ const Head& head(int n) {
   return cache[n] = read_head(std::string(dir) + "/head_" + std::to_string(n) + ".rig");
 }
 
-FaceRig build(const Head& h) {
-  return FaceRig(h.rest, h.polys, h.points, h.regions, h.parts, RigSettings{});
+FaceRig build(const Head& h, bool relax_folds = true) {
+  RigSettings settings;
+  if (!relax_folds) settings.fold_rounds = 0;
+  return FaceRig(h.rest, h.polys, h.points, h.regions, h.parts, settings);
 }
 
 // Every low-level FAP at `fraction` of its range maximum (unsupported ones the rig zeroes).
@@ -127,23 +130,27 @@ void BM_RigFrame(benchmark::State& state) {
     state.SkipWithError(e.what());
     return;
   }
-  FaceRig rig = build(*h);
+  FaceRig rig = build(*h, state.range(1) != 0);
   const auto a = all_faps(0.5), b = all_faps(0.45);
   const double viseme[3] = {4, 9, 40}, expression[4] = {2, 40, 0, 0};  // blend of two, joy
   rig.evaluate(b.data(), viseme, expression);  // the jump from neutral, not timed
-  long frame = 0, iterations = 0;
+  long frame = 0, iterations = 0, folds = 0;
   for (auto _ : state) {
     rig.evaluate((frame++ % 2 ? b : a).data(), viseme, expression);
     iterations += rig.last_report().iterations;
+    folds += rig.last_folds().found;
     benchmark::DoNotOptimize(rig.skin().data());
   }
   state.counters["vertices"] = rig.vertex_count();
   state.counters["solves_per_frame"] = static_cast<double>(iterations) / frame;
+  state.counters["folds_per_frame"] = static_cast<double>(folds) / frame;
   state.counters["unsupported_faps"] = static_cast<double>(rig.unsupported().size());
 }
 BENCHMARK(BM_RigFrame)
-    ->Arg(10000)
-    ->Arg(100000)
+    ->Args({10000, 1})
+    ->Args({10000, 0})
+    ->Args({100000, 1})
+    ->Args({100000, 0})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime();
 
