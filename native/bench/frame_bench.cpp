@@ -3,11 +3,11 @@
 // The head comes from the Python generator, dumped beforehand (C++ cannot run it):
 //   /usr/bin/python3 native/bench/frame_bench_heads.py /tmp/heads
 //   FAPMUSCLE_BENCH_HEADS=/tmp/heads build/frame_bench
-// A frame: every low-level FAP the rig supports at a mid value, plus a viseme blend and an
-// expression. Frames alternate between 50% and 45% of each FAP's range maximum, like consecutive
-// frames of a lively track: a repeated identical frame would be already converged and cost no
-// solve, which would flatter the figure. Second argument 0: fold relaxation off (fold_rounds = 0,
-// folds only counted), to time the muscles, DPA and skin solve alone.
+// A frame: every low-level FAP the rig supports, plus a viseme blend and an expression. Frames
+// alternate between p% and 0.9 p% of each FAP's range maximum (p = third argument), like
+// consecutive frames of a lively track: a repeated identical frame would be already converged and
+// cost no solve, which would flatter the figure. Second argument 0: fold relaxation off
+// (fold_rounds = 0, folds only counted), to time the muscles, DPA and skin solve alone.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -131,7 +131,11 @@ void BM_RigFrame(benchmark::State& state) {
     return;
   }
   FaceRig rig = build(*h, state.range(1) != 0);
-  const auto a = all_faps(0.5), b = all_faps(0.45);
+  // Frames alternate between p% and 0.9 p% of every FAP's range maximum (range(2) = p): 10% is
+  // what the shared tracks reach; at 50% the lips are driven through each other and fold
+  // relaxation spends its budget on folds no face can undo.
+  const double p = 0.01 * static_cast<double>(state.range(2));
+  const auto a = all_faps(p), b = all_faps(0.9 * p);
   const double viseme[3] = {4, 9, 40}, expression[4] = {2, 40, 0, 0};  // blend of two, joy
   rig.evaluate(b.data(), viseme, expression);  // the jump from neutral, not timed
   long frame = 0, iterations = 0, folds = 0;
@@ -147,10 +151,15 @@ void BM_RigFrame(benchmark::State& state) {
   state.counters["unsupported_faps"] = static_cast<double>(rig.unsupported().size());
 }
 BENCHMARK(BM_RigFrame)
-    ->Args({10000, 1})
-    ->Args({10000, 0})
-    ->Args({100000, 1})
-    ->Args({100000, 0})
+    ->ArgNames({"vertices", "relax", "percent"})
+    ->Args({10000, 1, 10})
+    ->Args({10000, 0, 10})
+    ->Args({10000, 1, 50})
+    ->Args({10000, 0, 50})
+    ->Args({100000, 1, 10})
+    ->Args({100000, 0, 10})
+    ->Args({100000, 1, 50})
+    ->Args({100000, 0, 50})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime();
 

@@ -17,6 +17,9 @@ namespace {
 constexpr int kStallLimit = 2;
 // Skin displaced by less than this fraction of the frame's largest displacement counts as still.
 constexpr double kStill = 0.01;
+// A patch this large is a frame no face makes (every FAP at half its range on a 100k head):
+// its factorisation would cost seconds, so relaxation stops there with the best result so far.
+constexpr int kMaxUnknowns = 20000;
 // Polygons whose rest area is below this times their longest edge squared are slivers.
 constexpr double kSliver = 0.01;
 
@@ -69,7 +72,8 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
   using Sparse = Eigen::SparseMatrix<double>;
   for (int round = 0; round < rounds && !bad.empty(); ++round) {
     // The patch: the folded polygons' corners grown by rings x 1.6^round, where the first
-    // ring count spans the folded skin's displacement (a narrower patch cannot unfold it).
+    // ring count spans half the folded skin's displacement (narrower cannot unfold it; wider
+    // costs a 100k head more than its skin solve for the same result).
     std::fill(ring.begin(), ring.end(), -1);
     std::vector<int> patch;
     for (int p : bad)
@@ -78,7 +82,7 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
     if (round == 0) {
       double reach = 0;
       for (int v : patch) reach = std::max(reach, (x.row(v) - rest_->row(v)).norm());
-      rings = std::max(rings, static_cast<int>(std::ceil(reach / edge_)));
+      rings = std::max(rings, static_cast<int>(std::ceil(0.5 * reach / edge_)));
     }
     const int grow = static_cast<int>(std::lround(rings * std::pow(1.6, round)));
     for (size_t head = 0; head < patch.size(); ++head) {
@@ -96,7 +100,7 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
           ring[v] <= grow && !fixed[v] && (x.row(v) - rest_->row(v)).squaredNorm() > still * still
               ? m++
               : -1;
-    if (m == 0) break;
+    if (m == 0 || m > kMaxUnknowns) break;
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(patch.size()), 3);
     for (size_t r = 0; r < patch.size(); ++r) {
