@@ -64,11 +64,11 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
   rep.found = rep.left = static_cast<int>(bad.size());
   const MeshTopology& topo = *topology_;
   const int n = topo.vertex_count();
-  std::vector<int> ring(n), col(n);
+  std::vector<int> ring(n), col(n);  // ring: -1 outside the patch, else rings from the folds
   MatX3 best = x;
   int stalled = 0;
   const double reach_max = (x - *rest_).rowwise().norm().maxCoeff();
-  const double still = kStill * reach_max;  // ring: -1 outside the patch, else rings from the folds
+  const double still = kStill * reach_max;
   using Sparse = Eigen::SparseMatrix<double>;
   for (int round = 0; round < rounds && !bad.empty(); ++round) {
     // The patch: the folded polygons' corners grown by rings x 1.6^round, where the first

@@ -61,11 +61,11 @@ struct RigSettings {
   /// Solve only skin within this surface distance (x the mesh's bounding-box diagonal) of skin a
   /// muscle or DPA drives; farther skin is held at its DPA position. 0: solve every vertex.
   double free_radius = 0.01;
-  bool skin_solve = true;
+  bool skin_solve = true;  ///< false: muscle + DPA targets as they are, no energy minimisation
   /// Fold relaxation (fold_relax.h): rounds per frame (0: only count folded polygons) and the
   /// rings smoothed around folded polygons in the first round.
   int fold_rounds = 10;
-  int fold_rings = 3;  ///< false: muscle + DPA targets as they are, no energy minimisation
+  int fold_rings = 3;
 
   /// Region index by name; throws std::invalid_argument naming the unknown region.
   static int region_index(const std::string& name);
