@@ -235,7 +235,8 @@ def test_failed_build_changes_nothing():
     with tempfile.TemporaryDirectory() as tmp:
         obj, _, fp = _sample_with_points(tmp)
         ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
-        obj.data.polygons[100].flip()  # the core refuses inconsistent winding
+        a, b = obj.data.edges[100].vertices  # the core refuses a zero-length edge
+        obj.data.vertices[a].co = obj.data.vertices[b].co
         before = {k: tuple(getattr(obj.fapmuscle, k)) for k in ("rig_matrix", "face_rotation")}
         msg = _raises(lambda: bpy.ops.fapmuscle.build_rig(), "could not be built")
         assert not obj.fapmuscle.is_rig and obj.data.shape_keys is None, msg

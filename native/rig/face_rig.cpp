@@ -367,9 +367,12 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
 
 void FaceRig::relax_folds(const double* f) {
   std::vector<int> bad = fold_.folded(skin_out_);
-  fold_report_ = FoldReport{};
-  fold_report_.found = fold_report_.left = static_cast<int>(bad.size());
-  if (bad.empty() || settings_.fold_rounds == 0) return;
+  FoldReport none;
+  none.found = none.left = static_cast<int>(bad.size());
+  if (bad.empty() || settings_.fold_rounds == 0) {
+    fold_report_ = none;
+    return;
+  }
   // The active FAPs' feature points stay exactly where their FAPs put them.
   fixed_.assign(rest_.rows(), 0);
   for (int i = 0; i < kNumFaps; ++i)

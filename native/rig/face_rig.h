@@ -5,8 +5,8 @@
 // eyelids (the base); each muscle FAP adds value x its precomputed sparse field
 // (muscle_placement.h) to make the skin's targets; the skin solver (skin_solver.h, factored here
 // once) minimises the skin energy with feature points pinned, warm-started from the previous frame;
-// the head rotation turns everything last. Evaluation is allocation-free and serialised per rig by
-// a mutex, so several rigs may be evaluated from several threads at once.
+// the head rotation turns everything last. Evaluation is allocation-free (but for fold relaxation)
+// and serialised per rig by a mutex, so several rigs may be evaluated from several threads at once.
 #pragma once
 
 #include <map>
@@ -122,7 +122,7 @@ class FaceRig {
   std::vector<int> pinned_;
   bool solver_dirty_ = true;
 
-  // Per-frame buffers (no allocation while evaluating).
+  // Per-frame buffers (no allocation while evaluating a frame without folds).
   MatX3 base_, target_, prev_target_, x_, skin_out_;
   std::vector<MatX3> part_out_;
   SolveReport report_;

@@ -20,6 +20,7 @@ constexpr double kStill = 0.01;
 // A patch this large is a frame no face makes (every FAP at half its range on a 100k head):
 // its factorisation would cost seconds, so relaxation stops there with the best result so far.
 constexpr int kMaxUnknowns = 20000;
+constexpr double kDamping = 1e-6;
 // Polygons whose rest area is below this times their longest edge squared are slivers.
 constexpr double kSliver = 0.01;
 
@@ -54,7 +55,8 @@ std::vector<int> FoldRelax::folded(const MatX3& x) const {
   std::vector<int> out;
   if (!polys_) return out;
   for (size_t p = 0; p < polys_->size(); ++p)
-    if (newell(x, (*polys_)[p]).dot(rest_normal_.row(p)) < 0) out.push_back(static_cast<int>(p));
+    if (!(newell(x, (*polys_)[p]).dot(rest_normal_.row(p)) >= 0))  // NaN skin counts as folded
+      out.push_back(static_cast<int>(p));
   return out;
 }
 
@@ -62,6 +64,9 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
                             int rounds, int rings) const {
   FoldReport rep;
   rep.found = rep.left = static_cast<int>(bad.size());
+  if (!topology_ || fixed.size() != static_cast<size_t>(x.rows()) ||
+      x.rows() != topology_->vertex_count())
+    return rep;
   const MeshTopology& topo = *topology_;
   const int n = topo.vertex_count();
   std::vector<int> ring(n), col(n);  // ring: -1 outside the patch, else rings from the folds
@@ -82,9 +87,11 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
     if (round == 0) {
       double reach = 0;
       for (int v : patch) reach = std::max(reach, (x.row(v) - rest_->row(v)).norm());
-      rings = std::max(rings, static_cast<int>(std::ceil(0.5 * reach / edge_)));
+      rings = static_cast<int>(
+          std::min<double>(std::max(rings * 1.0, std::ceil(0.5 * reach / edge_)), n));
     }
-    const int grow = static_cast<int>(std::lround(rings * std::pow(1.6, round)));
+    const int grow =
+        static_cast<int>(std::min<double>(std::round(rings * std::pow(1.6, round)), n));
     for (size_t head = 0; head < patch.size(); ++head) {
       const int v = patch[head];
       if (ring[v] >= grow + 1) continue;  // one extra ring: rows of the Laplacian, not unknowns
@@ -117,10 +124,20 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
     }
     Sparse a(static_cast<Eigen::Index>(patch.size()), m);
     a.setFromTriplets(trip.begin(), trip.end());
-    const Sparse normal = Sparse(a.transpose()) * a;
+    // A little pull toward the current displacement makes the system definite even when the
+    // patch holds a whole separate piece of skin with nothing known on it (which the thin
+    // plate alone would let drift).
+    Sparse normal = Sparse(a.transpose()) * a;
+    Eigen::MatrixXd rhs = a.transpose() * b;
+    for (int v : patch)
+      if (col[v] >= 0) {
+        normal.coeffRef(col[v], col[v]) += kDamping;
+        rhs.row(col[v]) += kDamping * (x.row(v) - rest_->row(v));
+      }
     Eigen::SimplicialLDLT<Sparse> ldlt(normal);
     if (ldlt.info() != Eigen::Success) break;
-    const Eigen::MatrixXd d = ldlt.solve(a.transpose() * b);
+    const Eigen::MatrixXd d = ldlt.solve(rhs);
+    if (!d.allFinite()) break;
     for (int v : patch) {
       if (col[v] < 0) continue;
       // Smoothing spreads motion, it never adds any: no vertex goes farther than the frame's

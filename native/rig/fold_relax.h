@@ -20,7 +20,7 @@ struct FoldReport {
 /// falls off. Relaxation replaces the displacement around the folded polygons by the smoothest
 /// one (least squares of its umbrella Laplacian, i.e. thin-plate) that agrees with the skin
 /// outside and keeps the fixed vertices (the active FAPs' feature points) exactly; each round
-/// widens the smoothed patch by two rings.
+/// widens the smoothed patch 1.6 times.
 class FoldRelax {
  public:
   FoldRelax() = default;

@@ -34,7 +34,7 @@ OrientResult orient_polygons(std::vector<std::vector<int>>& polys) {
   for (size_t i = 0; i < sides.size();) {
     size_t j = i;
     while (j < sides.size() && sides[j].key == sides[i].key) ++j;
-    if (j - i == 2) {
+    if (j - i == 2 && sides[i].poly != sides[i + 1].poly) {  // (a repeated vertex: reported later)
       const bool same = sides[i].forward == sides[i + 1].forward;
       nb[sides[i].poly].push_back({sides[i + 1].poly, same});
       nb[sides[i + 1].poly].push_back({sides[i].poly, same});

@@ -58,6 +58,40 @@ TEST(FoldRelax, UnfoldsKeepingTheFixedPointAndTheStillSkin) {
   }
 }
 
+TEST(FoldRelax, ASeparatePieceWithNothingFixedDoesNotDrift) {
+  // Two pieces: the pulled grid, and a second grid beside it that the frame moves as a whole
+  // (so all of it is unknown) with one corner folded over; nothing is fixed on the second.
+  SkinMesh m = grid(21, 21);
+  const SkinMesh small = grid(6, 6);
+  const int off = static_cast<int>(m.rest.rows());
+  m.rest.conservativeResize(off + small.rest.rows(), 3);
+  for (int v = 0; v < small.rest.rows(); ++v)
+    m.rest.row(off + v) = small.rest.row(v) + Eigen::RowVector3d(30, 0, 0);
+  for (auto p : small.polys) {
+    for (int& v : p) v += off;
+    m.polys.push_back(p);
+  }
+  const MeshTopology topo(m);
+  const FoldRelax fold(topo, m.rest, m.polys);
+  MatX3 x = m.rest;
+  x.topRows(off) = pulled(grid(21, 21), 2.5, 3.0);
+  for (int v = off; v < x.rows(); ++v) x(v, 1) += 0.5;
+  x(off, 0) += 2.5;  // corner (0, 0) pushed past its neighbours: its quad folds
+  x(off, 1) += 2.5;
+  const MatX3 before = x;
+  std::vector<char> fixed(x.rows(), 0);
+  fixed[10 * 21 + 10] = 1;
+  const FoldReport rep = fold.relax(x, fold.folded(x), fixed, 10, 3);
+  EXPECT_GT(rep.found, 0);
+  ASSERT_TRUE(x.allFinite());
+  const double reach = (before - m.rest).rowwise().norm().maxCoeff();
+  for (int v = 0; v < x.rows(); ++v)
+    EXPECT_LE((x.row(v) - m.rest.row(v)).norm(), reach * (1 + 1e-12)) << v;
+  // The piece's far corner, away from the fold, stays near where the frame put it.
+  const int far = off + 35;
+  EXPECT_LT((x.row(far) - before.row(far)).norm(), 0.5) << x.row(far) << " / " << before.row(far);
+}
+
 TEST(FoldRelax, ZeroRoundsOnlyCounts) {
   const SkinMesh m = grid(21, 21);
   const MeshTopology topo(m);

@@ -39,16 +39,22 @@ TEST(OrientPolygons, FlipsTheMinorityBack) {
 }
 
 TEST(OrientPolygons, EachPieceKeepsItsOwnMajority) {
-  SkinMesh a = grid(3, 3), b = grid(3, 3);
+  // Two disjoint pieces: a 4 x 4 grid as generated, and a 3 x 3 grid wound the other way round;
+  // each has one polygon reversed against the rest of its piece.
+  SkinMesh a = grid(4, 4), b = grid(3, 3);
   std::vector<std::vector<int>> polys = a.polys;
-  for (auto p : b.polys) {  // a second, disjoint piece wound the other way round
-    for (int& v : p) v += 9;
+  for (auto p : b.polys) {
+    for (int& v : p) v += 16;
     std::reverse(p.begin(), p.end());
     polys.push_back(p);
   }
-  const auto before = polys;
-  EXPECT_EQ(orient_polygons(polys).flipped, 0);
-  EXPECT_EQ(polys, before);
+  const auto want = polys;
+  const int first = 4, second = static_cast<int>(a.polys.size()) + 2;
+  std::reverse(polys[first].begin(), polys[first].end());
+  std::reverse(polys[second].begin(), polys[second].end());
+  const OrientResult r = orient_polygons(polys);
+  EXPECT_EQ(r.flipped, 2);
+  EXPECT_EQ(polys, want);
 }
 
 TEST(OrientPolygons, AMoebiusStripIsReported) {
