@@ -58,8 +58,10 @@ void JawDpa::compute_weights(const MatX3& rest) {
     const double mz = m.has_mouth() ? m.mouth_z(p.x()) : mouth_z0;
     // Between the corners the mouth slit splits the face: the lower lip goes, the upper stays.
     // Past the corners the boundary bends down toward the jaw line and blurs over `cheek`.
-    // (blurred over 0.05 MNS0 each side: inside an open slit's gap, across joined lips)
-    const double hard = 1.0 - smoothstep(mz - 0.05 * mns_, mz + 0.05 * mns_, p.z());
+    // (blurred over 0.05 MNS0 each side: inside an open slit's gap, across joined lips; more
+    // toward the corners, where the lips join)
+    const double b = std::max(0.05 * mns_, m.has_mouth() ? m.corner_blur(p.x()) : 0.0);
+    const double hard = 1.0 - smoothstep(mz - b, mz + b, p.z());
     const double soft = smoothstep(-0.5 * cheek, 0.5 * cheek, mz - 0.5 * lateral - p.z());
     const double t = smoothstep(0.0, 0.3 * half, lateral);
     double w = (1.0 - t) * hard + t * soft;

@@ -80,6 +80,11 @@ double FaceLandmarks::mouth_z(double x) const {
   return mouth_.back().second;
 }
 
+double FaceLandmarks::corner_blur(double x) const {
+  const double inset = 0.15 * 1024.0 * unit(Fapu::MW);
+  return std::max(0.0, std::abs(x - midline_x_) - (mouth_half_width_ - inset));
+}
+
 int FaceLandmarks::lip_side(const std::string& fdp) {
   static const char* upper[] = {"2.2", "2.6", "2.7", "8.1", "8.5", "8.6"};
   static const char* lower[] = {"2.3", "2.8", "2.9", "8.2", "8.7", "8.8"};

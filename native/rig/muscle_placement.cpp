@@ -186,8 +186,46 @@ double wide_blend(double amount, double radius) {
 namespace {
 
 /// The field of `muscles` on the skin; returns k, the contraction per unit value.
+/// Per vertex of `reached` (sorted by vertex): 1 in the regions `mask` allows (and at the feature
+/// point), else fading from 1 at the border to 0 `fade` beyond it along the surface. A hard border
+/// would be a step in the field, which a fine mesh folds at even for small values.
+std::vector<double> border_fade(const PlacementInput& in,
+                                const std::vector<std::pair<int, double>>& reached, unsigned mask,
+                                int fp_vertex, double fade) {
+  const Eigen::VectorXi& region = *in.region;
+  std::vector<double> w(reached.size(), 1.0);
+  auto in_mask = [&](int v) { return v == fp_vertex || (mask & (1u << region[v])) != 0; };
+  // Paths from outside reach the allowed skin through its border: those vertices suffice.
+  std::vector<std::pair<int, double>> border;
+  const MeshTopology& topo = *in.topology;
+  for (size_t i = 0; i < reached.size(); ++i) {
+    const int v = reached[i].first;
+    if (!in_mask(v)) {
+      w[i] = 0.0;
+      continue;
+    }
+    const bool on_border = std::any_of(topo.neighbours_begin(v), topo.neighbours_end(v),
+                                       [&](int u) { return !in_mask(u); }) ||
+                           std::any_of(topo.diagonal_begin(v), topo.diagonal_end(v),
+                                       [&](int u) { return !in_mask(u); });
+    if (on_border) border.emplace_back(v, 0.0);
+  }
+  if (border.empty() || !(fade > 0)) return w;
+  const std::vector<std::pair<int, double>>& inside = border;
+  SurfaceDistanceOptions opt;
+  opt.max_distance = fade;
+  for (const auto& [v, dist] : surface_distance_sparse(*in.topology, *in.rest, inside, opt)) {
+    const auto it = std::lower_bound(reached.begin(), reached.end(), std::make_pair(v, -1.0));
+    if (it == reached.end() || it->first != v) continue;
+    double& wi = w[static_cast<size_t>(it - reached.begin())];
+    if (wi == 0.0) wi = 1.0 - smoothstep(0.0, fade, dist);
+  }
+  return w;
+}
+
+/// `fade` is how far past the border of the regions it may move the field still reaches.
 double muscle_field(const PlacementInput& in, const FapField& f, const std::vector<Muscle>& muscles,
-                    SparseField& out) {
+                    double fade, SparseField& out) {
   const FapInfo& info = fap_info(f.fap);
   const FaceLandmarks& marks = *in.marks;
   const MatX3& rest = *in.rest;
@@ -211,14 +249,14 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
     double mask = 1.0 - smoothstep(0.75 * gate, gate, geo);
     if (v != f.fp_vertex) {
       if (zone.lip_side != 0 && marks.has_mouth()) {
-        // Between the corners the slit divides the lips sharply; past them the skin is whole,
-        // so the divide blurs with the distance past the corner.
-        const double past = std::abs(p.x() - xm) - marks.mouth_half_width();
+        // Between the corners the slit divides the lips sharply; toward and past them the skin
+        // is whole, so the divide blurs.
+        const double blur = marks.corner_blur(p.x());
         const double above = (p.z() - marks.mouth_z(p.x())) * zone.lip_side;
-        if (past <= 0) {
+        if (blur <= 0) {
           if (above <= 0) return Vec3::Zero();
         } else {
-          mask *= smoothstep(-past, past, above);
+          mask *= smoothstep(-blur, blur, above);
         }
       }
       if (zone.below_z > -1e300)
@@ -242,16 +280,18 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
                                 "): its muscles do not pull its feature point " + info.fdp +
                                 " the FAP's way (check phi, rs, rf and gains)");
   const double k = f.unit / at_fp;  // one unit value moves the point exactly one FAPU
-  out = SparseField{};
   const Eigen::VectorXi& region = *in.region;
-  for (const auto& [v, geo] : reached) {
+  const std::vector<double> border = border_fade(in, reached, zone.region_mask, f.fp_vertex, fade);
+  out = SparseField{};
+  for (size_t i = 0; i < reached.size(); ++i) {
+    const auto [v, geo] = reached[i];
+    if (border[i] <= 0) continue;
     const int r = region[v];
-    if (v != f.fp_vertex && !(zone.region_mask & (1u << r))) continue;
     Vec3 d;
     if (v == f.fp_vertex) {
       d = f.unit * f.direction;  // exact, whatever the cone's sideways residue
     } else {
-      d = k * settings.regions[r].muscle_gain * raw_at(v, geo);
+      d = (k * settings.regions[r].muscle_gain * border[i]) * raw_at(v, geo);
       if (d.squaredNorm() == 0) continue;
     }
     out.vertex.push_back(v);
@@ -265,7 +305,8 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
 
 void compute_fap_field(const PlacementInput& in, FapField& f) {
   for (const Muscle& m : f.muscles) check_muscle(m);
-  const double k = muscle_field(in, f, f.muscles, f.narrow);
+  const double fade = in.settings->muscles.region_fade * f.radius;
+  const double k = muscle_field(in, f, f.muscles, fade, f.narrow);
   for (Muscle& m : f.muscles) m.k = k * m.gain;
   const double scale = in.settings->muscles.wide_scale;
   f.wide = SparseField{};
@@ -278,7 +319,7 @@ void compute_fap_field(const PlacementInput& in, FapField& f) {
       m.rs *= scale;
       m.rf *= scale;
     }
-    muscle_field(in, f, wide, f.wide);
+    muscle_field(in, f, wide, scale * fade, f.wide);
   }
 }
 

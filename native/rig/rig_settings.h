@@ -30,10 +30,14 @@ struct MuscleSettings {
   double cheek_radius = 0.4;  ///< R of cheek FAPs, in ES0
   double nose_radius = 0.35;  ///< R of nose FAPs, in ENS0
   double ear_radius = 0.6;    ///< R of ear FAPs, in ENS0
-  double midline_band = 0.08;
+  double midline_band =
+      0.16;  ///< a one-sided FAP fades to 0 across this band about the midline, ES0
+  /// Skin of a region a FAP may not move (the cheeks for a brow FAP) still follows across the
+  /// border, fading to 0 over this many R, so that the field has no step there.
+  double region_fade = 0.4;
   /// Large values blend into the same muscles scaled by this about their point, so that big
   /// motions spread wider instead of folding the skin (<= 1: off).
-  double wide_scale = 3.5;  ///< a one-sided FAP fades to 0 this far past the midline, in ES0
+  double wide_scale = 3.5;
 };
 
 /// Direct parameterized approach: jaw, eyelids, head.

@@ -14,6 +14,7 @@ TAU = [0.0, 0.06, 0.12, 0.35, 0.8, 1.0]
 HALF_HEIGHT = [0.0, 0.009, 0.014, 0.019, 0.018, 0.010]
 TAU_W = [0.0, 0.1, 0.4, 0.8, 1.0]
 HALF_WIDTH_ADD = [0.0, 0.0025, 0.0065, 0.002, -0.010]
+FLOOR_BLEND = 0.12
 
 
 def ring_taus(spacing):
@@ -41,10 +42,19 @@ def cavity_rings(front, sign, taus, half_width):
         p[:, 0] = xi * w
         p[:, 1] = y0 + DEPTH * t
         p[:, 2] = zc + sign * h * np.clip(1 - xi * xi, 0, 1) ** 0.35
+        # The floor leaves the lower lip's edge at the lip's own height (not at the corners',
+        # which would hang a wall behind a lip that dips in the middle) and reaches the
+        # cavity's shape by FLOOR_BLEND.
+        b = smoothstep(min(1.0, t / FLOOR_BLEND))
+        p[:, 2] = np.where(sign < 0, (1 - b) * front[:, 2] + b * p[:, 2], p[:, 2])
         rings.append(p)
     rings = np.array(rings)
     centre = np.array([0.0, y0.mean() + DEPTH * 1.03, zm - 0.006])
     return rings, centre
+
+
+def smoothstep(t):
+    return t * t * (3 - 2 * t)
 
 
 def roof_edge(upper_lip_edge):

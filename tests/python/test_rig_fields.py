@@ -1,0 +1,85 @@
+"""Muscle fields have no steps: region borders, the mouth corners and the midline fade along the
+skin, so a fine mesh does not fold at the values tracks use."""
+
+import numpy as np
+import pytest
+
+from rig_support import TABLE, head, inverted_polygons, one
+
+
+@pytest.fixture(scope="module")
+def dense():
+    """A head fine enough (about 1.9 mm edges) that a step in a field folds it at 10%."""
+    h = head(60000)
+    return h, _rig(h)
+
+
+def _rig(h, settings=None):
+    from fapmuscle.core import _core
+
+    return _core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, regions=h.regions,
+                         parts=h.parts, settings=settings)
+
+
+def _settings(**muscles):
+    from fapmuscle.core import _core
+
+    s = _core.RigSettings()
+    for k, v in muscles.items():
+        setattr(s.muscles, k, v)
+    return s
+
+
+def test_no_fap_folds_a_dense_head_at_a_tenth_of_its_range(dense):
+    h, rig = dense
+    folded = {}
+    for row in TABLE[2:]:
+        for end in row["range"]:
+            if end:
+                rig.evaluate(one(row["number"], 0.1 * end))
+                if rig.last_report["folds_found"]:  # before any relaxation
+                    folded[(row["name"], 0.1 * end)] = rig.last_report["folds_found"]
+    assert folded == {}
+
+
+def test_cheek_skin_below_a_lowered_brow_follows_it_fading():
+    h = head(10000)
+    rest = h.skin_vertices
+    cheeks = np.flatnonzero(h.regions == h.region_names.index("cheeks"))
+    fap = 35  # raise_l_o_eyebrow, lowered
+    value = 0.1 * TABLE[fap - 1]["range"][0]
+    moved = {}
+    for fade in (0.0, 0.4):  # the muscles' own field: no skin solve, no relaxation
+        s = _settings(region_fade=fade)
+        s.skin_solve, s.fold_rounds = False, 0
+        moved[fade] = np.linalg.norm(_rig(h, s).evaluate(one(fap, value))["skin"] - rest, axis=1)
+    brow = h.feature_points["4.5"]["vertex"]
+    # With a step the cheeks stay put; with the fade, cheek skin near the brow moves, less.
+    assert moved[0.0][cheeks].max() == 0
+    assert 0.05 * moved[0.4][brow] < moved[0.4][cheeks].max() < moved[0.4][brow]
+
+
+def test_region_gain_zero_keeps_the_fade_out_too():
+    from fapmuscle.core import _core
+
+    h = head(10000)
+    rest = h.skin_vertices
+    cheeks = np.flatnonzero(h.regions == h.region_names.index("cheeks"))
+    s = _core.RigSettings()
+    s.set_region("cheeks", muscle_gain=0.0)
+    s.skin_solve = False  # the muscles' own targets: the skin energy would drag the cheeks a little
+    out = _rig(h, s).evaluate(one(35, 0.1 * TABLE[34]["range"][0]))["skin"]
+    assert np.array_equal(out[cheeks], rest[cheeks])
+
+
+def test_a_step_at_a_region_border_would_fold_the_dense_head(dense):
+    """The fade is what keeps the dense head unfolded: with region_fade 0 the lowered brow folds
+    the skin below it (so the first test above can fail)."""
+    h, _ = dense
+    s = _settings(region_fade=0.0)
+    s.fold_rounds = 0
+    rig = _rig(h, s)
+    posed = rig.evaluate(one(35, 0.1 * TABLE[34]["range"][0]))["skin"]
+    assert rig.last_report["folds_found"] > 0
+    assert rig.last_report["folds_found"] == len(
+        inverted_polygons(h.skin_vertices, posed, h.skin_polygons))
