@@ -142,7 +142,8 @@ const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
                          {"free_radius", &RigSettings::free_radius},
                          {"skin_solve", nullptr, nullptr, &RigSettings::skin_solve},
                          {"fold_rounds", nullptr, &RigSettings::fold_rounds},
-                         {"fold_rings", nullptr, &RigSettings::fold_rings}};
+                         {"fold_rings", nullptr, &RigSettings::fold_rings},
+                         {"fold_locality", &RigSettings::fold_locality}};
 
 #define FM_MUSCLE_FIELDS(X) \
   X(zone_angle)             \
@@ -387,6 +388,8 @@ void bind_rig(py::module_& m) {
                      "fold relaxation rounds per frame (0: only count folded polygons)")
       .def_readwrite("fold_rings", &RigSettings::fold_rings,
                      "rings around folded polygons smoothed in the first relaxation round")
+      .def_readwrite("fold_locality", &RigSettings::fold_locality,
+                     "past this fraction of a FAP's range, relaxation may move still skin")
       .def("to_dict", &settings_to_dict)
       .def_static("from_dict", &settings_from_dict, "d"_a)
       .def("validate", &RigSettings::validate);

@@ -13,6 +13,13 @@ namespace fapmuscle {
 
 namespace {
 
+// Rounds of the relaxation that may move still skin: a bound only, as its patch covers any
+// face long before (rings grow 1.6 times a round).
+constexpr int kUnlockedRounds = 30;
+// There, still skin within this many times the frame's largest displacement of the folds may
+// move: what a point driven that far pushes along. Farther skin holds the head in place.
+constexpr double kFreeReach = 2.0;
+
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("FaceRig: " + what); }
 
 void check_polys(const std::vector<std::vector<int>>& polys, int n, const std::string& who) {
@@ -379,6 +386,26 @@ void FaceRig::relax_folds(const double* f) {
     if (f[i] != 0.0 && fap_vertex_[i] >= 0) fixed_[fap_vertex_[i]] = 1;
   fold_report_ =
       fold_.relax(skin_out_, std::move(bad), fixed_, settings_.fold_rounds, settings_.fold_rings);
+  if (fold_report_.left == 0 || !beyond_locality(f)) return;
+  // Past fold_locality of a FAP's range, skin the frame leaves still may move too: a point
+  // driven through a neighbour that must stay (a lower lip raised through the upper one) folds
+  // the skin otherwise, and there a surface without folds matters more than locality.
+  // Widening until the patch covers its piece of skin or reaches the size cap, whatever the
+  // stalls: such a frame is rare and worth its cost (a 5k head's worst range end: 0.2 s).
+  const FoldReport wide = fold_.relax(skin_out_, fold_.folded(skin_out_), fixed_, kUnlockedRounds,
+                                      settings_.fold_rings, kFreeReach, 0);
+  fold_report_.left = wide.left;
+  fold_report_.rounds += wide.rounds;
+}
+
+bool FaceRig::beyond_locality(const double* f) const {
+  for (int i = 2; i < kNumFaps; ++i) {
+    if (f[i] == 0.0) continue;
+    const FapInfo& info = fap_info(i + 1);
+    const double end = f[i] > 0 ? info.range_max : info.range_min;
+    if (end == 0.0 || f[i] / end > settings_.fold_locality) return true;
+  }
+  return false;
 }
 
 void FaceRig::evaluate_track(const FapTrack& track, double* skin_out,

@@ -97,6 +97,8 @@ class FaceRig {
   void build_solver();
   void check_faps(const double* faps) const;
   void relax_folds(const double* faps);
+  /// Whether some FAP of the frame is past fold_locality of its range (or on a side it has none).
+  bool beyond_locality(const double* faps) const;
   int part_index(const std::string& name) const;
 
   RigSettings settings_;

@@ -12,9 +12,6 @@ namespace fapmuscle {
 
 namespace {
 
-// Rounds without fewer folds before giving up: progress is not monotone (a wider patch can
-// first fold a polygon elsewhere), but a frame that cannot be unfolded should not cost more.
-constexpr int kStallLimit = 2;
 // Skin displaced by less than this fraction of the frame's largest displacement counts as still.
 constexpr double kStill = 0.01;
 // A patch this large is a frame no face makes (every FAP at half its range on a 100k head):
@@ -61,7 +58,7 @@ std::vector<int> FoldRelax::folded(const MatX3& x) const {
 }
 
 FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<char>& fixed,
-                            int rounds, int rings) const {
+                            int rounds, int rings, double free_reach, int stall_limit) const {
   FoldReport rep;
   rep.found = rep.left = static_cast<int>(bad.size());
   if (!topology_ || fixed.size() != static_cast<size_t>(x.rows()) ||
@@ -71,9 +68,27 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
   const int n = topo.vertex_count();
   std::vector<int> ring(n), col(n);  // ring: -1 outside the patch, else rings from the folds
   MatX3 best = x;
-  int stalled = 0;
+  int stalled = 0, last_m = -1;
   const double reach_max = (x - *rest_).rowwise().norm().maxCoeff();
   const double still = kStill * reach_max;
+  // Still skin near the folds may move (within free_reach times the largest displacement of
+  // the first folded polygons' corners); farther still skin anchors the face where it is.
+  std::vector<Eigen::RowVector3d> seeds;
+  for (int p : bad)
+    for (int v : (*polys_)[p]) seeds.push_back(rest_->row(v));
+  const double loose_r2 = free_reach * free_reach * reach_max * reach_max;
+  std::vector<signed char> loose(free_reach > 0 ? n : 0, -1);
+  // Still is judged on the frame as it came: skin a round smooths to near rest stays free.
+  const MatX3 entry = x;
+  auto movable = [&](int v) {
+    if ((entry.row(v) - rest_->row(v)).squaredNorm() > still * still) return true;
+    if (loose.empty()) return false;
+    if (loose[v] < 0)
+      loose[v] = std::any_of(seeds.begin(), seeds.end(), [&](const Eigen::RowVector3d& c) {
+        return (rest_->row(v) - c).squaredNorm() < loose_r2;
+      });
+    return loose[v] != 0;
+  };
   using Sparse = Eigen::SparseMatrix<double>;
   for (int round = 0; round < rounds && !bad.empty(); ++round) {
     // The patch: the folded polygons' corners grown by rings x 1.6^round, where the first
@@ -99,15 +114,14 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
         if (ring[*u] < 0) ring[*u] = ring[v] + 1, patch.push_back(*u);
     }
     // Unknowns: patch vertices within `grow` rings that are not fixed and that the frame moves
-    // (skin a FAP leaves still, such as the other half of the face or the other lip, stays so).
+    // (skin a FAP leaves still, such as the other half of the face or the other lip, stays so
+    // unless free_reach frees it).
     // Rows: every patch vertex.
     int m = 0;
-    for (int v : patch)
-      col[v] =
-          ring[v] <= grow && !fixed[v] && (x.row(v) - rest_->row(v)).squaredNorm() > still * still
-              ? m++
-              : -1;
-    if (m == 0 || m > kMaxUnknowns) break;
+    for (int v : patch) col[v] = ring[v] <= grow && !fixed[v] && movable(v) ? m++ : -1;
+    // No unknowns, too many, or no more than last round (the patch covers its piece of skin).
+    if (m == 0 || m > kMaxUnknowns || m == last_m) break;
+    last_m = m;
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(patch.size()), 3);
     for (size_t r = 0; r < patch.size(); ++r) {
@@ -126,13 +140,15 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
     a.setFromTriplets(trip.begin(), trip.end());
     // A little pull toward the current displacement makes the system definite even when the
     // patch holds a whole separate piece of skin with nothing known on it (which the thin
-    // plate alone would let drift).
+    // plate alone would let drift). It shrinks as the fourth power of the patch's width, as
+    // the thin plate's own energy does: else it would hold the folds of a wide patch in place.
     Sparse normal = Sparse(a.transpose()) * a;
     Eigen::MatrixXd rhs = a.transpose() * b;
+    const double damping = kDamping * std::pow(3.0 / std::max(grow, 3), 4);
     for (int v : patch)
       if (col[v] >= 0) {
-        normal.coeffRef(col[v], col[v]) += kDamping;
-        rhs.row(col[v]) += kDamping * (x.row(v) - rest_->row(v));
+        normal.coeffRef(col[v], col[v]) += damping;
+        rhs.row(col[v]) += damping * (x.row(v) - rest_->row(v));
       }
     Eigen::SimplicialLDLT<Sparse> ldlt(normal);
     if (ldlt.info() != Eigen::Success) break;
@@ -148,12 +164,12 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
     ++rep.rounds;
     bad = folded(x);
     // A frame whose FAPs cross two fixed points (a lip raised through the other) cannot be
-    // unfolded: after kStallLimit rounds without progress keep the best result.
+    // unfolded: after stall_limit rounds without progress keep the best result.
     if (static_cast<int>(bad.size()) < rep.left) {
       rep.left = static_cast<int>(bad.size());
       best = x;
       stalled = 0;
-    } else if (++stalled == kStallLimit) {
+    } else if (++stalled == stall_limit) {
       break;
     }
   }

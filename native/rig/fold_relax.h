@@ -32,9 +32,13 @@ class FoldRelax {
   std::vector<int> folded(const MatX3& x) const;
   /// Relaxes x in place, starting from its folded polygons `bad` (as folded() gives them):
   /// up to `rounds` rounds, the first smoothing at least `rings` rings around them. fixed[v] != 0
-  /// keeps vertex v where it is.
+  /// keeps vertex v where it is; so does skin the frame leaves (nearly) still, unless it lies
+  /// within free_reach times the frame's largest displacement of the folded polygons.
+  /// Progress is not monotone (a wider patch can first fold a polygon elsewhere): relaxation
+  /// stops after stall_limit rounds without fewer folds (0: never), keeping the best result,
+  /// and when the patch stops growing.
   FoldReport relax(MatX3& x, std::vector<int> bad, const std::vector<char>& fixed, int rounds,
-                   int rings) const;
+                   int rings, double free_reach = 0, int stall_limit = 2) const;
 
  private:
   const MeshTopology* topology_ = nullptr;

@@ -70,11 +70,18 @@ def rest_of(h, obj):
 def polygon_normals(verts, polys):
     """Newell normals (not normalised), one per polygon."""
     out = np.zeros((len(polys), 3))
-    for i, poly in enumerate(polys):
-        p = verts[poly]
-        q = np.roll(p, -1, axis=0)
-        out[i] = np.cross(p, q).sum(axis=0)
+    for rows, corners in _by_size(tuple(map(tuple, polys))):
+        p = verts[corners]  # (polygons, size, 3)
+        out[rows] = np.cross(p, np.roll(p, -1, axis=1)).sum(axis=1)
     return out
+
+
+@functools.lru_cache(maxsize=8)
+def _by_size(polys):
+    """[(polygon indices, (k, size) corner array)] per polygon size."""
+    sizes = np.array([len(q) for q in polys])
+    return [(np.flatnonzero(sizes == n), np.array([q for q in polys if len(q) == n]))
+            for n in np.unique(sizes)]
 
 
 def inverted_polygons(rest, posed, polys):

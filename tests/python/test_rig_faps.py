@@ -172,9 +172,57 @@ def test_fold_relaxation_unfolds_most_polygons_at_a_quarter_and_half_range(face)
 @pytest.mark.xfail(strict=True, reason="known gap: at half the (Greta editor) range some FAPs move "
                    "their point past a neighbouring structure that must stay (a lower lip raised "
                    "1.8 cm through the upper lip, an inner brow squeezed onto the other one); "
-                   "relaxation keeps the other lip and the other half still, so a few polygons "
-                   "stay folded")
+                   "up to fold_locality (half the range) relaxation keeps the other lip and the "
+                   "other half still, so a few polygons stay folded")
 def test_no_inverted_polygon_at_half_range(face):
     h, rig = face
     counts = fold_counts(h, rig, 0.5)
     assert {k: v for k, v in counts.items() if v[1]} == {}
+
+
+def _locked(h):
+    """The same rig, with locality kept at every value (fold_locality past any range)."""
+    from fapmuscle.core import _core
+
+    s = _core.RigSettings()
+    s.fold_locality = 1e9
+    return _core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, regions=h.regions,
+                         parts=h.parts, settings=s)
+
+
+def test_past_half_range_relaxation_frees_still_skin_to_unfold(face):
+    h, rig = face
+    ends = fold_counts(h, rig, 1.0).values()
+    found, left = sum(c[0] for c in ends), sum(c[1] for c in ends)
+    locked = _locked(h)
+    kept = 0
+    for row in TABLE[2:]:
+        for end in row["range"]:
+            if end:
+                locked.evaluate(one(row["number"], end))
+                kept += locked.last_report["folds_left"]
+    assert left <= 0.12 * found, (found, left)
+    assert left <= 0.5 * kept, (kept, left)
+
+
+def test_freed_skin_stays_near_the_folds_the_head_stays_put(face):
+    """Freeing still skin must not let relaxation translate the head: skin far from a muscle
+    FAP's point moves no more after relaxation than before it."""
+    from fapmuscle.core import _core
+
+    h, rig = face
+    rest = h.skin_vertices
+    s = _core.RigSettings()
+    s.fold_rounds = 0
+    raw = _core.FaceRig(rest, h.skin_polygons, h.feature_points, regions=h.regions,
+                        parts=h.parts, settings=s)
+    for fap in sorted({m["fap"] for m in rig.muscles}):
+        vi = h.feature_points[TABLE[fap - 1]["fdp"]]["vertex"]
+        for end in TABLE[fap - 1]["range"]:
+            if not end:
+                continue
+            before = np.linalg.norm(raw.evaluate(one(fap, end))["skin"] - rest, axis=1)
+            after = np.linalg.norm(rig.evaluate(one(fap, end))["skin"] - rest, axis=1)
+            far = np.linalg.norm(rest - rest[vi], axis=1) > 4 * before.max()
+            if far.any():
+                assert after[far].max() <= before[far].max() + 1e-9 * before.max(), (fap, end)
