@@ -92,6 +92,39 @@ TEST(FoldRelax, ASeparatePieceWithNothingFixedDoesNotDrift) {
   EXPECT_LT((x.row(far) - before.row(far)).norm(), 0.5) << x.row(far) << " / " << before.row(far);
 }
 
+TEST(FoldRelax, FreedStillSkinNearTheFoldsUnfoldsAPointDrivenPastIt) {
+  // The centre is driven 4 past still skin 3 away: kept still, that skin forces a fold; freed
+  // within twice the largest displacement of the folds, it makes way, and farther skin stays.
+  const SkinMesh m = grid(21, 21);
+  const MeshTopology topo(m);
+  const FoldRelax fold(topo, m.rest, m.polys);
+  const int centre = 10 * 21 + 10;
+  std::vector<char> fixed(m.rest.rows(), 0);
+  fixed[centre] = 1;
+  MatX3 kept = pulled(m, 4.0, 3.0);
+  const MatX3 before = kept;
+  const std::vector<int> bad = fold.folded(before);
+  EXPECT_GT(fold.relax(kept, bad, fixed, 10, 3).left, 0);
+
+  MatX3 x = before;
+  const FoldReport rep = fold.relax(x, bad, fixed, 30, 3, 2.0, 0);
+  EXPECT_EQ(rep.left, 0);
+  EXPECT_EQ(x.row(centre), before.row(centre));
+  const double reach = (before - m.rest).rowwise().norm().maxCoeff();
+  int anchored = 0;
+  for (int v = 0; v < x.rows(); ++v) {
+    double nearest = 1e300;
+    for (int p : bad)
+      for (int c : m.polys[p]) nearest = std::min(nearest, (m.rest.row(v) - m.rest.row(c)).norm());
+    const bool still = (before.row(v) - m.rest.row(v)).norm() <= 0.01 * reach;
+    if (still && nearest >= 2.0 * reach) {
+      EXPECT_EQ(x.row(v), before.row(v)) << v;
+      ++anchored;
+    }
+  }
+  EXPECT_GT(anchored, 0);
+}
+
 TEST(FoldRelax, ZeroRoundsOnlyCounts) {
   const SkinMesh m = grid(21, 21);
   const MeshTopology topo(m);
