@@ -15,7 +15,8 @@ brow masks, region gain and the FAP's k: one scalar, found once by dividing the 
 by the numpy eq. 1-3 sum, and checked to be a pure scale); the DPA base (jaw, eyelids).
 The comparison therefore runs the core with settings that use only what numpy reproduces:
 no anti-bending (k_b = 0: the virtual threads are not exposed), free_radius = 0 (solve all
-skin) and muscle FAPs only (no DPA motion); see `comparison_settings`.
+skin), paired fields equal to the one-sided ones, and muscle FAPs only (no DPA motion); see
+`comparison_settings`.
 
 Agreement (`agreement`): the targets match the core's to rounding (1e-16) and the eq. 1-3 sum
 is the core's field up to one scalar per vertex (residual 1e-15), pinned points match exactly;
@@ -41,6 +42,9 @@ def comparison_settings():
         s.set_region(name, k_b=0.0)
     s.free_radius = 0.0
     s.fold_rounds = 0  # numpy has no fold relaxation; folded polygons are only counted
+    # numpy probes each FAP's field alone; with mirrored FAPs active together the core would
+    # switch to their paired fields, so those are made the same as the one-sided ones.
+    s.muscles.paired_band = s.muscles.midline_band
     return s
 
 

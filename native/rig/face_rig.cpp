@@ -45,6 +45,16 @@ bool off_skin_point(const std::string& id) {
 }
 
 /// t.row(v) += value * field(v) over the field's vertices (t: #V * 3 row-major).
+// How much a one-sided FAP's field is its paired one: the smaller over the larger of its value
+// and its mirror's when they move the same way (a pucker sends both lip corners inward), else 0.
+double pair_weight(const FapField& field, const double* f) {
+  const int mirror = fap_info(field.fap).mirror;
+  if (mirror == 0 || field.narrow_paired.vertex.empty()) return 0.0;
+  const double a = f[field.fap - 1], b = f[mirror - 1];
+  if (!(a * b > 0)) return 0.0;
+  return std::min(std::abs(a), std::abs(b)) / std::max(std::abs(a), std::abs(b));
+}
+
 void accumulate(const SparseField& field, double value, double* t) {
   if (value == 0.0) return;
   const int* v = field.vertex.data();
@@ -228,7 +238,7 @@ void FaceRig::build_solver() {
   Eigen::VectorXd reach = Eigen::VectorXd::Zero(n);
   MatX3 direction = MatX3::Zero(n, 3);
   for (const FapField& f : fields_)
-    for (const SparseField* sf : {&f.narrow})  // wide-only skin is held at its target
+    for (const SparseField* sf : {&f.narrow, &f.narrow_paired})  // wide-only skin is held
       for (size_t j = 0; j < sf->vertex.size(); ++j) {
         const int v = sf->vertex[j];
         if (sf->reach[j] > reach[v]) {
@@ -297,20 +307,26 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
   target_ = base_;
   double* t = target_.data();
   const size_t nf = fields_.size();
-  field_value_.resize(nf), field_wide_.resize(nf), field_scale_.resize(nf);
+  field_value_.resize(nf), field_wide_.resize(nf), field_scale_.resize(nf), field_pair_.resize(nf);
   for (size_t k = 0; k < nf; ++k) {
     const FapField& field = fields_[k];
     field_value_[k] = f[field.fap - 1];
     field_wide_[k] = field.wide.vertex.empty() || field_value_[k] == 0.0
                          ? 0.0
                          : wide_blend(field_value_[k] * field.unit, field.radius);
+    field_pair_[k] = pair_weight(field, f);
   }
-  coupling_.scales(field_value_.data(), field_wide_.data(), field_scale_.data());
+  coupling_.scales(field_value_.data(), field_wide_.data(), field_pair_.data(),
+                   field_scale_.data());
   for (size_t k = 0; k < nf; ++k) {
     const double value = field_value_[k] * field_scale_[k];
     if (value == 0.0) continue;
-    accumulate(fields_[k].narrow, value * (1.0 - field_wide_[k]), t);
-    accumulate(fields_[k].wide, value * field_wide_[k], t);
+    const double pair = field_pair_[k], narrow = value * (1.0 - field_wide_[k]),
+                 wide = value * field_wide_[k];
+    accumulate(fields_[k].narrow, narrow * (1.0 - pair), t);
+    accumulate(fields_[k].wide, wide * (1.0 - pair), t);
+    accumulate(fields_[k].narrow_paired, narrow * pair, t);
+    accumulate(fields_[k].wide_paired, wide * pair, t);
   }
 
   bool skin_moves = jaw_.ok() && (f[2] != 0 || f[13] != 0 || f[14] != 0);

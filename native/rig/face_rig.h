@@ -110,7 +110,7 @@ class FaceRig {
   FaceLandmarks marks_;
   std::vector<FapField> fields_;
   FapCoupling coupling_;  ///< joint scaling of fields active together
-  std::vector<double> field_value_, field_wide_, field_scale_;  ///< per-frame scratch
+  std::vector<double> field_value_, field_wide_, field_scale_, field_pair_;  ///< per-frame scratch
   std::map<int, std::string> unsupported_;
   std::array<char, kNumFaps> active_{};  // FAP i+1 is supported
   JawDpa jaw_;

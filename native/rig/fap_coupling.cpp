@@ -22,7 +22,7 @@ Vec3 at(const SparseField& f, int vertex) {
 void FapCoupling::build(const std::vector<FapField>& fields) {
   n_ = static_cast<int>(fields.size());
   narrow_.assign(static_cast<size_t>(n_) * n_, Vec3(0, 0, 0));
-  wide_ = narrow_;
+  wide_ = narrow_paired_ = wide_paired_ = narrow_;
   own_.assign(n_, Vec3(0, 0, 0));
   point_.assign(n_, -1);
   coupled_.assign(n_, false);
@@ -39,13 +39,19 @@ void FapCoupling::build(const std::vector<FapField>& fields) {
       nw = at(fields[j].narrow, v);
       Vec3& wd = wide_[static_cast<size_t>(i) * n_ + j];
       wd = fields[j].wide.vertex.empty() ? nw : at(fields[j].wide, v);
+      Vec3& np = narrow_paired_[static_cast<size_t>(i) * n_ + j];
+      np = fields[j].narrow_paired.vertex.empty() ? nw : at(fields[j].narrow_paired, v);
+      Vec3& wp = wide_paired_[static_cast<size_t>(i) * n_ + j];
+      wp = fields[j].wide_paired.vertex.empty() ? wd : at(fields[j].wide_paired, v);
       if (j == i) own_[i] = nw;
-      if (point_[j] != point_[i] && (nw.norm() > 0 || wd.norm() > 0)) coupled_[j] = true;
+      if (point_[j] != point_[i] && (nw.norm() + wd.norm() + np.norm() + wp.norm() > 0))
+        coupled_[j] = true;
     }
   }
 }
 
-void FapCoupling::scales(const double* value, const double* wide, double* scale) const {
+void FapCoupling::scales(const double* value, const double* wide, const double* pair,
+                         double* scale) const {
   std::vector<int> act;
   bool any_coupled = false;
   for (int j = 0; j < n_; ++j) {
@@ -65,7 +71,9 @@ void FapCoupling::scales(const double* value, const double* wide, double* scale)
     for (int k = 0; k < m; ++k) {
       const int j = act[k];
       const size_t ij = static_cast<size_t>(i) * n_ + j;
-      const Vec3 a = value[j] * ((1.0 - wide[j]) * narrow_[ij] + wide[j] * wide_[ij]);
+      const Vec3 n = (1.0 - pair[j]) * narrow_[ij] + pair[j] * narrow_paired_[ij];
+      const Vec3 w = (1.0 - pair[j]) * wide_[ij] + pair[j] * wide_paired_[ij];
+      const Vec3 a = value[j] * ((1.0 - wide[j]) * n + wide[j] * w);
       A.block<3, 1>(3 * r, k) = a;
       if (point_[j] == point_[i]) c.segment<3>(3 * r) += value[j] * own_[j];  // they add
     }

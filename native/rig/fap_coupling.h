@@ -16,9 +16,10 @@ class FapCoupling {
   /// Cross displacements of every field at every other field's feature point (build time).
   void build(const std::vector<FapField>& fields);
 
-  /// value: per field its value (FAPU; 0 = inactive); wide: per field the wide blend (0..1).
+  /// value: per field its value (FAPU; 0 = inactive); wide: per field the wide blend (0..1);
+  /// pair: per field the blend into its paired fields (0..1).
   /// scale: out, per field the factor to apply to value (1 where nothing couples).
-  void scales(const double* value, const double* wide, double* scale) const;
+  void scales(const double* value, const double* wide, const double* pair, double* scale) const;
 
   /// Regularisation toward scale 1 relative to each field's own motion: nearly coincident
   /// feature points share the motion evenly instead of cancelling large opposite scales.
@@ -27,9 +28,10 @@ class FapCoupling {
  private:
   int n_ = 0;
   std::vector<Vec3> narrow_, wide_;  ///< n*n: field j per unit value at field i's point
-  std::vector<Vec3> own_;            ///< n: field i per unit value at its own point
-  std::vector<int> point_;           ///< n: feature point id (FAPs of one FDP share it)
-  std::vector<bool> coupled_;        ///< n: moves another field's feature point at all
+  std::vector<Vec3> narrow_paired_, wide_paired_;  ///< the same for the paired fields
+  std::vector<Vec3> own_;                          ///< n: field i per unit value at its own point
+  std::vector<int> point_;     ///< n: feature point id (FAPs of one FDP share it)
+  std::vector<bool> coupled_;  ///< n: moves another field's feature point at all
 };
 
 }  // namespace fapmuscle

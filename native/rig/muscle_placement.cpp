@@ -224,8 +224,10 @@ std::vector<double> border_fade(const PlacementInput& in,
 }
 
 /// `fade` is how far past the border of the regions it may move the field still reaches.
+/// `paired`, if given and the FAP is one-sided, receives the field with the midline band of a
+/// FAP whose mirror is active too (MuscleSettings::paired_band).
 double muscle_field(const PlacementInput& in, const FapField& f, const std::vector<Muscle>& muscles,
-                    double fade, SparseField& out) {
+                    double fade, SparseField& out, SparseField* paired = nullptr) {
   const FapInfo& info = fap_info(f.fap);
   const FaceLandmarks& marks = *in.marks;
   const MatX3& rest = *in.rest;
@@ -242,8 +244,16 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
 
   const MuscleZone zone = muscle_zone(marks, f.fap);
   const double radius = gate;
-  const double band = settings.muscles.midline_band * 1024.0 * marks.unit(Fapu::ES);
+  const double es = 1024.0 * marks.unit(Fapu::ES);
   const double xm = marks.midline_x();
+  // One side's share of the skin at x: 1 on its side, fading to 0 across a band about the
+  // midline (1 everywhere for a FAP of both sides).
+  auto side = [&](double x, double band) {
+    const double t = smoothstep(xm - 0.5 * band, xm + 0.5 * band, x);
+    return zone.face_side > 0 ? t : zone.face_side < 0 ? 1.0 - t : 1.0;
+  };
+  const double band = settings.muscles.midline_band * es;
+  const double pair_band = settings.muscles.paired_band * es;
   auto raw_at = [&](int v, double geo) -> Vec3 {
     const Vec3 p = rest.row(v).transpose();
     double mask = 1.0 - smoothstep(0.75 * gate, gate, geo);
@@ -261,8 +271,6 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
       }
       if (zone.below_z > -1e300)
         mask *= smoothstep(zone.below_z - 0.15 * radius, zone.below_z, p.z());
-      if (zone.face_side > 0) mask *= smoothstep(xm - 0.5 * band, xm + 0.5 * band, p.x());
-      if (zone.face_side < 0) mask *= 1.0 - smoothstep(xm - 0.5 * band, xm + 0.5 * band, p.x());
     }
     if (mask <= 0) return Vec3::Zero();
     Vec3 sum = Vec3::Zero();
@@ -283,20 +291,25 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
   const Eigen::VectorXi& region = *in.region;
   const std::vector<double> border = border_fade(in, reached, zone.region_mask, f.fp_vertex, fade);
   out = SparseField{};
+  if (paired) *paired = SparseField{};
+  auto emit = [&](SparseField& to, int v, const Vec3& d) {
+    if (d.squaredNorm() == 0) return;
+    to.vertex.push_back(v);
+    to.disp.insert(to.disp.end(), {d.x(), d.y(), d.z()});
+    to.reach.push_back(std::min(1.0, d.norm() / f.unit));
+  };
   for (size_t i = 0; i < reached.size(); ++i) {
     const auto [v, geo] = reached[i];
     if (border[i] <= 0) continue;
-    const int r = region[v];
-    Vec3 d;
-    if (v == f.fp_vertex) {
-      d = f.unit * f.direction;  // exact, whatever the cone's sideways residue
-    } else {
-      d = (k * settings.regions[r].muscle_gain * border[i]) * raw_at(v, geo);
-      if (d.squaredNorm() == 0) continue;
+    if (v == f.fp_vertex) {  // exact, whatever the cone's sideways residue
+      emit(out, v, f.unit * f.direction);
+      if (paired) emit(*paired, v, f.unit * f.direction);
+      continue;
     }
-    out.vertex.push_back(v);
-    out.disp.insert(out.disp.end(), {d.x(), d.y(), d.z()});
-    out.reach.push_back(std::min(1.0, d.norm() / f.unit));
+    const Vec3 d = (k * settings.regions[region[v]].muscle_gain * border[i]) * raw_at(v, geo);
+    const double x = rest(v, 0);
+    emit(out, v, side(x, band) * d);
+    if (paired) emit(*paired, v, side(x, pair_band) * d);
   }
   return k;
 }
@@ -306,7 +319,10 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
 void compute_fap_field(const PlacementInput& in, FapField& f) {
   for (const Muscle& m : f.muscles) check_muscle(m);
   const double fade = in.settings->muscles.region_fade * f.radius;
-  const double k = muscle_field(in, f, f.muscles, fade, f.narrow);
+  f.narrow_paired = f.wide_paired = SparseField{};
+  const bool one_sided = muscle_zone(*in.marks, f.fap).face_side != 0;
+  const double k =
+      muscle_field(in, f, f.muscles, fade, f.narrow, one_sided ? &f.narrow_paired : nullptr);
   for (Muscle& m : f.muscles) m.k = k * m.gain;
   const double scale = in.settings->muscles.wide_scale;
   f.wide = SparseField{};
@@ -319,7 +335,7 @@ void compute_fap_field(const PlacementInput& in, FapField& f) {
       m.rs *= scale;
       m.rf *= scale;
     }
-    muscle_field(in, f, wide, scale * fade, f.wide);
+    muscle_field(in, f, wide, scale * fade, f.wide, one_sided ? &f.wide_paired : nullptr);
   }
 }
 

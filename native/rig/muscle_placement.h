@@ -34,6 +34,10 @@ struct FapField {
   /// blend into it so that the skin's displacement never falls off faster than it can without
   /// folding (empty when wide_scale <= 1).
   SparseField wide;
+  /// A one-sided FAP's narrow and wide fields when its mirror FAP moves the same way in the
+  /// frame: the two sides' fields then overlap across a wider midline band and add up smoothly
+  /// there, instead of each fading out at the midline and creasing it (empty for other FAPs).
+  SparseField narrow_paired, wide_paired;
 };
 
 /// The skin a FAP's muscles may touch, besides distance along the surface.

@@ -30,8 +30,11 @@ struct MuscleSettings {
   double cheek_radius = 0.4;  ///< R of cheek FAPs, in ES0
   double nose_radius = 0.35;  ///< R of nose FAPs, in ENS0
   double ear_radius = 0.6;    ///< R of ear FAPs, in ENS0
-  double midline_band =
-      0.16;  ///< a one-sided FAP fades to 0 across this band about the midline, ES0
+  /// A one-sided FAP fades to 0 across this band about the midline, in ES0 ...
+  double midline_band = 0.16;
+  /// ... and across this one when its mirror FAP moves the same way in the frame (a pucker, a
+  /// frown): the two sides' fields then overlap there, so the midline is not creased.
+  double paired_band = 0.6;
   /// Skin of a region a FAP may not move (the cheeks for a brow FAP) still follows across the
   /// border, fading to 0 over this many R, so that the field has no step there.
   double region_fade = 0.4;

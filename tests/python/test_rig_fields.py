@@ -83,3 +83,38 @@ def test_a_step_at_a_region_border_would_fold_the_dense_head(dense):
     assert rig.last_report["folds_found"] > 0
     assert rig.last_report["folds_found"] == len(
         inverted_polygons(h.skin_vertices, posed, h.skin_polygons))
+
+
+def test_a_pucker_and_a_frown_do_not_crease_the_midline():
+    """Mirrored FAPs moving the same way (viseme 14 "u" pulls both lip corners in, anger both
+    inner brows) overlap across paired_band; with the one-sided band they fold the midline."""
+    h = head(10000)
+    frames = [(np.zeros(68), [14, 0, 63], None), (np.zeros(68), None, [3, 63, 0, 0])]
+    for paired, folds in ((None, lambda n: n == 0), (0.16, lambda n: n > 0)):
+        s = _settings() if paired is None else _settings(paired_band=paired)
+        s.fold_rounds = 0
+        rig = _rig(h, s)
+        for faps, viseme, expression in frames:
+            rig.evaluate(faps, viseme, expression)
+            assert folds(rig.last_report["folds_found"]), (paired, viseme, expression)
+
+
+def test_a_mirrored_pair_lands_both_points_and_stays_symmetric():
+    from rig_support import commanded, mirror_map
+
+    h = head(10000)
+    rest = h.skin_vertices
+    rig = _rig(h)
+    idx, _ = mirror_map(rest)
+    for left, right, fraction in ((6, 7, -0.25), (37, 38, 0.2), (31, 32, -0.2)):
+        value = fraction * TABLE[left - 1]["range"][1]
+        f = one(left, value) + one(right, value)
+        out = rig.evaluate(f)["skin"]
+        for fap in (left, right):
+            vi = h.feature_points[TABLE[fap - 1]["fdp"]]["vertex"]
+            want = commanded(rig, fap, value)
+            assert np.linalg.norm(out[vi] - rest[vi] - want) <= 0.02 * np.linalg.norm(want), fap
+        m = out[idx].copy()
+        m[:, 0] *= -1
+        moved = np.linalg.norm(out - rest, axis=1).max()
+        assert np.linalg.norm(out - m, axis=1).max() <= 0.01 * moved, (left, right)
