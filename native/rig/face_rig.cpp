@@ -400,27 +400,36 @@ void FaceRig::relax_folds(const double* f) {
   fixed_.assign(rest_.rows(), 0);
   for (int i = 0; i < kNumFaps; ++i)
     if (f[i] != 0.0 && fap_vertex_[i] >= 0) fixed_[fap_vertex_[i]] = 1;
-  fold_report_ =
-      fold_.relax(skin_out_, std::move(bad), fixed_, settings_.fold_rounds, settings_.fold_rings);
+  // Still skin is judged once, on the frame as the skin solve left it.
+  still_ = fold_.still(skin_out_);
+  fold_report_ = fold_.relax(skin_out_, std::move(bad), fixed_, still_, settings_.fold_rounds,
+                             settings_.fold_rings);
   if (fold_report_.left == 0 || !beyond_locality(f)) return;
   // Past fold_locality of a FAP's range, skin the frame leaves still may move too: a point
   // driven through a neighbour that must stay (a lower lip raised through the upper one) folds
   // the skin otherwise, and there a surface without folds matters more than locality.
   // Widening until the patch covers its piece of skin or reaches the size cap, whatever the
-  // stalls: such a frame is rare and worth its cost (a 5k head's worst range end: 0.2 s).
-  const FoldReport wide = fold_.relax(skin_out_, fold_.folded(skin_out_), fixed_, kUnlockedRounds,
-                                      settings_.fold_rings, kFreeReach, 0);
+  // stalls: such a frame is rare and worth its cost (a 5k head's worst range end: 50 ms).
+  const FoldReport wide = fold_.relax(skin_out_, fold_.folded(skin_out_), fixed_, still_,
+                                      kUnlockedRounds, settings_.fold_rings, kFreeReach, 0);
   fold_report_.left = wide.left;
   fold_report_.rounds += wide.rounds;
 }
 
 bool FaceRig::beyond_locality(const double* f) const {
-  for (int i = 2; i < kNumFaps; ++i) {
-    if (f[i] == 0.0) continue;
-    const FapInfo& info = fap_info(i + 1);
-    const double end = f[i] > 0 ? info.range_max : info.range_min;
-    if (end == 0.0 || f[i] / end > settings_.fold_locality) return true;
-  }
+  // Only FAPs that move skin by a field of their own: muscles, the jaw, the eyelids. (Head,
+  // eyeballs and tongue do not fold it; a side without range, like a negative open_jaw, is
+  // not a value beyond it.)
+  auto beyond = [&](int fap) {
+    const double v = f[fap - 1];
+    const FapInfo& info = fap_info(fap);
+    const double end = v > 0 ? info.range_max : info.range_min;
+    return v != 0.0 && end != 0.0 && v / end > settings_.fold_locality;
+  };
+  for (const FapField& field : fields_)
+    if (beyond(field.fap)) return true;
+  for (int fap : {3, 14, 15, 19, 20, 21, 22})
+    if (beyond(fap)) return true;
   return false;
 }
 

@@ -97,7 +97,7 @@ class FaceRig {
   void build_solver();
   void check_faps(const double* faps) const;
   void relax_folds(const double* faps);
-  /// Whether some FAP of the frame is past fold_locality of its range (or on a side it has none).
+  /// Whether some FAP of the frame that moves skin is past fold_locality of its range.
   bool beyond_locality(const double* faps) const;
   int part_index(const std::string& name) const;
 
@@ -131,7 +131,7 @@ class FaceRig {
   FoldRelax fold_;
   FoldReport fold_report_;
   std::array<int, kNumFaps> fap_vertex_;  ///< skin vertex of FAP i+1's feature point, or -1
-  std::vector<char> fixed_;               ///< relaxation scratch
+  std::vector<char> fixed_, still_;       ///< relaxation scratch
   std::mutex mutex_;
 };
 

@@ -4,7 +4,9 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <unordered_map>
 
 #include "rig/mesh_topology.h"
 
@@ -18,8 +20,48 @@ constexpr double kStill = 0.01;
 // its factorisation would cost seconds, so relaxation stops there with the best result so far.
 constexpr int kMaxUnknowns = 20000;
 constexpr double kDamping = 1e-6;
+// Below this the pull no longer keeps a whole free piece definite (the Laplacian's diagonal is 1).
+constexpr double kMinDamping = 1e-10;
 // Polygons whose rest area is below this times their longest edge squared are slivers.
 constexpr double kSliver = 0.01;
+
+/// Which positions lie within `radius` of some of the given vertices: a uniform grid of cells
+/// `radius` wide, so a query looks at the 27 cells around it.
+class PointGrid {
+ public:
+  PointGrid(const MatX3& rest, const std::vector<int>& vertices, double radius)
+      : rest_(rest), r2_(radius * radius), h_(radius) {
+    if (!(radius > 0)) return;
+    for (int v : vertices) cells_[key(cell(rest.row(v)))].push_back(v);
+  }
+  bool within(const Eigen::RowVector3d& p) const {
+    if (cells_.empty()) return false;
+    const std::array<long long, 3> c = cell(p);
+    for (long long i = -1; i <= 1; ++i)
+      for (long long j = -1; j <= 1; ++j)
+        for (long long k = -1; k <= 1; ++k) {
+          const auto it = cells_.find(key({c[0] + i, c[1] + j, c[2] + k}));
+          if (it == cells_.end()) continue;
+          for (int v : it->second)
+            if ((rest_.row(v) - p).squaredNorm() < r2_) return true;
+        }
+    return false;
+  }
+
+ private:
+  std::array<long long, 3> cell(const Eigen::RowVector3d& p) const {
+    return {static_cast<long long>(std::floor(p.x() / h_)),
+            static_cast<long long>(std::floor(p.y() / h_)),
+            static_cast<long long>(std::floor(p.z() / h_))};
+  }
+  // Cells that share a key share a list, which only costs distance tests.
+  static long long key(const std::array<long long, 3>& c) {
+    return c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL;
+  }
+  const MatX3& rest_;
+  double r2_, h_;
+  std::unordered_map<long long, std::vector<int>> cells_;
+};
 
 Eigen::RowVector3d newell(const MatX3& x, const std::vector<int>& poly) {
   Eigen::RowVector3d a = Eigen::RowVector3d::Zero();
@@ -57,36 +99,44 @@ std::vector<int> FoldRelax::folded(const MatX3& x) const {
   return out;
 }
 
+std::vector<char> FoldRelax::still(const MatX3& x) const {
+  std::vector<char> out(static_cast<size_t>(x.rows()), 0);
+  if (!rest_ || x.rows() != rest_->rows()) return out;
+  const Eigen::VectorXd d = (x - *rest_).rowwise().norm();
+  const double limit = kStill * d.maxCoeff();
+  for (Eigen::Index v = 0; v < d.size(); ++v) out[v] = d[v] <= limit;
+  return out;
+}
+
 FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<char>& fixed,
-                            int rounds, int rings, double free_reach, int stall_limit) const {
+                            const std::vector<char>& still, int rounds, int rings,
+                            double free_reach, int stall_limit) const {
   FoldReport rep;
   rep.found = rep.left = static_cast<int>(bad.size());
-  if (!topology_ || fixed.size() != static_cast<size_t>(x.rows()) ||
+  if (!topology_ || fixed.size() != static_cast<size_t>(x.rows()) || still.size() != fixed.size() ||
       x.rows() != topology_->vertex_count())
     return rep;
   const MeshTopology& topo = *topology_;
   const int n = topo.vertex_count();
   std::vector<int> ring(n), col(n);  // ring: -1 outside the patch, else rings from the folds
   MatX3 best = x;
-  int stalled = 0, last_m = -1;
+  int stalled = 0;
+  std::vector<int> last_unknowns;
   const double reach_max = (x - *rest_).rowwise().norm().maxCoeff();
-  const double still = kStill * reach_max;
-  // Still skin near the folds may move (within free_reach times the largest displacement of
-  // the first folded polygons' corners); farther still skin anchors the face where it is.
-  std::vector<Eigen::RowVector3d> seeds;
-  for (int p : bad)
-    for (int v : (*polys_)[p]) seeds.push_back(rest_->row(v));
-  const double loose_r2 = free_reach * free_reach * reach_max * reach_max;
+  // Still skin near the folds may move: within free_reach times the frame's largest
+  // displacement of the first folded polygons' corners. Farther still skin anchors the face.
+  // (The folded skin's own displacement would be tighter, but it is often smaller than what
+  // drove it through: at the range ends that leaves half again as many folds.)
+  std::vector<int> corners;
+  for (int p : bad) corners.insert(corners.end(), (*polys_)[p].begin(), (*polys_)[p].end());
+  std::sort(corners.begin(), corners.end());
+  corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+  const PointGrid near(*rest_, corners, free_reach * reach_max);
   std::vector<signed char> loose(free_reach > 0 ? n : 0, -1);
-  // Still is judged on the frame as it came: skin a round smooths to near rest stays free.
-  const MatX3 entry = x;
   auto movable = [&](int v) {
-    if ((entry.row(v) - rest_->row(v)).squaredNorm() > still * still) return true;
+    if (!still[v]) return true;
     if (loose.empty()) return false;
-    if (loose[v] < 0)
-      loose[v] = std::any_of(seeds.begin(), seeds.end(), [&](const Eigen::RowVector3d& c) {
-        return (rest_->row(v) - c).squaredNorm() < loose_r2;
-      });
+    if (loose[v] < 0) loose[v] = near.within(rest_->row(v));
     return loose[v] != 0;
   };
   using Sparse = Eigen::SparseMatrix<double>;
@@ -119,9 +169,14 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
     // Rows: every patch vertex.
     int m = 0;
     for (int v : patch) col[v] = ring[v] <= grow && !fixed[v] && movable(v) ? m++ : -1;
-    // No unknowns, too many, or no more than last round (the patch covers its piece of skin).
-    if (m == 0 || m > kMaxUnknowns || m == last_m) break;
-    last_m = m;
+    // No unknowns, too many, or the same as last round (the patch covers its piece of skin).
+    std::vector<int> unknowns;
+    unknowns.reserve(static_cast<size_t>(m));
+    for (int v : patch)
+      if (col[v] >= 0) unknowns.push_back(v);
+    std::sort(unknowns.begin(), unknowns.end());
+    if (m == 0 || m > kMaxUnknowns || unknowns == last_unknowns) break;
+    last_unknowns = std::move(unknowns);
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(patch.size()), 3);
     for (size_t r = 0; r < patch.size(); ++r) {
@@ -144,7 +199,7 @@ FoldReport FoldRelax::relax(MatX3& x, std::vector<int> bad, const std::vector<ch
     // the thin plate's own energy does: else it would hold the folds of a wide patch in place.
     Sparse normal = Sparse(a.transpose()) * a;
     Eigen::MatrixXd rhs = a.transpose() * b;
-    const double damping = kDamping * std::pow(3.0 / std::max(grow, 3), 4);
+    const double damping = std::max(kMinDamping, kDamping * std::pow(3.0 / std::max(grow, 3), 4));
     for (int v : patch)
       if (col[v] >= 0) {
         normal.coeffRef(col[v], col[v]) += damping;

@@ -30,15 +30,20 @@ class FoldRelax {
   /// Folded polygons of x: those whose normal turned by more than 90 degrees from the neutral
   /// (slivers, whose area is under 1% of their longest edge squared, are never counted).
   std::vector<int> folded(const MatX3& x) const;
+  /// Skin of x the frame leaves still: displaced by under 1% of its largest displacement (the
+  /// other half of the face, the other lip), flags per vertex.
+  std::vector<char> still(const MatX3& x) const;
   /// Relaxes x in place, starting from its folded polygons `bad` (as folded() gives them):
   /// up to `rounds` rounds, the first smoothing at least `rings` rings around them. fixed[v] != 0
-  /// keeps vertex v where it is; so does skin the frame leaves (nearly) still, unless it lies
-  /// within free_reach times the frame's largest displacement of the folded polygons.
+  /// keeps vertex v where it is; so does still[v] != 0 (as still() gives it for the frame before
+  /// any relaxation), unless v lies within free_reach times the largest displacement of the
+  /// folded polygons' corners of one of them.
   /// Progress is not monotone (a wider patch can first fold a polygon elsewhere): relaxation
   /// stops after stall_limit rounds without fewer folds (0: never), keeping the best result,
   /// and when the patch stops growing.
-  FoldReport relax(MatX3& x, std::vector<int> bad, const std::vector<char>& fixed, int rounds,
-                   int rings, double free_reach = 0, int stall_limit = 2) const;
+  FoldReport relax(MatX3& x, std::vector<int> bad, const std::vector<char>& fixed,
+                   const std::vector<char>& still, int rounds, int rings, double free_reach = 0,
+                   int stall_limit = 2) const;
 
  private:
   const MeshTopology* topology_ = nullptr;

@@ -194,7 +194,13 @@ std::vector<double> border_fade(const PlacementInput& in,
                                 int fp_vertex, double fade) {
   const Eigen::VectorXi& region = *in.region;
   std::vector<double> w(reached.size(), 1.0);
-  auto in_mask = [&](int v) { return v == fp_vertex || (mask & (1u << region[v])) != 0; };
+  // Skin the field moves: the allowed regions, except those whose muscle gain is 0 (their skin
+  // stays, so it must not start a fade into its neighbours either).
+  const RigSettings& settings = *in.settings;
+  auto in_mask = [&](int v) {
+    const int r = region[v];
+    return v == fp_vertex || ((mask & (1u << r)) != 0 && settings.regions[r].muscle_gain != 0);
+  };
   // Paths from outside reach the allowed skin through its border: those vertices suffice.
   std::vector<std::pair<int, double>> border;
   const MeshTopology& topo = *in.topology;
@@ -335,7 +341,8 @@ void compute_fap_field(const PlacementInput& in, FapField& f) {
       m.rs *= scale;
       m.rf *= scale;
     }
-    muscle_field(in, f, wide, scale * fade, f.wide, one_sided ? &f.wide_paired : nullptr);
+    // The same fade, not scaled: the wide field reaches farther, but still stays in its regions.
+    muscle_field(in, f, wide, fade, f.wide, one_sided ? &f.wide_paired : nullptr);
   }
 }
 

@@ -48,8 +48,10 @@ void RigSettings::validate() const {
        {m.lip_radius, m.chin_radius, m.brow_radius, m.cheek_radius, m.nose_radius, m.ear_radius})
     check(r > 0 && std::isfinite(r), "muscle radii must be > 0");
   check(m.midline_band >= 0, "muscles.midline_band must be >= 0");
-  check(m.paired_band >= 0, "muscles.paired_band must be >= 0");
-  check(m.region_fade >= 0, "muscles.region_fade must be >= 0");
+  check(m.paired_band >= 0 && std::isfinite(m.paired_band),
+        "muscles.paired_band must be finite and >= 0");
+  check(m.region_fade >= 0 && std::isfinite(m.region_fade),
+        "muscles.region_fade must be finite and >= 0");
   check(std::isfinite(m.wide_scale), "muscles.wide_scale must be finite");
   check(dpa.jaw_cheek_falloff > 0 && dpa.jaw_neck_falloff > 0 && dpa.neck_falloff > 0,
         "dpa falloffs must be > 0");

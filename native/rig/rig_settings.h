@@ -75,7 +75,7 @@ struct RigSettings {
   int fold_rings = 3;
   /// Up to this fraction of its range a FAP's frame is relaxed keeping still the skin it leaves
   /// still (locality first); in a frame with a FAP beyond it, folds left are relaxed once more
-  /// with that skin free (a surface without folds first).
+  /// with that skin free (a surface without folds first). Infinity: locality first always.
   double fold_locality = 0.5;
 
   /// Region index by name; throws std::invalid_argument naming the unknown region.

@@ -44,7 +44,7 @@ TEST(FoldRelax, UnfoldsKeepingTheFixedPointAndTheStillSkin) {
   const int centre = 10 * 21 + 10;
   std::vector<char> fixed(x.rows(), 0);
   fixed[centre] = 1;
-  const FoldReport rep = fold.relax(x, fold.folded(x), fixed, 10, 3);
+  const FoldReport rep = fold.relax(x, fold.folded(x), fixed, fold.still(x), 10, 3);
   EXPECT_GT(rep.found, 0);
   EXPECT_EQ(rep.left, 0);
   EXPECT_EQ(rep.left, static_cast<int>(fold.folded(x).size()));
@@ -81,15 +81,23 @@ TEST(FoldRelax, ASeparatePieceWithNothingFixedDoesNotDrift) {
   const MatX3 before = x;
   std::vector<char> fixed(x.rows(), 0);
   fixed[10 * 21 + 10] = 1;
-  const FoldReport rep = fold.relax(x, fold.folded(x), fixed, 10, 3);
-  EXPECT_GT(rep.found, 0);
-  ASSERT_TRUE(x.allFinite());
-  const double reach = (before - m.rest).rowwise().norm().maxCoeff();
-  for (int v = 0; v < x.rows(); ++v)
-    EXPECT_LE((x.row(v) - m.rest.row(v)).norm(), reach * (1 + 1e-12)) << v;
-  // The piece's far corner, away from the fold, stays near where the frame put it.
-  const int far = off + 35;
-  EXPECT_LT((x.row(far) - before.row(far)).norm(), 0.5) << x.row(far) << " / " << before.row(far);
+  // Both ways relaxation runs: keeping still skin, and freeing it with no stall limit (where
+  // the widest patches make the pull toward the current displacement smallest).
+  for (const double free_reach : {0.0, 2.0}) {
+    x = before;
+    const FoldReport rep = free_reach > 0
+                               ? fold.relax(x, fold.folded(x), fixed, fold.still(x), 30, 3, 2.0, 0)
+                               : fold.relax(x, fold.folded(x), fixed, fold.still(x), 10, 3);
+    EXPECT_GT(rep.found, 0);
+    ASSERT_TRUE(x.allFinite());
+    const double reach = (before - m.rest).rowwise().norm().maxCoeff();
+    for (int v = 0; v < x.rows(); ++v)
+      EXPECT_LE((x.row(v) - m.rest.row(v)).norm(), reach * (1 + 1e-12)) << v;
+    // The piece's far corner, away from the fold, stays near where the frame put it.
+    const int far = off + 35;
+    EXPECT_LT((x.row(far) - before.row(far)).norm(), 0.5)
+        << free_reach << ": " << x.row(far) << " / " << before.row(far);
+  }
 }
 
 TEST(FoldRelax, FreedStillSkinNearTheFoldsUnfoldsAPointDrivenPastIt) {
@@ -104,10 +112,10 @@ TEST(FoldRelax, FreedStillSkinNearTheFoldsUnfoldsAPointDrivenPastIt) {
   MatX3 kept = pulled(m, 4.0, 3.0);
   const MatX3 before = kept;
   const std::vector<int> bad = fold.folded(before);
-  EXPECT_GT(fold.relax(kept, bad, fixed, 10, 3).left, 0);
+  EXPECT_GT(fold.relax(kept, bad, fixed, fold.still(before), 10, 3).left, 0);
 
   MatX3 x = before;
-  const FoldReport rep = fold.relax(x, bad, fixed, 30, 3, 2.0, 0);
+  const FoldReport rep = fold.relax(x, bad, fixed, fold.still(before), 30, 3, 2.0, 0);
   EXPECT_EQ(rep.left, 0);
   EXPECT_EQ(x.row(centre), before.row(centre));
   const double reach = (before - m.rest).rowwise().norm().maxCoeff();
@@ -131,7 +139,8 @@ TEST(FoldRelax, ZeroRoundsOnlyCounts) {
   const FoldRelax fold(topo, m.rest, m.polys);
   MatX3 x = pulled(m, 2.5, 3.0);
   const MatX3 before = x;
-  const FoldReport rep = fold.relax(x, fold.folded(x), std::vector<char>(x.rows(), 0), 0, 3);
+  const FoldReport rep =
+      fold.relax(x, fold.folded(x), std::vector<char>(x.rows(), 0), fold.still(x), 0, 3);
   EXPECT_GT(rep.found, 0);
   EXPECT_EQ(rep.left, rep.found);
   EXPECT_EQ(rep.rounds, 0);

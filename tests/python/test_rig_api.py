@@ -29,8 +29,12 @@ def test_regions_and_settings_round_trip(core):
     s.regions["brows"].k_b = 0.7
     s.muscles.zone_angle = 1.2
     s.dpa.jaw_pivot = (0.0, 0.01, -0.05)
+    s.fold_locality = 0.7
+    s.muscles.region_fade, s.muscles.paired_band = 0.25, 0.5
     d = s.to_dict()
     assert d["regions"]["lips"]["k_s"] == 2.5 and d["regions"]["brows"]["k_b"] == 0.7
+    assert d["fold_locality"] == 0.7
+    assert (d["muscles"]["region_fade"], d["muscles"]["paired_band"]) == (0.25, 0.5)
     back = core.RigSettings.from_dict(d)
     assert back.to_dict() == d
     with pytest.raises(ValueError, match="unknown region 'lip'"):
@@ -39,6 +43,10 @@ def test_regions_and_settings_round_trip(core):
         s.set_region("lips", ks=1)
     with pytest.raises(ValueError, match="rest_scale"):
         core.RigSettings.from_dict({"regions": {"lips": {"rest_scale": 0}}})
+    with pytest.raises(ValueError, match="region_fade"):
+        core.RigSettings.from_dict({"muscles": {"region_fade": float("inf")}})
+    with pytest.raises(ValueError, match="fold_locality"):
+        core.RigSettings.from_dict({"fold_locality": -1.0})
 
 
 def test_evaluate_returns_read_only_views_of_the_rig_buffers(rig, h):
