@@ -217,10 +217,17 @@ std::vector<double> border_fade(const PlacementInput& in,
     if (on_border) border.emplace_back(v, 0.0);
   }
   if (border.empty() || !(fade > 0)) return w;
-  const std::vector<std::pair<int, double>>& inside = border;
   SurfaceDistanceOptions opt;
   opt.max_distance = fade;
-  for (const auto& [v, dist] : surface_distance_sparse(*in.topology, *in.rest, inside, opt)) {
+  // Nor does the fade pass through a region of gain 0: it would step at that region's far edge.
+  bool frozen = false;
+  for (const RegionSettings& r : settings.regions) frozen = frozen || r.muscle_gain == 0;
+  if (frozen) {
+    opt.allowed.assign(static_cast<size_t>(region.size()), 1);
+    for (Eigen::Index v = 0; v < region.size(); ++v)
+      opt.allowed[v] = v == fp_vertex || settings.regions[region[v]].muscle_gain != 0;
+  }
+  for (const auto& [v, dist] : surface_distance_sparse(*in.topology, *in.rest, border, opt)) {
     const auto it = std::lower_bound(reached.begin(), reached.end(), std::make_pair(v, -1.0));
     if (it == reached.end() || it->first != v) continue;
     double& wi = w[static_cast<size_t>(it - reached.begin())];
