@@ -143,7 +143,8 @@ const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
                          {"skin_solve", nullptr, nullptr, &RigSettings::skin_solve},
                          {"fold_rounds", nullptr, &RigSettings::fold_rounds},
                          {"fold_rings", nullptr, &RigSettings::fold_rings},
-                         {"fold_locality", &RigSettings::fold_locality}};
+                         {"fold_locality", &RigSettings::fold_locality},
+                         {"fold_saturation_steps", nullptr, &RigSettings::fold_saturation_steps}};
 
 #define FM_MUSCLE_FIELDS(X) \
   X(zone_angle)             \
@@ -391,6 +392,10 @@ void bind_rig(py::module_& m) {
                      "rings around folded polygons smoothed in the first relaxation round")
       .def_readwrite("fold_locality", &RigSettings::fold_locality,
                      "past this fraction of a FAP's range, relaxation may move still skin")
+      .def_readwrite("fold_saturation_steps", &RigSettings::fold_saturation_steps,
+                     "past fold_locality, FAPs that still fold the skin are scaled back to the\n"
+                     "largest fraction that folds nothing, found in this many bisection steps\n"
+                     "(0: off)")
       .def("to_dict", &settings_to_dict)
       .def_static("from_dict", &settings_from_dict, "d"_a)
       .def("validate", &RigSettings::validate);
@@ -481,15 +486,16 @@ void bind_rig(py::module_& m) {
           "list of dicts fap, v1, v2, phi, rs, rf, k, gain; assign an edited list (same\n"
           "order) to change phi, rs, rf, gain, v1, v2: k is renormalised per FAP")
       .def("set_muscles", &set_muscles, "muscles"_a)
-      .def_property_readonly("last_report",
-                             [](const FaceRig& r) {
-                               const SolveReport rep = r.last_report();
-                               const FoldReport folds = r.last_folds();
-                               return py::dict(
-                                   "iterations"_a = rep.iterations, "energy"_a = rep.energy,
-                                   "folds_found"_a = folds.found, "folds_left"_a = folds.left,
-                                   "fold_rounds"_a = folds.rounds);
-                             })
+      .def_property_readonly(
+          "last_report",
+          [](const FaceRig& r) {
+            const SolveReport rep = r.last_report();
+            const FoldReport folds = r.last_folds();
+            return py::dict("iterations"_a = rep.iterations, "energy"_a = rep.energy,
+                            "folds_found"_a = folds.found, "folds_left"_a = folds.left,
+                            "fold_rounds"_a = folds.rounds, "saturation"_a = folds.saturation,
+                            "saturated_faps"_a = r.last_saturated());
+          })
       .def_property(
           "jaw_pivot",
           [](const FaceRig& r) {

@@ -287,6 +287,7 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
     any = any || f[i] != 0.0;
   }
   if (solver_dirty_) build_solver();
+  saturated_.fill(0);
 
   if (!any) {  // the neutral face, exactly
     x_ = rest_;
@@ -298,6 +299,41 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
     return;
   }
 
+  const bool unlocked = beyond_locality(f);
+  pose_skin(f, unlocked, false);
+  if (unlocked && fold_report_.left > 0 && settings_.fold_rounds > 0 &&
+      settings_.fold_saturation_steps > 0)
+    saturate(f);
+  const Mat3 head = head_.rotation(f[47], f[48], f[49]);
+  head_.apply_skin(head, skin_out_);
+
+  const RigidMotion jaw = jaw_.motion(f[2], f[13], f[14]);
+  for (size_t i = 0; i < parts_.size(); ++i) {
+    MatX3& out = part_out_[i];
+    const RigPart& part = parts_[i];
+    out = part.rest;
+    const std::string& name = part.name;
+    if (name == "eyeball_l" || name == "eyeball_r") {
+      const int s = name == "eyeball_l" ? 0 : 1;
+      const double dilate = f[28 + s];
+      if (dilate != 0.0)
+        dilate_pupil(ball_[s], ball_[s].pupil_radius + 0.5 * dilate * marks_.unit(Fapu::IRISD),
+                     part.rest, out);
+      const RigidMotion m = eye_[s].ball_motion(f[22 + s], f[24 + s], f[26 + s]);
+      if (!m.identity())
+        for (int r = 0; r < out.rows(); ++r)
+          out.row(r) = m.apply(out.row(r).transpose()).transpose();
+    } else if (name == "teeth_lower" || name == "tongue") {
+      if (!jaw.identity())
+        for (int r = 0; r < out.rows(); ++r)
+          out.row(r) = jaw.apply(out.row(r).transpose()).transpose();
+      if (name == "tongue") tongue_.apply(f, part.rest, out);
+    }
+    head_.apply_part(head, out);
+  }
+}
+
+void FaceRig::pose_skin(const double* f, bool unlocked, bool cold) {
   base_ = rest_;
   const RigidMotion jaw = jaw_.motion(f[2], f[13], f[14]);
   jaw_.apply(rest_, jaw, base_);
@@ -348,7 +384,7 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
       step = std::max(step, std::abs(t[i] - tp[i]));
       motion = std::max(motion, std::abs(tp[i] - r0[i]));
     }
-    if (step <= 0.25 * motion)
+    if (!cold && step <= 0.25 * motion)
       x_ += target_ - prev_target_;
     else
       x_ = target_;
@@ -359,36 +395,42 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
     report_ = SolveReport{};
   }
   skin_out_ = x_;
-  relax_folds(f);
-  const Mat3 head = head_.rotation(f[47], f[48], f[49]);
-  head_.apply_skin(head, skin_out_);
-
-  for (size_t i = 0; i < parts_.size(); ++i) {
-    MatX3& out = part_out_[i];
-    const RigPart& part = parts_[i];
-    out = part.rest;
-    const std::string& name = part.name;
-    if (name == "eyeball_l" || name == "eyeball_r") {
-      const int s = name == "eyeball_l" ? 0 : 1;
-      const double dilate = f[28 + s];
-      if (dilate != 0.0)
-        dilate_pupil(ball_[s], ball_[s].pupil_radius + 0.5 * dilate * marks_.unit(Fapu::IRISD),
-                     part.rest, out);
-      const RigidMotion m = eye_[s].ball_motion(f[22 + s], f[24 + s], f[26 + s]);
-      if (!m.identity())
-        for (int r = 0; r < out.rows(); ++r)
-          out.row(r) = m.apply(out.row(r).transpose()).transpose();
-    } else if (name == "teeth_lower" || name == "tongue") {
-      if (!jaw.identity())
-        for (int r = 0; r < out.rows(); ++r)
-          out.row(r) = jaw.apply(out.row(r).transpose()).transpose();
-      if (name == "tongue") tongue_.apply(f, part.rest, out);
-    }
-    head_.apply_part(head, out);
-  }
+  relax_folds(f, unlocked);
 }
 
-void FaceRig::relax_folds(const double* f) {
+void FaceRig::saturate(double* f) {
+  // Bisection on one scale of the FAPs past fold_locality, the others kept as they are: a
+  // point driven past what the skin around it can follow (an inner brow squeezed onto the
+  // other one, a cheek sucked in through the teeth) stops where the skin would fold, as a
+  // face's own would. Each trial starts from its targets, so that the scale found depends on
+  // the frame alone, not on the frames before it.
+  for (int i = 0; i < kNumFaps; ++i) saturated_[i] = beyond_locality(i + 1, f);
+  const int found = fold_report_.found;
+  double g[kNumFaps];
+  auto scaled = [&](double s) {
+    for (int i = 0; i < kNumFaps; ++i) g[i] = saturated_[i] ? s * f[i] : f[i];
+  };
+  double lo = 0.0, hi = 1.0;
+  bool fold_free = false, last_ok = false;
+  for (int step = 0; step < settings_.fold_saturation_steps; ++step) {
+    const double mid = 0.5 * (lo + hi);
+    scaled(mid);
+    pose_skin(g, true, true);
+    last_ok = fold_report_.left == 0;
+    (last_ok ? lo : hi) = mid;
+    fold_free = fold_free || last_ok;
+  }
+  // No scale in reach folds nothing: the folds are not the far FAPs' alone, keep the values.
+  const double s = fold_free ? lo : 1.0;
+  scaled(s);
+  if (!last_ok) pose_skin(g, true, true);
+  std::copy(g, g + kNumFaps, f);
+  fold_report_.found = found;
+  fold_report_.saturation = s;
+  if (s == 1.0) saturated_.fill(0);
+}
+
+void FaceRig::relax_folds(const double* f, bool unlocked) {
   std::vector<int> bad = fold_.folded(skin_out_);
   FoldReport none;
   none.found = none.left = static_cast<int>(bad.size());
@@ -404,7 +446,7 @@ void FaceRig::relax_folds(const double* f) {
   still_ = fold_.still(skin_out_);
   fold_report_ = fold_.relax(skin_out_, std::move(bad), fixed_, still_, settings_.fold_rounds,
                              settings_.fold_rings);
-  if (fold_report_.left == 0 || !beyond_locality(f)) return;
+  if (fold_report_.left == 0 || !unlocked) return;
   // Past fold_locality of a FAP's range, skin the frame leaves still may move too: a point
   // driven through a neighbour that must stay (a lower lip raised through the upper one) folds
   // the skin otherwise, and there a surface without folds matters more than locality.
@@ -416,21 +458,41 @@ void FaceRig::relax_folds(const double* f) {
   fold_report_.rounds += wide.rounds;
 }
 
-bool FaceRig::beyond_locality(const double* f) const {
+bool FaceRig::beyond_locality(int fap, const double* f) const {
   // Only FAPs that move skin by a field of their own: muscles, the jaw, the eyelids. (Head,
   // eyeballs and tongue do not fold it; a side without range, like a negative open_jaw, is
   // not a value beyond it.)
-  auto beyond = [&](int fap) {
-    const double v = f[fap - 1];
-    const FapInfo& info = fap_info(fap);
-    const double end = v > 0 ? info.range_max : info.range_min;
-    return v != 0.0 && end != 0.0 && v / end > settings_.fold_locality;
-  };
-  for (const FapField& field : fields_)
-    if (beyond(field.fap)) return true;
-  for (int fap : {3, 14, 15, 19, 20, 21, 22})
-    if (beyond(fap)) return true;
+  const double v = f[fap - 1];
+  const FapInfo& info = fap_info(fap);
+  const double end = v > 0 ? info.range_max : info.range_min;
+  const bool far = v != 0.0 && end != 0.0 && v / end > settings_.fold_locality;
+  if (!far || !active_[fap - 1]) return false;
+  if (fap == 3 || fap == 14 || fap == 15 || (fap >= 19 && fap <= 22)) return true;
+  return is_muscle_fap(fap);
+}
+
+bool FaceRig::beyond_locality(const double* f) const {
+  for (int fap = 1; fap <= kNumFaps; ++fap)
+    if (beyond_locality(fap, f)) return true;
   return false;
+}
+
+SolveReport FaceRig::last_report() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return report_;
+}
+
+FoldReport FaceRig::last_folds() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return fold_report_;
+}
+
+std::vector<int> FaceRig::last_saturated() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<int> out;
+  for (int i = 0; i < kNumFaps; ++i)
+    if (saturated_[i]) out.push_back(i + 1);
+  return out;
 }
 
 void FaceRig::evaluate_track(const FapTrack& track, double* skin_out,

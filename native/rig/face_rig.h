@@ -74,9 +74,12 @@ class FaceRig {
 
   const FapuValues& fapu() const { return marks_.fapu(); }
   const std::map<int, std::string>& unsupported() const { return unsupported_; }
-  SolveReport last_report() const { return report_; }
-  /// Folded polygons of the last frame, before and after fold relaxation (fold_relax.h).
-  FoldReport last_folds() const { return fold_report_; }
+  SolveReport last_report() const;
+  /// Folded polygons of the last frame, before and after fold relaxation (fold_relax.h), and
+  /// its saturation.
+  FoldReport last_folds() const;
+  /// FAPs (numbers) the last frame scaled back by last_folds().saturation.
+  std::vector<int> last_saturated() const;
   const FaceLandmarks& landmarks() const { return marks_; }
   const Eigen::VectorXi& regions() const { return region_; }
 
@@ -96,8 +99,15 @@ class FaceRig {
  private:
   void build_solver();
   void check_faps(const double* faps) const;
-  void relax_folds(const double* faps);
-  /// Whether some FAP of the frame that moves skin is past fold_locality of its range.
+  /// The skin of low-level values f: DPA base, muscle targets, skin solve (warm-started, or
+  /// from the targets when cold), fold relaxation (freeing still skin when `unlocked`).
+  void pose_skin(const double* f, bool unlocked, bool cold);
+  void relax_folds(const double* faps, bool unlocked);
+  /// Scales back the FAPs past fold_locality of a frame still folded (see
+  /// RigSettings::fold_saturation_steps); f holds the values applied on return.
+  void saturate(double* f);
+  /// Whether FAP `fap` moves skin by a field of its own and is past fold_locality of its range.
+  bool beyond_locality(int fap, const double* faps) const;
   bool beyond_locality(const double* faps) const;
   int part_index(const std::string& name) const;
 
@@ -130,9 +140,10 @@ class FaceRig {
   SolveReport report_;
   FoldRelax fold_;
   FoldReport fold_report_;
-  std::array<int, kNumFaps> fap_vertex_;  ///< skin vertex of FAP i+1's feature point, or -1
-  std::vector<char> fixed_, still_;       ///< relaxation scratch
-  std::mutex mutex_;
+  std::array<int, kNumFaps> fap_vertex_;    ///< skin vertex of FAP i+1's feature point, or -1
+  std::vector<char> fixed_, still_;         ///< relaxation scratch
+  std::array<char, kNumFaps> saturated_{};  ///< FAP i+1 was scaled back in the last frame
+  mutable std::mutex mutex_;
 };
 
 }  // namespace fapmuscle

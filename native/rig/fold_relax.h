@@ -13,6 +13,8 @@ struct FoldReport {
   int found = 0;   ///< folded polygons after the muscles and the skin solve
   int left = 0;    ///< folded polygons after relaxation
   int rounds = 0;  ///< relaxation rounds done
+  /// Fraction of their values the frame's saturated FAPs were given (FaceRig; 1: none was).
+  double saturation = 1.0;
 };
 
 /// Muscle fields are designed for the values a face makes; a FAP far beyond them (half the

@@ -62,6 +62,8 @@ void RigSettings::validate() const {
   check(fold_rounds >= 0 && fold_rounds <= 100, "fold_rounds must be in 0..100");
   check(fold_rings >= 0 && fold_rings <= 1000, "fold_rings must be in 0..1000");
   check(fold_locality >= 0, "fold_locality must be >= 0 (a fraction of each FAP's range)");
+  check(fold_saturation_steps >= 0 && fold_saturation_steps <= 30,
+        "fold_saturation_steps must be in 0..30");
   check(free_radius >= 0 && std::isfinite(free_radius), "free_radius must be >= 0");
 }
 

@@ -69,14 +69,19 @@ struct RigSettings {
   /// muscle or DPA drives; farther skin is held at its DPA position. 0: solve every vertex.
   double free_radius = 0.01;
   bool skin_solve = true;  ///< false: muscle + DPA targets as they are, no energy minimisation
-  /// Fold relaxation (fold_relax.h): rounds per frame (0: only count folded polygons) and the
-  /// rings smoothed around folded polygons in the first round.
+  /// Fold relaxation (fold_relax.h): rounds per frame (0: only count folded polygons, neither
+  /// relax nor saturate) and the rings smoothed around folded polygons in the first round.
   int fold_rounds = 10;
   int fold_rings = 3;
   /// Up to this fraction of its range a FAP's frame is relaxed keeping still the skin it leaves
   /// still (locality first); in a frame with a FAP beyond it, folds left are relaxed once more
   /// with that skin free (a surface without folds first). Infinity: locality first always.
   double fold_locality = 0.5;
+  /// Past fold_locality, a frame still folded after relaxation saturates: the FAPs past it are
+  /// scaled back together to the largest fraction of their values that folds nothing, found by
+  /// this many bisection steps (8: within 1/256 of the value). 0: no saturation, the feature
+  /// points land wherever the values send them, folded or not.
+  int fold_saturation_steps = 8;
 
   /// Region index by name; throws std::invalid_argument naming the unknown region.
   static int region_index(const std::string& name);

@@ -57,6 +57,21 @@ def test_open_jaw_moves_the_chin_down_in_file_axes(head):
     assert rep["feature_point_source"]["2.1"] == "file"
 
 
+def test_a_fap_past_what_the_skin_can_follow_saturates_and_says_so(head):
+    d, _ = head
+    r = fapmuscle("pose", d / "head.obj", "--fap", "puff_l_cheek=-900", "--out", d / "puff.obj",
+                  "--json", d / "puff.json")
+    assert r.returncode == 0, r.stderr
+    rep = json.loads((d / "puff.json").read_text())
+    assert rep["saturated_faps"] == [39] and 0 < rep["saturation"] < 1
+    assert rep["folded_polygons"] == 0
+    assert "FAPs 39 saturated at" in r.stdout
+    r = fapmuscle("pose", d / "head.obj", "--fap", "puff_l_cheek=-90", "--out", d / "puff.obj",
+                  "--json", d / "puff.json")
+    rep = json.loads((d / "puff.json").read_text())
+    assert rep["saturated_faps"] == [] and rep["saturation"] == 1
+
+
 def test_bad_input_exits_2_with_a_message(head):
     d, _ = head
     r = fapmuscle("pose", d / "head.obj", "--fap", "99=1", "--out", d / "x.obj")

@@ -29,11 +29,11 @@ def test_regions_and_settings_round_trip(core):
     s.regions["brows"].k_b = 0.7
     s.muscles.zone_angle = 1.2
     s.dpa.jaw_pivot = (0.0, 0.01, -0.05)
-    s.fold_locality = 0.7
+    s.fold_locality, s.fold_saturation_steps = 0.7, 5
     s.muscles.region_fade, s.muscles.paired_band = 0.25, 0.5
     d = s.to_dict()
     assert d["regions"]["lips"]["k_s"] == 2.5 and d["regions"]["brows"]["k_b"] == 0.7
-    assert d["fold_locality"] == 0.7
+    assert (d["fold_locality"], d["fold_saturation_steps"]) == (0.7, 5)
     assert (d["muscles"]["region_fade"], d["muscles"]["paired_band"]) == (0.25, 0.5)
     back = core.RigSettings.from_dict(d)
     assert back.to_dict() == d
@@ -47,6 +47,8 @@ def test_regions_and_settings_round_trip(core):
         core.RigSettings.from_dict({"muscles": {"region_fade": float("inf")}})
     with pytest.raises(ValueError, match="fold_locality"):
         core.RigSettings.from_dict({"fold_locality": -1.0})
+    with pytest.raises(ValueError, match="fold_saturation_steps"):
+        core.RigSettings.from_dict({"fold_saturation_steps": -1})
 
 
 def test_evaluate_returns_read_only_views_of_the_rig_buffers(rig, h):

@@ -180,18 +180,24 @@ def test_no_inverted_polygon_at_half_range(face):
     assert {k: v for k, v in counts.items() if v[1]} == {}
 
 
-def _locked(h):
-    """The same rig, with locality kept at every value (fold_locality past any range)."""
+def _rig_with(h, **settings):
     from fapmuscle.core import _core
 
     s = _core.RigSettings()
-    s.fold_locality = 1e9
+    for k, v in settings.items():
+        setattr(s, k, v)
     return _core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, regions=h.regions,
                          parts=h.parts, settings=s)
 
 
+def _locked(h):
+    """The same rig, with locality kept at every value (fold_locality past any range)."""
+    return _rig_with(h, fold_locality=1e9, fold_saturation_steps=0)
+
+
 def test_past_half_range_relaxation_frees_still_skin_to_unfold(face):
-    h, rig = face
+    h, _ = face
+    rig = _rig_with(h, fold_saturation_steps=0)  # relaxation alone
     ends = fold_counts(h, rig, 1.0).values()
     found, left = sum(c[0] for c in ends), sum(c[1] for c in ends)
     locked = _locked(h)
@@ -203,6 +209,68 @@ def test_past_half_range_relaxation_frees_still_skin_to_unfold(face):
                 kept += locked.last_report["folds_left"]
     assert left <= 0.12 * found, (found, left)
     assert left <= 0.5 * kept, (kept, left)
+
+
+def test_no_inverted_polygon_at_the_range_ends(face):
+    """Past half the range, FAPs that would still fold the skin saturate: each point moves the
+    commanded way, by the reported fraction of the command, and no polygon folds."""
+    h, rig = face
+    counts = fold_counts(h, rig, 1.0)
+    assert {k: v for k, v in counts.items() if v[1]} == {}
+    saturated = 0
+    for (fap, value), (found, _) in counts.items():
+        rig.evaluate(one(fap, value))
+        rep = rig.last_report
+        if rep["saturation"] == 1.0:
+            assert rep["saturated_faps"] == [], (fap, value)
+            continue
+        saturated += 1
+        assert rep["saturated_faps"] == [fap] and found > 0, (fap, value)
+        assert 0.3 <= rep["saturation"] < 1.0, (fap, value, rep["saturation"])
+        obj, vi = point_of(h, TABLE[fap - 1]["fdp"])
+        if fap in LIDS or obj != "skin":
+            continue
+        moved = rig.evaluate(one(fap, value))[obj][vi] - rest_of(h, obj)[vi]
+        want = rep["saturation"] * commanded(rig, fap, value)
+        assert np.linalg.norm(moved - want) <= 0.02 * np.linalg.norm(want), (fap, value)
+    assert saturated >= 10  # the fields do fold there: saturation had work to do
+
+
+def test_saturation_is_the_largest_scale_that_folds_nothing(face):
+    """The scale found folds nothing and a bisection step above it folds (relaxing as the rig
+    does past half the range, without saturation)."""
+    h, rig = face
+    free = _rig_with(h, fold_locality=0.0, fold_saturation_steps=0)
+    step = 2.0 ** -8
+    checked = 0
+    for row in TABLE[2:]:
+        fap = row["number"]
+        for end in row["range"]:
+            if not end:
+                continue
+            rig.evaluate(one(fap, end))
+            s = rig.last_report["saturation"]
+            if s == 1.0:
+                continue
+            for trial in (s, s + step):  # each from the neutral face, as the rig's trials
+                free.evaluate(np.zeros(68))
+                free.evaluate(one(fap, trial * end))
+                if trial == s:
+                    assert free.last_report["folds_left"] == 0, (fap, end, s)
+            assert free.last_report["folds_left"] > 0, (fap, end, s)
+            checked += 1
+    assert checked >= 10
+
+
+def test_saturated_frame_does_not_depend_on_the_frame_before(face):
+    h, rig = face
+    f = one(39, TABLE[38]["range"][0])
+    rig.evaluate(one(39, 0.9 * TABLE[38]["range"][0]))
+    after_near = rig.evaluate(f)["skin"].copy()
+    rig.evaluate(one(5, TABLE[4]["range"][1]))
+    after_far = rig.evaluate(f)["skin"]
+    assert rig.last_report["saturation"] < 1.0
+    assert np.array_equal(after_near, after_far)
 
 
 def test_freed_skin_stays_near_the_folds_the_head_stays_put(face):

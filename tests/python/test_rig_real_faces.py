@@ -119,3 +119,25 @@ def test_candide3_rigs_despite_its_mixed_winding_and_its_points_land(candide3):
                     assert set(inverted_polygons(verts, out, polys)) <= thin, (fap, value)
                 checked += 1
     assert checked > 60
+
+
+@pytest.mark.parametrize("face", ["mediapipe", "candide3"])
+def test_no_inverted_polygon_at_the_range_ends(face, request):
+    """At both ends of every range the real faces fold nowhere: relaxation unfolds, and what
+    it cannot unfold saturates (the point stops short of the command, by the reported scale)."""
+    verts, polys, points, rig = request.getfixturevalue(face)
+    thin = slivers(verts, polys)
+    saturated = 0
+    for row in TABLE[2:]:
+        fap = row["number"]
+        if fap in rig.unsupported_faps:
+            continue
+        for end in row["range"]:
+            if end == 0:
+                continue
+            out = rig.evaluate(one(fap, end))["skin"]
+            rep = rig.last_report
+            assert rep["folds_left"] == 0, (fap, end)
+            assert set(inverted_polygons(verts, out, polys)) <= thin, (fap, end)
+            saturated += rep["saturation"] < 1.0
+    assert saturated > 0

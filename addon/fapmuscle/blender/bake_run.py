@@ -99,6 +99,7 @@ class Bake:
 
         rig.evaluate(np.zeros(68))
         folded = []  # frames that keep folded polygons after the rig's fold relaxation
+        saturated = []  # frames whose FAPs stopped short where more would fold the skin
         for a in range(0, n, chunk):
             b = min(n, a + chunk)
             ph.start("solve")
@@ -106,6 +107,8 @@ class Bake:
                 pos = rig.evaluate(values[f], viseme[f], expression[f])
                 if rig.last_report["folds_left"]:
                     folded.append(int(frames[f]))
+                if rig.last_report["saturated_faps"]:
+                    saturated.append(int(frames[f]))
                 if basis:
                     exact[f - a] = pos["skin"]
                 else:
@@ -136,7 +139,7 @@ class Bake:
             mode=s["mode"], frames=frames, fps=bake_source.scene_fps(self.scene), skin=skin,
             parts=part_keys, diag=diag, stats=stats, frame_max=frame_max,
             tolerance=s["tolerance"], unsupported=_unsupported(rig, values, src["mask"]),
-            folded_frames=folded,
+            folded_frames=folded, saturated_frames=saturated,
             compute_seconds=time.perf_counter() - t0, phases=ph)
         yield 1.0
 
@@ -176,6 +179,7 @@ def finish(obj, result, t0):
         tolerance=result.tolerance,
         unsupported_faps={str(k): v for k, v in sorted(result.unsupported.items())},
         folded_frames=list(result.folded_frames),
+        saturated_frames=list(result.saturated_frames),
         parts={name: dict(object=ob.name, shape_keys=len(ks.names),
                           max_error=pst["max_error"] / d, bound_met=pst["bound_met"],
                           rigid_residual=pst.get("rigid_residual", 0.0) / d)
@@ -205,4 +209,7 @@ def summary(rep):
     if rep.get("folded_frames"):
         s += (f"; {len(rep['folded_frames'])} frames keep folded polygons (first: frame "
               f"{rep['folded_frames'][0]}; FAP values beyond what the face can make)")
+    if rep.get("saturated_frames"):
+        s += (f"; {len(rep['saturated_frames'])} frames saturated (first: frame "
+              f"{rep['saturated_frames'][0]}; FAPs stopped short where more would fold the skin)")
     return s

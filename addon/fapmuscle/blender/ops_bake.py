@@ -67,7 +67,8 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
 
     def _finish(self, context):
         rep = bake_run.finish(self._obj, self._bake.result, self._t0)
-        self.report({"WARNING"} if rep["folded_frames"] else {"INFO"}, bake_run.summary(rep))
+        warn = rep["folded_frames"] or rep["saturated_frames"]
+        self.report({"WARNING"} if warn else {"INFO"}, bake_run.summary(rep))
         return {"FINISHED"}
 
     def execute(self, context):

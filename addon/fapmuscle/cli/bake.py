@@ -5,7 +5,9 @@ FACE_OR_RIG is a rigged .blend (from `fapmuscle rig`) or a raw face (.obj, .ply,
 range are set to the track's. Mode "basis": one shape key per FAP used; "exact": an SVD basis of
 the per-frame solve to --tolerance. The JSON report gives frames, fps, shape_keys, fcurves,
 seconds, max_error and mean_error (relative to the head's bounding-box diagonal) and
-unsupported_faps, and folded_frames (frames that keep folded polygons after fold relaxation)."""
+unsupported_faps, folded_frames (frames that keep folded polygons after fold relaxation) and
+saturated_frames (frames where FAPs past half their range stopped short, as more would fold the
+skin)."""
 
 from pathlib import Path
 

@@ -163,6 +163,8 @@ def run(args):
         "energy": rig.last_report["energy"],
         "folded_polygons": rig.last_report["folds_left"],
         "folded_polygons_relaxed": rig.last_report["folds_found"] - rig.last_report["folds_left"],
+        "saturation": rig.last_report["saturation"],
+        "saturated_faps": rig.last_report["saturated_faps"],
         "evaluate_ms": statistics.median(times),
         "repeat": args.repeat,
         "unsupported_faps": unsupported,
@@ -171,6 +173,9 @@ def run(args):
         Path(args.json).write_text(json.dumps(report, indent=1))
     print(f"posed {args.face} -> {args.out}: {report['vertices']} vertices, "
           f"{report['iterations']} solver iterations, {report['evaluate_ms']:.2f} ms per frame")
+    if report["saturated_faps"]:
+        print(f"  FAPs {', '.join(map(str, report['saturated_faps']))} saturated at "
+              f"{report['saturation']:.3f} of their values: more would fold the skin")
     for k, why in unsupported.items():
         print(f"  FAP {k} not shown: {why}")
     return 0
