@@ -98,7 +98,9 @@ def test_lower_lip_faps_do_not_move_the_upper_lip_points(face):
             assert worst < 0.02 * np.linalg.norm(commanded(rig, fap, value)), (fap, value)
 
 
-def test_mirrored_faps_give_mirrored_faces(face):
+@pytest.mark.parametrize("fraction", [0.5, 1.0], ids=["half-range", "range-end"])
+def test_mirrored_faps_give_mirrored_faces(face, fraction):
+    """At the range ends too, where saturation scales the values back."""
     h, rig = face
     rest = h.skin_vertices
     idx, dist = mirror_map(rest)
@@ -107,7 +109,7 @@ def test_mirrored_faps_give_mirrored_faces(face):
         fap, other = row["number"], row["mirror"]
         if not other or other < fap or fap in rig.unsupported_faps:
             continue
-        value = half_range_values(fap)[0]
+        value = 2 * fraction * half_range_values(fap)[0]
         a = rig.evaluate(one(fap, value))["skin"].copy()
         b = rig.evaluate(one(other, value))["skin"].copy()
         b = b[idx]
