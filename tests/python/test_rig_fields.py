@@ -72,6 +72,36 @@ def test_region_gain_zero_keeps_the_fade_out_too():
     assert np.array_equal(out[cheeks], rest[cheeks])
 
 
+def test_the_fade_does_not_pass_through_a_region_of_gain_zero():
+    """The cheeks' edge ring relabelled as a region of gain 0: cheek skin behind it stays exactly
+    still under a lowered brow; with the ring's gain 1 the fade reaches through it."""
+    from fapmuscle.core import _core
+
+    h = head(10000)
+    rest = h.skin_vertices
+    regions = np.array(h.regions)
+    cheek, neck = h.region_names.index("cheeks"), h.region_names.index("neck")
+    is_cheek = regions == cheek
+    ring = np.zeros(len(rest), bool)
+    for p in h.skin_polygons:
+        if is_cheek[p].any() and not is_cheek[p].all():
+            ring[p] = True
+    ring &= is_cheek
+    behind = is_cheek & ~ring
+    regions[ring] = neck
+    moved = {}
+    for gain in (0.0, 1.0):
+        s = _core.RigSettings()
+        s.skin_solve, s.fold_rounds = False, 0  # the muscles' own targets
+        s.set_region("neck", muscle_gain=gain)
+        rig = _core.FaceRig(rest, h.skin_polygons, h.feature_points, regions=regions,
+                            parts=h.parts, settings=s)
+        out = rig.evaluate(one(35, 0.1 * TABLE[34]["range"][0]))["skin"]
+        moved[gain] = np.linalg.norm(out - rest, axis=1)[behind]
+    assert moved[0.0].max() == 0
+    assert moved[1.0].max() > 0
+
+
 def test_a_step_at_a_region_border_would_fold_the_dense_head(dense):
     """The fade is what keeps the dense head unfolded: with region_fade 0 the lowered brow folds
     the skin below it (so the first test above can fail)."""
