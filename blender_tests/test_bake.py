@@ -366,14 +366,15 @@ def test_frames_that_keep_folds_or_saturate_are_reported():
     values = np.zeros((4, 68))
     values[1, 2] = 300  # open_jaw: clean
     values[2, 36] = 405  # squeeze_l_eyebrow at 45%: locality first, a few polygons stay folded
-    values[3, 4] = 1860  # raise_b_midlip at its range end: the lower lip through the upper
-    values[3, 3] = 600  # lower_t_midlip at its end: the upper lip down through it; both stop
+    values[3, 4] = 1860  # raise_b_midlip at its range end: the lower lip through the upper;
+    values[3, 3] = 600  # lower_t_midlip at its end: the upper lip down through it. Each stops
+    # at its own limit, which does not keep the two from folding the lips together.
     fap_import.import_track(obj, _core.FapTrack(25.0, values), bpy.context.scene)
     rep = bake_run.bake(obj, bpy.context.scene, mode="exact")
-    assert rep["folded_frames"] == [3], rep["folded_frames"]
+    assert rep["folded_frames"] == [3, 4], rep["folded_frames"]
     assert rep["saturated_frames"] == [4], rep["saturated_frames"]
     text = bake_run.summary(rep)
-    assert "1 frames keep folded polygons (first: frame 3" in text
+    assert "2 frames keep folded polygons (first: frame 3" in text
     assert "1 frames saturated (first: frame 4" in text
 
 

@@ -137,7 +137,10 @@ void BM_RigFrame(benchmark::State& state) {
   const double p = 0.01 * static_cast<double>(state.range(2));
   const auto a = all_faps(p), b = all_faps(0.9 * p);
   const double viseme[3] = {4, 9, 40}, expression[4] = {2, 40, 0, 0};  // blend of two, joy
-  rig.evaluate(b.data(), viseme, expression);  // the jump from neutral, not timed
+  // Not timed: the jump from neutral, and the limits of FAPs past half their range, found
+  // once per rig (face_rig.h, fold_limit).
+  rig.evaluate(a.data(), viseme, expression);
+  rig.evaluate(b.data(), viseme, expression);
   long frame = 0, iterations = 0, folds = 0;
   for (auto _ : state) {
     rig.evaluate((frame++ % 2 ? b : a).data(), viseme, expression);

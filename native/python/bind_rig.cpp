@@ -393,9 +393,8 @@ void bind_rig(py::module_& m) {
       .def_readwrite("fold_locality", &RigSettings::fold_locality,
                      "past this fraction of a FAP's range, relaxation may move still skin")
       .def_readwrite("fold_saturation_steps", &RigSettings::fold_saturation_steps,
-                     "past fold_locality, FAPs that still fold the skin are scaled back to the\n"
-                     "largest fraction that folds nothing, found in this many bisection steps\n"
-                     "(0: off)")
+                     "past fold_locality, a FAP saturates at the largest value that alone folds\n"
+                     "nothing, found once per rig in this many bisection steps (0: off)")
       .def("to_dict", &settings_to_dict)
       .def_static("from_dict", &settings_from_dict, "d"_a)
       .def("validate", &RigSettings::validate);
@@ -486,6 +485,21 @@ void bind_rig(py::module_& m) {
           "list of dicts fap, v1, v2, phi, rs, rf, k, gain; assign an edited list (same\n"
           "order) to change phi, rs, rf, gain, v1, v2: k is renormalised per FAP")
       .def("set_muscles", &set_muscles, "muscles"_a)
+      .def(
+          "fold_limit",
+          [](FaceRig& r, int fap, bool positive) -> py::object {
+            double v;
+            {
+              py::gil_scoped_release release;
+              v = r.fold_limit(fap, positive);
+            }
+            if (std::isinf(v)) return py::none();
+            return py::float_(positive ? v : -v);
+          },
+          "fap"_a, "positive"_a = true,
+          "the value (FAPU) past which this FAP alone would fold the skin and so saturates,\n"
+          "on the positive or negative side of its range; None if it does not (found on\n"
+          "first use: a few solves)")
       .def_property_readonly(
           "last_report",
           [](const FaceRig& r) {

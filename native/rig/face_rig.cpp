@@ -19,6 +19,9 @@ constexpr int kUnlockedRounds = 30;
 // There, still skin within this many times the frame's largest displacement of the folds may
 // move: what a point driven that far pushes along. Farther skin holds the head in place.
 constexpr double kFreeReach = 2.0;
+// A FAP whose limit without folds is under fold_locality eases down to it over this fraction of
+// its range past fold_locality.
+constexpr double kSaturationRamp = 0.1;
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("FaceRig: " + what); }
 
@@ -228,6 +231,7 @@ int FaceRig::part_index(const std::string& name) const {
 
 void FaceRig::build_solver() {
   solver_dirty_ = false;
+  for (auto& sides : fold_limit_) sides = {kUnknownLimit, kUnknownLimit};
   coupling_.build(fields_);
   if (!settings_.skin_solve) {
     solver_.reset();
@@ -300,10 +304,12 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
   }
 
   const bool unlocked = beyond_locality(f);
-  pose_skin(f, unlocked, false);
-  if (unlocked && fold_report_.left > 0 && settings_.fold_rounds > 0 &&
-      settings_.fold_saturation_steps > 0)
-    saturate(f);
+  saturate(f);
+  const double saturation = fold_report_.saturation;
+  // A saturated frame starts from its targets, as its FAPs' limits were found: it folds
+  // nothing whatever the frames before it.
+  pose_skin(f, unlocked, saturation < 1.0);
+  fold_report_.saturation = saturation;
   const Mat3 head = head_.rotation(f[47], f[48], f[49]);
   head_.apply_skin(head, skin_out_);
 
@@ -398,36 +404,76 @@ void FaceRig::pose_skin(const double* f, bool unlocked, bool cold) {
   relax_folds(f, unlocked);
 }
 
-void FaceRig::saturate(double* f) {
-  // Bisection on one scale of the FAPs past fold_locality, the others kept as they are: a
-  // point driven past what the skin around it can follow (an inner brow squeezed onto the
-  // other one, a cheek sucked in through the teeth) stops where the skin would fold, as a
-  // face's own would. Each trial starts from its targets, so that the scale found depends on
-  // the frame alone, not on the frames before it.
-  for (int i = 0; i < kNumFaps; ++i) saturated_[i] = beyond_locality(i + 1, f);
-  const int found = fold_report_.found;
-  double g[kNumFaps];
-  auto scaled = [&](double s) {
-    for (int i = 0; i < kNumFaps; ++i) g[i] = saturated_[i] ? s * f[i] : f[i];
-  };
-  double lo = 0.0, hi = 1.0;
-  bool fold_free = false, last_ok = false;
-  for (int step = 0; step < settings_.fold_saturation_steps; ++step) {
-    const double mid = 0.5 * (lo + hi);
-    scaled(mid);
+double FaceRig::limit_fraction(int fap, int side) {
+  double& limit = fold_limit_[fap - 1][side];
+  if (!std::isnan(limit)) return limit;
+  // The FAP alone, relaxed as past fold_locality, each trial from its targets: the largest
+  // fraction of the range end that folds nothing, by bisection (the fold test is not monotone
+  // in the value; the fraction found folds nothing, which is what the clamp needs).
+  const FapInfo& info = fap_info(fap);
+  const double end = side == 0 ? info.range_max : info.range_min;
+  PoseState& kept = kept_pose_;
+  kept.skin = skin_out_, kept.x = x_, kept.prev_target = prev_target_;
+  kept.report = report_, kept.folds = fold_report_;
+  double g[kNumFaps] = {};
+  auto folds_nothing = [&](double fraction) {
+    g[fap - 1] = fraction * end;
     pose_skin(g, true, true);
-    last_ok = fold_report_.left == 0;
-    (last_ok ? lo : hi) = mid;
-    fold_free = fold_free || last_ok;
+    return fold_report_.left == 0;
+  };
+  limit = 1.0;
+  if (!folds_nothing(1.0)) {
+    double lo = 0.0, hi = 1.0;
+    for (int step = 0; step < settings_.fold_saturation_steps; ++step) {
+      const double mid = 0.5 * (lo + hi);
+      (folds_nothing(mid) ? lo : hi) = mid;
+    }
+    limit = lo > 0 ? lo : 1.0;  // folded at every fraction: saturating would not help
   }
-  // No scale in reach folds nothing: the folds are not the far FAPs' alone, keep the values.
-  const double s = fold_free ? lo : 1.0;
-  scaled(s);
-  if (!last_ok) pose_skin(g, true, true);
-  std::copy(g, g + kNumFaps, f);
-  fold_report_.found = found;
-  fold_report_.saturation = s;
-  if (s == 1.0) saturated_.fill(0);
+  skin_out_ = kept.skin, x_ = kept.x, prev_target_ = kept.prev_target;
+  report_ = kept.report, fold_report_ = kept.folds;
+  return limit;
+}
+
+double FaceRig::fold_limit(int fap, bool positive) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (fap < 3 || fap > kNumFaps) fail("fold_limit: FAP " + std::to_string(fap) + " is not 3..68");
+  if (solver_dirty_) build_solver();
+  double f[kNumFaps] = {};
+  const FapInfo& info = fap_info(fap);
+  const double end = positive ? info.range_max : info.range_min;
+  f[fap - 1] = end;
+  if (end == 0 || !beyond_locality(fap, f) || settings_.fold_rounds == 0 ||
+      settings_.fold_saturation_steps == 0)
+    return std::numeric_limits<double>::infinity();
+  const double limit = limit_fraction(fap, positive ? 0 : 1);
+  return limit >= 1.0 ? std::numeric_limits<double>::infinity() : limit * std::abs(end);
+}
+
+void FaceRig::saturate(double* f) {
+  // A point driven past what the skin around it can follow (an inner brow squeezed onto the
+  // other one, a cheek sucked in through the teeth) stops where the skin would fold, as a
+  // face's own would: each FAP past fold_locality is clamped to the largest value that, alone,
+  // folds nothing. Where that value is under fold_locality (where the standard's landing is
+  // tested), the FAP eases down to it over kSaturationRamp of its range, without a jump.
+  const bool on = settings_.fold_rounds > 0 && settings_.fold_saturation_steps > 0;
+  double applied = 1.0;
+  for (int fap = 1; fap <= kNumFaps; ++fap) {
+    if (!on || !beyond_locality(fap, f)) continue;
+    double& v = f[fap - 1];
+    const FapInfo& info = fap_info(fap);
+    const double end = std::abs(v > 0 ? info.range_max : info.range_min);
+    const double limit = limit_fraction(fap, v > 0 ? 0 : 1);
+    if (limit >= 1.0) continue;
+    const double a = std::abs(v) / end, floor = settings_.fold_locality;
+    const double r = smoothstep(floor, floor + kSaturationRamp, a);
+    const double e = (1 - r) * std::min(a, std::max(limit, floor)) + r * std::min(a, limit);
+    if (e >= a) continue;
+    saturated_[fap - 1] = 1;
+    applied = std::min(applied, e / a);
+    v *= e / a;
+  }
+  fold_report_.saturation = applied;
 }
 
 void FaceRig::relax_folds(const double* f, bool unlocked) {
@@ -577,6 +623,7 @@ void FaceRig::set_eye_center(const std::string& part, const Vec3& centre) {
   if (s < 0) fail("eye centre: part '" + part + "' is neither eyeball_l nor eyeball_r");
   if (eye_[s].radius() <= 0) fail("this rig has no " + part + " part to move the centre of");
   eye_[s].set_centre(centre);
+  for (auto& sides : fold_limit_) sides = {kUnknownLimit, kUnknownLimit};  // the lids' limits
 }
 
 }  // namespace fapmuscle

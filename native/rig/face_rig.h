@@ -9,6 +9,7 @@
 // and serialised per rig by a mutex, so several rigs may be evaluated from several threads at once.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -78,8 +79,12 @@ class FaceRig {
   /// Folded polygons of the last frame, before and after fold relaxation (fold_relax.h), and
   /// its saturation.
   FoldReport last_folds() const;
-  /// FAPs (numbers) the last frame scaled back by last_folds().saturation.
+  /// FAPs (numbers) the last frame scaled back; last_folds().saturation is the smallest
+  /// fraction of its value one of them kept.
   std::vector<int> last_saturated() const;
+  /// The value (FAPU, magnitude) past which FAP `fap` saturates on the positive or negative side
+  /// of its range, infinity if it does not; found on first use (one FAP alone, by bisection).
+  double fold_limit(int fap, bool positive);
   const FaceLandmarks& landmarks() const { return marks_; }
   const Eigen::VectorXi& regions() const { return region_; }
 
@@ -103,9 +108,12 @@ class FaceRig {
   /// from the targets when cold), fold relaxation (freeing still skin when `unlocked`).
   void pose_skin(const double* f, bool unlocked, bool cold);
   void relax_folds(const double* faps, bool unlocked);
-  /// Scales back the FAPs past fold_locality of a frame still folded (see
-  /// RigSettings::fold_saturation_steps); f holds the values applied on return.
+  /// Clamps each FAP past fold_locality to its limit (RigSettings::fold_saturation_steps);
+  /// f holds the values applied on return, fold_report_.saturation the smallest fraction kept.
   void saturate(double* f);
+  /// The largest fraction of FAP `fap`'s range end on `side` (0 positive, 1 negative) that,
+  /// alone, folds nothing (1: the end itself), found once per rig and kept.
+  double limit_fraction(int fap, int side);
   /// Whether FAP `fap` moves skin by a field of its own and is past fold_locality of its range.
   bool beyond_locality(int fap, const double* faps) const;
   bool beyond_locality(const double* faps) const;
@@ -143,6 +151,14 @@ class FaceRig {
   std::array<int, kNumFaps> fap_vertex_;    ///< skin vertex of FAP i+1's feature point, or -1
   std::vector<char> fixed_, still_;         ///< relaxation scratch
   std::array<char, kNumFaps> saturated_{};  ///< FAP i+1 was scaled back in the last frame
+  struct PoseState {
+    MatX3 skin, x, prev_target;
+    SolveReport report;
+    FoldReport folds;
+  };
+  PoseState kept_pose_;  ///< the frame before a limit's trials
+  static constexpr double kUnknownLimit = std::numeric_limits<double>::quiet_NaN();
+  std::array<std::array<double, 2>, kNumFaps> fold_limit_;  ///< limit_fraction, NaN: not yet
   mutable std::mutex mutex_;
 };
 

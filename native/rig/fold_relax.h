@@ -13,7 +13,7 @@ struct FoldReport {
   int found = 0;   ///< folded polygons after the muscles and the skin solve
   int left = 0;    ///< folded polygons after relaxation
   int rounds = 0;  ///< relaxation rounds done
-  /// Fraction of their values the frame's saturated FAPs were given (FaceRig; 1: none was).
+  /// Smallest fraction of its value a saturated FAP of the frame kept (FaceRig; 1: none).
   double saturation = 1.0;
 };
 

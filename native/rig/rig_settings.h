@@ -77,10 +77,10 @@ struct RigSettings {
   /// still (locality first); in a frame with a FAP beyond it, folds left are relaxed once more
   /// with that skin free (a surface without folds first). Infinity: locality first always.
   double fold_locality = 0.5;
-  /// Past fold_locality, a frame still folded after relaxation saturates: the FAPs past it are
-  /// scaled back together to the largest fraction of their values that folds nothing, found by
-  /// this many bisection steps (8: within 1/256 of the value). 0: no saturation, the feature
-  /// points land wherever the values send them, folded or not.
+  /// Past fold_locality, a FAP saturates at its limit: the largest value that, alone and relaxed
+  /// as past fold_locality, folds nothing, found once per rig and side by this many bisection
+  /// steps (8: within 1/256 of the range end). 0: no saturation, the feature points land
+  /// wherever the values send them, folded or not.
   int fold_saturation_steps = 8;
 
   /// Region index by name; throws std::invalid_argument naming the unknown region.

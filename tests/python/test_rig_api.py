@@ -232,3 +232,18 @@ def test_eye_center_override_moves_the_turning_point(core, h):
                        np.linalg.norm(ball_rest - moved, axis=1), atol=1e-9)
     with pytest.raises(ValueError, match="eyeball_x"):
         rig.set_eye_center("eyeball_x", (0, 0, 0))
+
+
+def test_fold_limit_is_a_value_inside_the_range_or_none(core, rig, h):
+    limit = rig.fold_limit(39, positive=False)  # puff_l_cheek sucked in: folds before -900
+    assert limit is not None and -900 < limit < 0
+    assert rig.fold_limit(39, positive=False) == limit  # found once, kept
+    assert rig.fold_limit(48, positive=True) is None  # head pitch folds no skin
+    assert rig.fold_limit(3, positive=False) is None  # open_jaw has no negative side
+    s = core.RigSettings()
+    s.fold_saturation_steps = 0
+    off = core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, regions=h.regions,
+                       parts=h.parts, settings=s)
+    assert off.fold_limit(39, positive=False) is None
+    with pytest.raises(ValueError, match="FAP 1 is not 3..68"):
+        rig.fold_limit(1)

@@ -109,13 +109,14 @@ def test_mirrored_faps_give_mirrored_faces(face, fraction):
         fap, other = row["number"], row["mirror"]
         if not other or other < fap or fap in rig.unsupported_faps:
             continue
-        value = 2 * fraction * half_range_values(fap)[0]
-        a = rig.evaluate(one(fap, value))["skin"].copy()
-        b = rig.evaluate(one(other, value))["skin"].copy()
-        b = b[idx]
-        b[:, 0] *= -1
-        scale = max(np.linalg.norm(a - rest, axis=1).max(), 1e-9 * np.abs(rest).max())
-        assert np.linalg.norm(a - b, axis=1).max() <= 0.01 * scale, (fap, other)
+        for half in half_range_values(fap):
+            value = 2 * fraction * half
+            a = rig.evaluate(one(fap, value))["skin"].copy()
+            b = rig.evaluate(one(other, value))["skin"].copy()
+            b = b[idx]
+            b[:, 0] *= -1
+            scale = max(np.linalg.norm(a - rest, axis=1).max(), 1e-9 * np.abs(rest).max())
+            assert np.linalg.norm(a - b, axis=1).max() <= 0.01 * scale, (fap, other, value)
 
 
 def test_zero_faps_give_exactly_the_neutral_face(face):
@@ -238,36 +239,79 @@ def test_no_inverted_polygon_at_the_range_ends(face):
     assert saturated >= 10  # the fields do fold there: saturation had work to do
 
 
-def test_saturation_is_the_largest_scale_that_folds_nothing(face):
-    """The scale found folds nothing and a bisection step above it folds (relaxing as the rig
-    does past half the range, without saturation)."""
+def test_a_faps_limit_is_the_largest_value_that_folds_nothing(face):
+    """fold_limit is where the FAP alone, relaxed as past half the range, stops folding nothing:
+    at the limit no polygon folds, a bisection step past it one does."""
     h, rig = face
     free = _rig_with(h, fold_locality=0.0, fold_saturation_steps=0)
-    step = 2.0 ** -8
     checked = 0
     for row in TABLE[2:]:
         fap = row["number"]
         for end in row["range"]:
             if not end:
                 continue
-            rig.evaluate(one(fap, end))
-            s = rig.last_report["saturation"]
-            if s == 1.0:
+            limit = rig.fold_limit(fap, end > 0)
+            if limit is None:
                 continue
-            for trial in (s, s + step):  # each from the neutral face, as the rig's trials
-                free.evaluate(np.zeros(68))
-                free.evaluate(one(fap, trial * end))
-                if trial == s:
-                    assert free.last_report["folds_left"] == 0, (fap, end, s)
-            assert free.last_report["folds_left"] > 0, (fap, end, s)
+            step = abs(end) / 256
+            for value, folds in ((limit, False), (limit + np.sign(end) * step, True)):
+                free.evaluate(np.zeros(68))  # from the neutral face, as the rig's trials
+                free.evaluate(one(fap, value))
+                assert (free.last_report["folds_left"] > 0) == folds, (fap, end, limit)
             checked += 1
     assert checked >= 10
 
 
+def _point_path(h, rig, fap, end, fractions):
+    obj, vi = point_of(h, TABLE[fap - 1]["fdp"])
+    rig.evaluate(np.zeros(68))
+    return np.array([np.linalg.norm(rig.evaluate(one(fap, t * end))[obj][vi] - rest_of(h, obj)[vi])
+                     for t in fractions])
+
+
+def test_a_saturating_fap_moves_its_point_without_jumps_then_holds(face):
+    """A track driving a FAP to its range end: the point follows, eases to the FAP's limit
+    (down to it, where the limit is under half the range) and holds there, no jump between
+    frames larger than twice the command's own step."""
+    h, rig = face
+    fractions = np.linspace(0.3, 1.0, 71)
+    cases = [(row["number"], end) for row in TABLE[2:] for end in row["range"]
+             if end and row["number"] not in LIDS and rig.fold_limit(row["number"], end > 0)]
+    assert len(cases) >= 10
+    for fap, end in cases:
+        path = _point_path(h, rig, fap, end, fractions)
+        step = np.linalg.norm(commanded(rig, fap, end)) * (fractions[1] - fractions[0])
+        assert np.abs(np.diff(path)).max() <= 2 * step, (fap, end)
+        limit = abs(rig.fold_limit(fap, end > 0) / end)
+        held = fractions >= max(limit, 0.6) + 1e-9
+        if held.sum() > 1:
+            assert np.ptp(path[held]) <= 1e-9 * path.max(), (fap, end)
+
+
+def test_a_fap_below_half_its_range_is_not_scaled_by_its_partner_saturating(face):
+    """A frown with one brow at 45% and the other crossing half its range: each FAP saturates
+    on its own limit, so the first brow keeps its value and the second does not collapse."""
+    h, rig = face
+    p37 = point_of(h, TABLE[36]["fdp"])[1]
+    p38 = point_of(h, TABLE[37]["fdp"])[1]
+    rest = h.skin_vertices
+    prev = None
+    for v38 in np.linspace(440, 470, 7):
+        f = one(37, 405) + one(38, v38)
+        out = rig.evaluate(f)["skin"]
+        assert 37 not in rig.last_report["saturated_faps"]
+        d = np.linalg.norm(out[p38] - rest[p38])
+        if prev is not None:
+            assert abs(d - prev) <= 0.1 * prev, v38
+        prev = d
+        assert np.linalg.norm(out[p37] - rest[p37]) > 0.9 * np.linalg.norm(commanded(rig, 37, 405))
+
+
 def test_saturated_frame_does_not_depend_on_the_frame_before(face):
     h, rig = face
-    f = one(39, TABLE[38]["range"][0])
-    rig.evaluate(one(39, 0.9 * TABLE[38]["range"][0]))
+    end = TABLE[38]["range"][0]
+    f = one(39, end)
+    rig.evaluate(one(39, 0.99 * end))  # near: a frame of a track
     after_near = rig.evaluate(f)["skin"].copy()
     rig.evaluate(one(5, TABLE[4]["range"][1]))
     after_far = rig.evaluate(f)["skin"]
