@@ -503,12 +503,17 @@ void bind_rig(py::module_& m) {
       .def_property_readonly(
           "last_report",
           [](const FaceRig& r) {
-            const SolveReport rep = r.last_report();
-            const FoldReport folds = r.last_folds();
+            FaceRig::FrameReport last;
+            {
+              py::gil_scoped_release release;  // waits while another thread evaluates
+              last = r.last_frame();
+            }
+            const SolveReport& rep = last.solve;
+            const FoldReport& folds = last.folds;
             return py::dict("iterations"_a = rep.iterations, "energy"_a = rep.energy,
                             "folds_found"_a = folds.found, "folds_left"_a = folds.left,
                             "fold_rounds"_a = folds.rounds, "saturation"_a = folds.saturation,
-                            "saturated_faps"_a = r.last_saturated());
+                            "saturated_faps"_a = last.saturated);
           })
       .def_property(
           "jaw_pivot",

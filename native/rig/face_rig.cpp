@@ -280,6 +280,11 @@ void FaceRig::check_faps(const double* faps) const {
 
 void FaceRig::evaluate(const double* faps_in, const double* viseme, const double* expression) {
   std::lock_guard<std::mutex> lock(mutex_);
+  evaluate_locked(faps_in, viseme, expression);
+}
+
+void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
+                              const double* expression) {
   check_faps(faps_in);
   double f[kNumFaps];
   std::copy(faps_in, faps_in + kNumFaps, f);
@@ -533,16 +538,17 @@ FoldReport FaceRig::last_folds() const {
   return fold_report_;
 }
 
-std::vector<int> FaceRig::last_saturated() const {
+FaceRig::FrameReport FaceRig::last_frame() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<int> out;
+  FrameReport out{report_, fold_report_, {}};
   for (int i = 0; i < kNumFaps; ++i)
-    if (saturated_[i]) out.push_back(i + 1);
+    if (saturated_[i]) out.saturated.push_back(i + 1);
   return out;
 }
 
 void FaceRig::evaluate_track(const FapTrack& track, double* skin_out,
                              const std::vector<double*>& parts_out) {
+  std::lock_guard<std::mutex> lock(mutex_);  // the whole track: its copies are of its frames
   const size_t n3 = 3 * static_cast<size_t>(vertex_count());
   for (int fr = 0; fr < track.frames; ++fr) {
     const double* vis = track.viseme.size() >= static_cast<size_t>(kVisemeFields) * (fr + 1)
@@ -552,7 +558,7 @@ void FaceRig::evaluate_track(const FapTrack& track, double* skin_out,
         track.expression.size() >= static_cast<size_t>(kExpressionFields) * (fr + 1)
             ? &track.expression[static_cast<size_t>(fr) * kExpressionFields]
             : nullptr;
-    evaluate(&track.values[static_cast<size_t>(fr) * kNumFaps], vis, expr);
+    evaluate_locked(&track.values[static_cast<size_t>(fr) * kNumFaps], vis, expr);
     if (skin_out) std::copy(skin_out_.data(), skin_out_.data() + n3, skin_out + fr * n3);
     for (size_t i = 0; i < parts_out.size() && i < parts_.size(); ++i)
       if (parts_out[i]) {

@@ -79,9 +79,14 @@ class FaceRig {
   /// Folded polygons of the last frame, before and after fold relaxation (fold_relax.h), and
   /// its saturation.
   FoldReport last_folds() const;
-  /// FAPs (numbers) the last frame scaled back; last_folds().saturation is the smallest
-  /// fraction of its value one of them kept.
-  std::vector<int> last_saturated() const;
+  /// The last frame's solve, folds and saturated FAPs (numbers; folds.saturation is the
+  /// smallest fraction of its value one of them kept), read together.
+  struct FrameReport {
+    SolveReport solve;
+    FoldReport folds;
+    std::vector<int> saturated;
+  };
+  FrameReport last_frame() const;
   /// The value (FAPU, magnitude) past which FAP `fap` saturates on the positive or negative side
   /// of its range, infinity if it does not; found on first use (one FAP alone, by bisection).
   double fold_limit(int fap, bool positive);
@@ -103,6 +108,7 @@ class FaceRig {
 
  private:
   void build_solver();
+  void evaluate_locked(const double* faps, const double* viseme, const double* expression);
   void check_faps(const double* faps) const;
   /// The skin of low-level values f: DPA base, muscle targets, skin solve (warm-started, or
   /// from the targets when cold), fold relaxation (freeing still skin when `unlocked`).
