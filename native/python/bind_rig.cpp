@@ -497,9 +497,9 @@ void bind_rig(py::module_& m) {
             return py::float_(positive ? v : -v);
           },
           "fap"_a, "positive"_a = true,
-          "the value (FAPU) past which this FAP alone would fold the skin and so saturates,\n"
-          "on the positive or negative side of its range; None if it does not (found on\n"
-          "first use: a few solves)")
+          "the value (FAPU) past which this FAP saturates on the positive or negative side of\n"
+          "its range: where it alone would start to fold the skin, at most the range end;\n"
+          "None if it never does (found on first use: a few solves)")
       .def_property_readonly(
           "last_report",
           [](const FaceRig& r) {

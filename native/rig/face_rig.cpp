@@ -311,9 +311,9 @@ void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
   const bool unlocked = beyond_locality(f);
   saturate(f);
   const double saturation = fold_report_.saturation;
-  // A saturated frame starts from its targets, as its FAPs' limits were found: it folds
-  // nothing whatever the frames before it.
-  pose_skin(f, unlocked, saturation < 1.0);
+  // A frame past fold_locality starts from its targets, as the FAPs' limits were found: what
+  // it folds does not depend on the frames before it.
+  pose_skin(f, unlocked, unlocked);
   fold_report_.saturation = saturation;
   const Mat3 head = head_.rotation(f[47], f[48], f[49]);
   head_.apply_skin(head, skin_out_);
@@ -410,23 +410,35 @@ void FaceRig::pose_skin(const double* f, bool unlocked, bool cold) {
 }
 
 double FaceRig::limit_fraction(int fap, int side) {
-  double& limit = fold_limit_[fap - 1][side];
-  if (!std::isnan(limit)) return limit;
+  double& cached = fold_limit_[fap - 1][side];
+  if (!std::isnan(cached)) return cached;
   // The FAP alone, relaxed as past fold_locality, each trial from its targets: the largest
   // fraction of the range end that folds nothing, by bisection (the fold test is not monotone
   // in the value; the fraction found folds nothing, which is what the clamp needs).
   const FapInfo& info = fap_info(fap);
   const double end = side == 0 ? info.range_max : info.range_min;
+  // The trials pose into a scratch skin, so views of the last frame's skin stay as they are;
+  // the frame's state comes back however the trials end.
   PoseState& kept = kept_pose_;
-  kept.skin = skin_out_, kept.x = x_, kept.prev_target = prev_target_;
+  std::swap(kept.skin, skin_out_);
+  kept.x = x_, kept.prev_target = prev_target_;
   kept.report = report_, kept.folds = fold_report_;
+  auto restore = [&] {
+    std::swap(kept.skin, skin_out_);
+    x_ = kept.x, prev_target_ = kept.prev_target;
+    report_ = kept.report, fold_report_ = kept.folds;
+  };
+  struct OnExit {
+    decltype(restore)& f;
+    ~OnExit() { f(); }
+  } on_exit{restore};
   double g[kNumFaps] = {};
   auto folds_nothing = [&](double fraction) {
     g[fap - 1] = fraction * end;
     pose_skin(g, true, true);
     return fold_report_.left == 0;
   };
-  limit = 1.0;
+  double limit = 1.0;
   if (!folds_nothing(1.0)) {
     double lo = 0.0, hi = 1.0;
     for (int step = 0; step < settings_.fold_saturation_steps; ++step) {
@@ -435,8 +447,7 @@ double FaceRig::limit_fraction(int fap, int side) {
     }
     limit = lo > 0 ? lo : 1.0;  // folded at every fraction: saturating would not help
   }
-  skin_out_ = kept.skin, x_ = kept.x, prev_target_ = kept.prev_target;
-  report_ = kept.report, fold_report_ = kept.folds;
+  cached = limit;
   return limit;
 }
 
@@ -444,32 +455,30 @@ double FaceRig::fold_limit(int fap, bool positive) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (fap < 3 || fap > kNumFaps) fail("fold_limit: FAP " + std::to_string(fap) + " is not 3..68");
   if (solver_dirty_) build_solver();
-  double f[kNumFaps] = {};
   const FapInfo& info = fap_info(fap);
   const double end = positive ? info.range_max : info.range_min;
-  f[fap - 1] = end;
-  if (end == 0 || !beyond_locality(fap, f) || settings_.fold_rounds == 0 ||
-      settings_.fold_saturation_steps == 0)
-    return std::numeric_limits<double>::infinity();
-  const double limit = limit_fraction(fap, positive ? 0 : 1);
-  return limit >= 1.0 ? std::numeric_limits<double>::infinity() : limit * std::abs(end);
+  if (end == 0 || !saturates(fap)) return std::numeric_limits<double>::infinity();
+  return limit_fraction(fap, positive ? 0 : 1) * std::abs(end);
+}
+
+bool FaceRig::saturates(int fap) const {
+  return settings_.fold_rounds > 0 && settings_.fold_saturation_steps > 0 && moves_skin(fap);
 }
 
 void FaceRig::saturate(double* f) {
   // A point driven past what the skin around it can follow (an inner brow squeezed onto the
   // other one, a cheek sucked in through the teeth) stops where the skin would fold, as a
-  // face's own would: each FAP past fold_locality is clamped to the largest value that, alone,
-  // folds nothing. Where that value is under fold_locality (where the standard's landing is
-  // tested), the FAP eases down to it over kSaturationRamp of its range, without a jump.
-  const bool on = settings_.fold_rounds > 0 && settings_.fold_saturation_steps > 0;
+  // face's own would: each FAP past fold_locality is clamped to the largest value up to its
+  // range end that, alone, folds nothing. Where that value is under fold_locality (where the
+  // standard's landing is tested), the FAP eases down to it over kSaturationRamp of its range,
+  // without a jump.
   double applied = 1.0;
   for (int fap = 1; fap <= kNumFaps; ++fap) {
-    if (!on || !beyond_locality(fap, f)) continue;
+    if (!saturates(fap) || !beyond_locality(fap, f)) continue;
     double& v = f[fap - 1];
     const FapInfo& info = fap_info(fap);
     const double end = std::abs(v > 0 ? info.range_max : info.range_min);
     const double limit = limit_fraction(fap, v > 0 ? 0 : 1);
-    if (limit >= 1.0) continue;
     const double a = std::abs(v) / end, floor = settings_.fold_locality;
     const double r = smoothstep(floor, floor + kSaturationRamp, a);
     const double e = (1 - r) * std::min(a, std::max(limit, floor)) + r * std::min(a, limit);
@@ -509,17 +518,20 @@ void FaceRig::relax_folds(const double* f, bool unlocked) {
   fold_report_.rounds += wide.rounds;
 }
 
-bool FaceRig::beyond_locality(int fap, const double* f) const {
+bool FaceRig::moves_skin(int fap) const {
   // Only FAPs that move skin by a field of their own: muscles, the jaw, the eyelids. (Head,
-  // eyeballs and tongue do not fold it; a side without range, like a negative open_jaw, is
-  // not a value beyond it.)
+  // eyeballs and tongue do not fold it.)
+  if (!active_[fap - 1]) return false;
+  if (fap == 3 || fap == 14 || fap == 15 || (fap >= 19 && fap <= 22)) return true;
+  return is_muscle_fap(fap);
+}
+
+bool FaceRig::beyond_locality(int fap, const double* f) const {
+  // (A side without range, like a negative open_jaw, is not a value beyond it.)
   const double v = f[fap - 1];
   const FapInfo& info = fap_info(fap);
   const double end = v > 0 ? info.range_max : info.range_min;
-  const bool far = v != 0.0 && end != 0.0 && v / end > settings_.fold_locality;
-  if (!far || !active_[fap - 1]) return false;
-  if (fap == 3 || fap == 14 || fap == 15 || (fap >= 19 && fap <= 22)) return true;
-  return is_muscle_fap(fap);
+  return v != 0.0 && end != 0.0 && v / end > settings_.fold_locality && moves_skin(fap);
 }
 
 bool FaceRig::beyond_locality(const double* f) const {

@@ -88,7 +88,8 @@ class FaceRig {
   };
   FrameReport last_frame() const;
   /// The value (FAPU, magnitude) past which FAP `fap` saturates on the positive or negative side
-  /// of its range, infinity if it does not; found on first use (one FAP alone, by bisection).
+  /// of its range (at most the range end), infinity if it never does (it moves no skin, that
+  /// side has no range, or saturation is off); found on first use (the FAP alone, bisection).
   double fold_limit(int fap, bool positive);
   const FaceLandmarks& landmarks() const { return marks_; }
   const Eigen::VectorXi& regions() const { return region_; }
@@ -117,11 +118,15 @@ class FaceRig {
   /// Clamps each FAP past fold_locality to its limit (RigSettings::fold_saturation_steps);
   /// f holds the values applied on return, fold_report_.saturation the smallest fraction kept.
   void saturate(double* f);
-  /// The largest fraction of FAP `fap`'s range end on `side` (0 positive, 1 negative) that,
-  /// alone, folds nothing (1: the end itself), found once per rig and kept.
+  /// The largest fraction of FAP `fap`'s range end on `side` (0 positive, 1 negative), up to
+  /// 1, that alone folds nothing, found once per rig and kept.
   double limit_fraction(int fap, int side);
-  /// Whether FAP `fap` moves skin by a field of its own and is past fold_locality of its range.
+  /// Whether FAP `fap` moves skin by a field of its own (muscles, jaw, eyelids).
+  bool moves_skin(int fap) const;
+  /// Whether FAP `fap` moves skin and is past fold_locality of its range.
   bool beyond_locality(int fap, const double* faps) const;
+  /// Whether FAP `fap` saturates past fold_locality (it moves skin; saturation is on).
+  bool saturates(int fap) const;
   bool beyond_locality(const double* faps) const;
   int part_index(const std::string& name) const;
 
@@ -164,7 +169,11 @@ class FaceRig {
   };
   PoseState kept_pose_;  ///< the frame before a limit's trials
   static constexpr double kUnknownLimit = std::numeric_limits<double>::quiet_NaN();
-  std::array<std::array<double, 2>, kNumFaps> fold_limit_;  ///< limit_fraction, NaN: not yet
+  std::array<std::array<double, 2>, kNumFaps> fold_limit_ = [] {  ///< NaN: not yet found
+    std::array<std::array<double, 2>, kNumFaps> a;
+    for (auto& sides : a) sides = {kUnknownLimit, kUnknownLimit};
+    return a;
+  }();
   mutable std::mutex mutex_;
 };
 

@@ -235,9 +235,14 @@ def test_eye_center_override_moves_the_turning_point(core, h):
 
 
 def test_fold_limit_is_a_value_inside_the_range_or_none(core, rig, h):
+    """The value past which a FAP saturates: where it alone starts to fold, or its range end."""
     limit = rig.fold_limit(39, positive=False)  # puff_l_cheek sucked in: folds before -900
     assert limit is not None and -900 < limit < 0
     assert rig.fold_limit(39, positive=False) == limit  # found once, kept
+    rig.evaluate(one(39, -900))
+    assert rig.last_report["saturated_faps"] == [39]
+    assert 900 * rig.last_report["saturation"] == pytest.approx(-limit, rel=1e-12)
+    assert rig.fold_limit(3, positive=True) == 1080  # open_jaw folds nothing up to its end
     assert rig.fold_limit(48, positive=True) is None  # head pitch folds no skin
     assert rig.fold_limit(3, positive=False) is None  # open_jaw has no negative side
     s = core.RigSettings()
@@ -247,3 +252,15 @@ def test_fold_limit_is_a_value_inside_the_range_or_none(core, rig, h):
     assert off.fold_limit(39, positive=False) is None
     with pytest.raises(ValueError, match="FAP 1 is not 3..68"):
         rig.fold_limit(1)
+
+
+def test_fold_limits_follow_the_rig_when_it_changes(core, rig, h):
+    before = rig.fold_limit(39, positive=False)
+    muscles = rig.muscles
+    for m in [m for m in muscles if m["fap"] == 39][1::2]:
+        m["gain"] *= 0.25  # every other muscle of puff_l_cheek's set weaker: another field
+    rig.muscles = muscles
+    fresh = core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, regions=h.regions,
+                         parts=h.parts)
+    fresh.muscles = muscles
+    assert rig.fold_limit(39, positive=False) == fresh.fold_limit(39, positive=False) != before

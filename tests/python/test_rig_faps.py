@@ -239,27 +239,33 @@ def test_no_inverted_polygon_at_the_range_ends(face):
     assert saturated >= 10  # the fields do fold there: saturation had work to do
 
 
+def _limited(rig):
+    """(fap, range end) of every side whose FAP saturates before its range end."""
+    return [(row["number"], end) for row in TABLE[2:] for end in row["range"]
+            if end and abs(rig.fold_limit(row["number"], end > 0) or abs(end)) < abs(end)]
+
+
 def test_a_faps_limit_is_the_largest_value_that_folds_nothing(face):
     """fold_limit is where the FAP alone, relaxed as past half the range, stops folding nothing:
-    at the limit no polygon folds, a bisection step past it one does."""
+    at the limit no polygon folds, a bisection step past it one does; a FAP without an earlier
+    limit folds nothing at its range end."""
     h, rig = face
     free = _rig_with(h, fold_locality=0.0, fold_saturation_steps=0)
-    checked = 0
+    limited = _limited(rig)
+    assert len(limited) >= 10
     for row in TABLE[2:]:
         fap = row["number"]
         for end in row["range"]:
-            if not end:
-                continue
-            limit = rig.fold_limit(fap, end > 0)
+            limit = rig.fold_limit(fap, end > 0) if end else None
             if limit is None:
                 continue
-            step = abs(end) / 256
-            for value, folds in ((limit, False), (limit + np.sign(end) * step, True)):
+            trials = [(limit, False)]
+            if (fap, end) in limited:
+                trials.append((limit + np.sign(end) * abs(end) / 256, True))
+            for value, folds in trials:
                 free.evaluate(np.zeros(68))  # from the neutral face, as the rig's trials
                 free.evaluate(one(fap, value))
                 assert (free.last_report["folds_left"] > 0) == folds, (fap, end, limit)
-            checked += 1
-    assert checked >= 10
 
 
 def _point_path(h, rig, fap, end, fractions):
@@ -271,40 +277,58 @@ def _point_path(h, rig, fap, end, fractions):
 
 def test_a_saturating_fap_moves_its_point_without_jumps_then_holds(face):
     """A track driving a FAP to its range end: the point follows, eases to the FAP's limit
-    (down to it, where the limit is under half the range) and holds there, no jump between
-    frames larger than twice the command's own step."""
+    (down to it, where the limit is under half the range: as fast as the ease allows) and holds
+    there; no jump between frames."""
     h, rig = face
     fractions = np.linspace(0.3, 1.0, 71)
-    cases = [(row["number"], end) for row in TABLE[2:] for end in row["range"]
-             if end and row["number"] not in LIDS and rig.fold_limit(row["number"], end > 0)]
+    cases = [(fap, end) for fap, end in _limited(rig) if fap not in LIDS]
     assert len(cases) >= 10
     for fap, end in cases:
         path = _point_path(h, rig, fap, end, fractions)
-        step = np.linalg.norm(commanded(rig, fap, end)) * (fractions[1] - fractions[0])
-        assert np.abs(np.diff(path)).max() <= 2 * step, (fap, end)
         limit = abs(rig.fold_limit(fap, end > 0) / end)
+        step = np.linalg.norm(commanded(rig, fap, end)) * (fractions[1] - fractions[0])
+        # the ease: smoothstep over a tenth of the range, at most 1.5 x its height per tenth
+        ease = 1.5 * max(0.0, 0.5 - limit) / 0.1
+        assert np.abs(np.diff(path)).max() <= (1.2 + ease) * step, (fap, end)
         held = fractions >= max(limit, 0.6) + 1e-9
         if held.sum() > 1:
             assert np.ptp(path[held]) <= 1e-9 * path.max(), (fap, end)
 
 
-def test_a_fap_below_half_its_range_is_not_scaled_by_its_partner_saturating(face):
-    """A frown with one brow at 45% and the other crossing half its range: each FAP saturates
-    on its own limit, so the first brow keeps its value and the second does not collapse."""
+def test_past_its_range_end_a_fap_holds_at_its_limit(face):
+    """A value past the range end is never more than the range end, or the FAP's limit."""
     h, rig = face
+    for row in TABLE[2:]:
+        fap = row["number"]
+        for end in row["range"]:
+            limit = rig.fold_limit(fap, end > 0) if end else None
+            if limit is None or abs(limit / end) < 0.6:
+                continue
+            past = rig.evaluate(one(fap, 1.5 * end))["skin"].copy()
+            assert rig.last_report["folds_left"] == 0, (fap, end)
+            assert rig.last_report["saturated_faps"] == [fap]
+            at = rig.evaluate(one(fap, limit))["skin"]
+            assert np.abs(past - at).max() <= 1e-9 * np.abs(at).max(), (fap, end)
+
+
+def test_a_fap_below_half_its_range_is_not_scaled_by_its_partner_saturating(face):
+    """A frown with one brow at 45% and the other driven past its limit: each FAP saturates
+    on its own, so the first brow keeps its value and the second moves without jumps."""
+    h, rig = face
+    rest = h.skin_vertices
     p37 = point_of(h, TABLE[36]["fdp"])[1]
     p38 = point_of(h, TABLE[37]["fdp"])[1]
-    rest = h.skin_vertices
-    prev = None
-    for v38 in np.linspace(440, 470, 7):
-        f = one(37, 405) + one(38, v38)
-        out = rig.evaluate(f)["skin"]
+    values = np.linspace(400, 800, 21)
+    path, saturated = [], 0
+    for v38 in values:
+        out = rig.evaluate(one(37, 405) + one(38, v38))["skin"]
+        saturated += 38 in rig.last_report["saturated_faps"]
         assert 37 not in rig.last_report["saturated_faps"]
-        d = np.linalg.norm(out[p38] - rest[p38])
-        if prev is not None:
-            assert abs(d - prev) <= 0.1 * prev, v38
-        prev = d
+        path.append(np.linalg.norm(out[p38] - rest[p38]))
         assert np.linalg.norm(out[p37] - rest[p37]) > 0.9 * np.linalg.norm(commanded(rig, 37, 405))
+    assert saturated >= 5
+    step = np.linalg.norm(commanded(rig, 38, values[1] - values[0]))
+    assert np.abs(np.diff(path)).max() <= 2 * step
 
 
 def test_saturated_frame_does_not_depend_on_the_frame_before(face):
