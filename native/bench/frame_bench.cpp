@@ -144,8 +144,9 @@ void BM_RigFrame(benchmark::State& state) {
   long frame = 0, iterations = 0, folds = 0;
   for (auto _ : state) {
     rig.evaluate((frame++ % 2 ? b : a).data(), viseme, expression);
-    iterations += rig.last_report().iterations;
-    folds += rig.last_folds().found;
+    const FaceRig::FrameReport last = rig.last_frame();
+    iterations += last.solve.iterations;
+    folds += last.folds.found;
     benchmark::DoNotOptimize(rig.skin().data());
   }
   state.counters["vertices"] = rig.vertex_count();

@@ -86,6 +86,7 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
                  const Eigen::VectorXi& regions, std::vector<RigPart> parts,
                  const RigSettings& settings)
     : settings_(settings), rest_(vertices), polys_(std::move(polygons)), parts_(std::move(parts)) {
+  forget_limits();
   settings_.validate();
   const int n = static_cast<int>(rest_.rows());
   if (n < 3) fail("the skin needs at least 3 vertices, got " + std::to_string(n));
@@ -231,7 +232,7 @@ int FaceRig::part_index(const std::string& name) const {
 
 void FaceRig::build_solver() {
   solver_dirty_ = false;
-  for (auto& sides : fold_limit_) sides = {kUnknownLimit, kUnknownLimit};
+  forget_limits();
   coupling_.build(fields_);
   if (!settings_.skin_solve) {
     solver_.reset();
@@ -309,8 +310,7 @@ void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
   }
 
   const bool unlocked = beyond_locality(f);
-  saturate(f);
-  const double saturation = fold_report_.saturation;
+  const double saturation = saturate(f);
   // A frame past fold_locality starts from its targets, as the FAPs' limits were found: what
   // it folds does not depend on the frames before it.
   pose_skin(f, unlocked, unlocked);
@@ -461,11 +461,15 @@ double FaceRig::fold_limit(int fap, bool positive) {
   return limit_fraction(fap, positive ? 0 : 1) * std::abs(end);
 }
 
+void FaceRig::forget_limits() {
+  for (auto& sides : fold_limit_) sides = {kUnknownLimit, kUnknownLimit};
+}
+
 bool FaceRig::saturates(int fap) const {
   return settings_.fold_rounds > 0 && settings_.fold_saturation_steps > 0 && moves_skin(fap);
 }
 
-void FaceRig::saturate(double* f) {
+double FaceRig::saturate(double* f) {
   // A point driven past what the skin around it can follow (an inner brow squeezed onto the
   // other one, a cheek sucked in through the teeth) stops where the skin would fold, as a
   // face's own would: each FAP past fold_locality is clamped to the largest value up to its
@@ -487,7 +491,7 @@ void FaceRig::saturate(double* f) {
     applied = std::min(applied, e / a);
     v *= e / a;
   }
-  fold_report_.saturation = applied;
+  return applied;
 }
 
 void FaceRig::relax_folds(const double* f, bool unlocked) {
@@ -538,16 +542,6 @@ bool FaceRig::beyond_locality(const double* f) const {
   for (int fap = 1; fap <= kNumFaps; ++fap)
     if (beyond_locality(fap, f)) return true;
   return false;
-}
-
-SolveReport FaceRig::last_report() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return report_;
-}
-
-FoldReport FaceRig::last_folds() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return fold_report_;
 }
 
 FaceRig::FrameReport FaceRig::last_frame() const {
@@ -641,7 +635,7 @@ void FaceRig::set_eye_center(const std::string& part, const Vec3& centre) {
   if (s < 0) fail("eye centre: part '" + part + "' is neither eyeball_l nor eyeball_r");
   if (eye_[s].radius() <= 0) fail("this rig has no " + part + " part to move the centre of");
   eye_[s].set_centre(centre);
-  for (auto& sides : fold_limit_) sides = {kUnknownLimit, kUnknownLimit};  // the lids' limits
+  forget_limits();  // the lids' limits move with it
 }
 
 }  // namespace fapmuscle

@@ -75,12 +75,9 @@ class FaceRig {
 
   const FapuValues& fapu() const { return marks_.fapu(); }
   const std::map<int, std::string>& unsupported() const { return unsupported_; }
-  SolveReport last_report() const;
-  /// Folded polygons of the last frame, before and after fold relaxation (fold_relax.h), and
-  /// its saturation.
-  FoldReport last_folds() const;
-  /// The last frame's solve, folds and saturated FAPs (numbers; folds.saturation is the
-  /// smallest fraction of its value one of them kept), read together.
+  /// The last frame's solve, its folded polygons before and after fold relaxation
+  /// (fold_relax.h) and its saturated FAPs (numbers; folds.saturation is the smallest fraction
+  /// of its value one of them kept), read together.
   struct FrameReport {
     SolveReport solve;
     FoldReport folds;
@@ -116,8 +113,9 @@ class FaceRig {
   void pose_skin(const double* f, bool unlocked, bool cold);
   void relax_folds(const double* faps, bool unlocked);
   /// Clamps each FAP past fold_locality to its limit (RigSettings::fold_saturation_steps);
-  /// f holds the values applied on return, fold_report_.saturation the smallest fraction kept.
-  void saturate(double* f);
+  /// f holds the values applied on return; returns the smallest fraction a FAP kept.
+  double saturate(double* f);
+  void forget_limits();
   /// The largest fraction of FAP `fap`'s range end on `side` (0 positive, 1 negative), up to
   /// 1, that alone folds nothing, found once per rig and kept.
   double limit_fraction(int fap, int side);
@@ -169,11 +167,7 @@ class FaceRig {
   };
   PoseState kept_pose_;  ///< the frame before a limit's trials
   static constexpr double kUnknownLimit = std::numeric_limits<double>::quiet_NaN();
-  std::array<std::array<double, 2>, kNumFaps> fold_limit_ = [] {  ///< NaN: not yet found
-    std::array<std::array<double, 2>, kNumFaps> a;
-    for (auto& sides : a) sides = {kUnknownLimit, kUnknownLimit};
-    return a;
-  }();
+  std::array<std::array<double, 2>, kNumFaps> fold_limit_;  ///< NaN: not yet found
   mutable std::mutex mutex_;
 };
 
