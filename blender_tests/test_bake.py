@@ -21,7 +21,7 @@ def rigged_head(vertices=1200):
     path = _blends.get(vertices)
     if path is None:
         sys.path.insert(0, str(ROOT / "sample_scenes"))
-        from samplehead import generate, write_fp_json, write_obj
+        from fapmuscle.samplehead import generate, write_fp_json, write_obj
 
         from fapmuscle.blender.jobs.rig import rig_face
 

@@ -28,7 +28,7 @@ def _raises(fn, *words):
 
 
 def _sample_with_points(tmp, vertices=3000):
-    from samplehead import write_fp_json
+    from fapmuscle.samplehead import write_fp_json
 
     obj, parts, _, head = import_sample_head(vertices, tmp)
     fp = Path(tmp) / "fp.json"
@@ -168,7 +168,7 @@ def _cli(*args):
 
 
 def test_cli_rig_report():
-    from samplehead import generate, write_fp_json, write_obj
+    from fapmuscle.samplehead import generate, write_fp_json, write_obj
 
     with tempfile.TemporaryDirectory() as tmp:
         head = generate(vertices=2500)
@@ -344,7 +344,7 @@ def test_plain_point_files_are_in_the_face_files_axes():
     with tempfile.TemporaryDirectory() as tmp:
         obj, _, _, head = import_sample_head(2500, tmp)
         activate(obj)
-        from samplehead import to_obj_axes
+        from fapmuscle.samplehead import to_obj_axes
 
         tip = head.feature_points["9.3"]
         plain = {"9.3": to_obj_axes([tip["co"]])[0].tolist(), "2.1":

@@ -151,7 +151,7 @@ def save_reopen_remove(path, face_name, part_names):
 
 
 def import_sample_head(vertices, tmp):
-    from samplehead import generate, write_obj
+    from fapmuscle.samplehead import generate, write_obj
 
     head = generate(vertices=vertices)
     path = Path(tmp) / "head.obj"

@@ -12,7 +12,7 @@ from mathutils import Matrix
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "sample_scenes"))
 
-from samplehead import generate, write_obj  # noqa: E402
+from fapmuscle.samplehead import generate, write_obj  # noqa: E402
 
 NAMES = {"skin", "eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue"}
 

@@ -42,7 +42,7 @@ def test_sample_scene_is_baked_over_the_track_and_renders_a_sheet():
     from fapmuscle.blender import rig_store
     from fapmuscle.blender.jobs import render
     from fapmuscle.core import _core
-    from samplehead import generate, write_fp_json, write_obj
+    from fapmuscle.samplehead import generate, write_fp_json, write_obj
 
     track = _core.decode_fap(str(TRACK))
     with tempfile.TemporaryDirectory() as tmp:

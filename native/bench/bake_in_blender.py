@@ -25,7 +25,7 @@ if addon_utils.enable("fapmuscle", default_set=True, handle_error=None) is None:
 from fapmuscle.blender import bake_run, fap_import, rig_store  # noqa: E402
 from fapmuscle.blender.jobs.rig import rig_face  # noqa: E402
 from fapmuscle.core import _core  # noqa: E402
-from samplehead import generate, write_fp_json, write_obj  # noqa: E402
+from fapmuscle.samplehead import generate, write_fp_json, write_obj  # noqa: E402
 
 # FAPs a talking face moves, each a slow sine at 30% of its range: jaw, lips, corners, brows,
 # eyelids, eyeballs, cheeks, head.

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "sample_scenes"))
-from samplehead import generate  # noqa: E402
+from fapmuscle.samplehead import generate  # noqa: E402
 
 
 def write_head(head, path):

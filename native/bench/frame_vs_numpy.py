@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path[:0] = [str(ROOT / "addon"), str(ROOT / "sample_scenes")]
 
 from fapmuscle import bench_numpy  # noqa: E402
-from samplehead import generate  # noqa: E402
+from fapmuscle.samplehead import generate  # noqa: E402
 
 
 def main(argv=None):

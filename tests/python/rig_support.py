@@ -13,7 +13,7 @@ HEADS = [(2500, None), (5000, {"face_width": 1.15, "jaw_width": 0.85, "lip_thick
 
 @functools.lru_cache(maxsize=None)
 def head(n, shape_items=None):
-    from samplehead import generate
+    from fapmuscle.samplehead import generate
 
     return generate(vertices=n, shape=dict(shape_items) if shape_items else None)
 

@@ -25,7 +25,7 @@ def head(tmp_path_factory):
     if shutil.which("blender") is None:
         pytest.skip("Blender is not installed")
     sys.path.insert(0, str(ROOT / "sample_scenes"))
-    from samplehead import generate, write_fp_json, write_obj
+    from fapmuscle.samplehead import generate, write_fp_json, write_obj
 
     d = tmp_path_factory.mktemp("head")
     h = generate(vertices=1200)

@@ -139,7 +139,7 @@ def sample_heads():
     """The project's sample head at two densities and two shapes, and a third shape at a middle
     density (skips if not importable)."""
     try:
-        from samplehead import generate
+        from fapmuscle.samplehead import generate
     except ImportError as exc:  # the generator lives in sample_scenes/, beside this checkout
         pytest.skip(f"sample_scenes/samplehead is not importable: {exc}")
     heads = {(n, name): generate(vertices=n, shape=shape)

@@ -4,7 +4,7 @@ FAPs move the two sides alike; an asymmetric face keeps what each side detected.
 import numpy as np
 from fapmuscle.detect import detect_feature_points
 from fapmuscle.detect.symmetric import fdp_pairs
-from samplehead import generate
+from fapmuscle.samplehead import generate
 
 
 def test_pairs_come_from_the_fap_table():

@@ -20,7 +20,7 @@ def fapmuscle(*args):
 
 @pytest.fixture(scope="module")
 def head(tmp_path_factory):
-    from samplehead import generate, write_fp_json, write_obj
+    from fapmuscle.samplehead import generate, write_fp_json, write_obj
 
     d = tmp_path_factory.mktemp("pose")
     h = generate(vertices=3000)

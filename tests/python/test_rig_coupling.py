@@ -4,7 +4,7 @@ where its own FAP commands, not twice; FAPs of the same feature point still add.
 import numpy as np
 import pytest
 from fapmuscle.core import _core
-from samplehead import generate
+from fapmuscle.samplehead import generate
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ import pytest
 from test_sample_head_checks import (boundary_loops, components, crossings_along_y, edges, euler_characteristic,
                                       point_in_polygon, single_fans)
 
-from samplehead import REGION_NAMES, generate, write_fp_json, write_obj
+from fapmuscle.samplehead import REGION_NAMES, generate, write_fp_json, write_obj
 
 SIZES = [1000, 20000, 200000]
 _CACHE = {}

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from test_sample_head_checks import boundary_loops, edges
 
-from samplehead import generate
+from fapmuscle.samplehead import generate
 
 
 def co(h, k):

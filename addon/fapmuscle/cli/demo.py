@@ -5,11 +5,9 @@ feature points, imports a sample FAP track, bakes it, saves out/sample.blend and
 out/contact_sheet.png, out/before_after.png and out/animation.mp4."""
 
 import os
-import sys
 import time
 from pathlib import Path
 
-from ..errors import FapmuscleError
 from .blender_run import run_job, run_script
 
 ROOT = Path(os.environ.get("FAPMUSCLE_ROOT", Path(__file__).resolve().parents[3]))
@@ -26,11 +24,7 @@ def add_arguments(p):
 
 
 def run(args):
-    sys.path.insert(0, str(ROOT / "sample_scenes"))
-    try:
-        from samplehead import generate, write_fp_json, write_obj
-    except ImportError as exc:
-        raise FapmuscleError(f"the sample head generator is missing from {ROOT / 'sample_scenes'}: {exc}")
+    from ..samplehead import generate, write_fp_json, write_obj
     out = Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()

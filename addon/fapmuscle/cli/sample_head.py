@@ -39,9 +39,7 @@ def parse_shape(items):
 
 
 def _samplehead():
-    if str(SCENES) not in sys.path:
-        sys.path.insert(0, str(SCENES))
-    import samplehead
+    from .. import samplehead
 
     return samplehead
 

@@ -3,10 +3,7 @@ writing the "FAP Preview" shape keys (skin and parts), on the sample head of a g
 Run: python3 -c "from fapmuscle.cli.blender_run import run_job; run_job('bench_preview',
 vertices=20000)" with addon/ on PYTHONPATH. Prints FAPMUSCLE-OUT lines."""
 
-import os
-import sys
 import time
-from pathlib import Path
 
 import bpy
 import numpy as np
@@ -24,9 +21,7 @@ def _mesh_object(name, verts, polys):
 
 
 def sample_rig(vertices):
-    root = Path(os.environ.get("FAPMUSCLE_ROOT", Path(__file__).resolve().parents[4]))
-    sys.path.insert(0, str(root / "sample_scenes"))
-    from samplehead import generate
+    from ...samplehead import generate
 
     head = generate(vertices=vertices)
     obj = _mesh_object("skin", head.skin_vertices, head.skin_polygons)

@@ -1,0 +1,76 @@
+"""The region of every skin vertex (index into REGION_NAMES, the list of native/rig/regions.h),
+decided from where the vertex sits in the (alpha, beta) grid; later rules win."""
+
+import numpy as np
+
+from .eyes import round_rings
+from .params import RAD
+from .surface import lip_heights, mouth_corner_alpha, nose, nose_beta
+
+OTHER, LIPS, CHEEKS, FOREHEAD, BROWS, EYELIDS, NOSE, JAW, CHIN, NECK = range(10)
+D = RAD
+
+
+def brow_band(a, b, ea):
+    """The eyebrow: an arch from above the inner eye corner out past the outer one."""
+    u = (np.abs(a) - ea) / (15 * D)  # -1 inner end .. +1 outer end
+    centre = 10.3 * D - 2.2 * D * u * u + 0.8 * D * u
+    half = (2.5 - 1.3 * np.abs(u)) * D
+    return (np.abs(u) <= 1.05) & (np.abs(b - centre) <= half)
+
+
+def vermilion(P, lay):
+    """The red of the lips: between the slit and the lip borders (per skin vertex)."""
+    a = np.nan_to_num(lay.vert_alpha, nan=0.0)
+    b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
+    hu, hl = lip_heights(a, P)
+    db = b - P.mouth_beta
+    lips = (np.abs(a) <= mouth_corner_alpha(P) * 1.02) & (db <= hu + 0.2 * D) & (db >= -hl - 0.2 * D)
+    return np.isfinite(lay.vert_beta) & lips
+
+
+def skin_regions(P, lay, verts):
+    a = np.nan_to_num(lay.vert_alpha, nan=0.0)
+    b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
+    aa = np.abs(a)
+    reg = np.full(len(a), OTHER, np.int64)
+    on_grid = np.isfinite(lay.vert_beta)
+    ea = lay.holes[0].alpha
+    reg[on_grid & (aa < 62 * D) & (b > 6 * D) & (b < 46 * D)] = FOREHEAD
+    reg[on_grid & (aa > 8 * D) & (aa < 64 * D) & (b > -42 * D) & (b <= 6 * D)] = CHEEKS
+    reg[on_grid & (aa >= 20 * D) & (aa < 100 * D) & (b <= -42 * D)] = JAW
+    reg[on_grid & (aa < 20 * D) & (b <= -42 * D)] = CHIN
+    reg[on_grid & (b < -64 * D)] = NECK
+    reg[lay.vert_kind == 1] = NECK
+    reg[on_grid & brow_band(a, b, ea)] = BROWS
+    n = nose(a, b, P)
+    reg[on_grid & (aa < 14 * D) & (b < nose_beta(6.0, P)) & (b > nose_beta(-29.0, P))
+        & ((n > 0.0025) | (aa < 6 * D))] = NOSE
+    for h in lay.holes:
+        ring = round_rings(h, a, b)[2]
+        reg[on_grid & (ring < 2.2)] = EYELIDS
+    amc = mouth_corner_alpha(P)
+    db = b - P.mouth_beta
+    # the skin between the nose and the upper lip moves with the lips (orbicularis oris)
+    reg[on_grid & (aa <= amc * 1.1) & (b < nose_beta(-27.0, P)) & (db > 0)] = LIPS
+    reg[vermilion(P, lay)] = LIPS
+    # inside the mouth: the lip edges and the cavity's first ring are lips, the rest follows the
+    # jaw on the floor and the head on the roof
+    reg[lay.vert_kind == 2] = LIPS
+    reg[lay.roof_ids] = LIPS
+    reg[lay.cavity_ids[0]] = LIPS
+    cav = lay.cavity_ids[1:].ravel()
+    reg[cav] = np.where(lay.vert_kind[cav] == 4, JAW, OTHER)
+    reg[lay.cavity_cap] = OTHER
+    return reg
+
+
+def hair_vertices(lay, regions):
+    """Short hair: above the hairline, over the back of the skull down to the nape, not on the
+    ears. Only used for the material (the hair is painted on, not modelled)."""
+    a = np.abs(np.nan_to_num(lay.vert_alpha, nan=0.0))
+    b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
+    # flat across the forehead on the 47 degree grid row (a straight hairline), then down the sides
+    line = np.interp(a / D, [0, 24, 55, 75, 95, 115, 140, 180], [46.5, 46.5, 32, 20, 14, 12, -22, -30]) * D
+    ear = (np.abs(a - 95 * D) < 16 * D) & (b > -36 * D) & (b < 12 * D)
+    return np.isfinite(lay.vert_beta) & (b > line) & ~ear & (lay.vert_kind == 0)
