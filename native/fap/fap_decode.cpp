@@ -1,6 +1,7 @@
 #include "fap/fap_decode.h"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <climits>
 #include <cmath>
@@ -10,6 +11,8 @@
 
 #include "fap/fap_number.h"
 #include "fap/fap_pairs.h"
+#include "fap/fap_table.h"
+#include "fap/fap_text.h"
 
 namespace fapmuscle {
 namespace {
@@ -220,6 +223,7 @@ Header read_header(Scanner& sc) {
     if (i > 1) h.name += ' ';
     h.name.append(tok[i].b, tok[i].e);
   }
+  h.name = printable_text(h.name);  // the name reaches Python as text
   const Token& f = tok[tok.size() - 2];
   const Token& n = tok[tok.size() - 1];
   if (!parse_number(f.b, f.e, h.fps) || !(h.fps > 0))
@@ -258,6 +262,25 @@ void check_weight(Scanner& sc, double v, const char* what) {
   if (v < 0 || v > 63) sc.fail(std::string(what) + " is " + format_number(v) + ", expected 0..63");
 }
 
+// The far end of each FAP's range (index i: FAP i+1).
+const std::array<double, kNumFaps>& range_ends() {
+  static const std::array<double, kNumFaps> ends = [] {
+    std::array<double, kNumFaps> e{};
+    for (const FapInfo& f : fap_table())
+      e[f.number - 1] = std::max(std::abs(f.range_min), std::abs(f.range_max));
+    return e;
+  }();
+  return ends;
+}
+
+// `position` is the value's place on its line after the frame number (1-based).
+[[noreturn]] void fail_value(Scanner& sc, double v, int fap, int position, double factor) {
+  sc.fail("value " + std::to_string(position) + " (FAP " + std::to_string(fap) + " " +
+          fap_info(fap).name + ") is " + format_number(v) + ", more than " + format_number(factor) +
+          " times its range end " + format_number(range_ends()[fap - 1]) +
+          ": no face moves that far; the file is damaged or not in FAPU");
+}
+
 }  // namespace
 
 FapTrack decode_fap_text(std::string_view text, const std::string& name,
@@ -288,6 +311,8 @@ FapTrack decode_fap_text(std::string_view text, const std::string& name,
   constexpr int kMaxValues = kNumFaps - 2 + kVisemeTokens + kExpressionTokens;
   double nums[kMaxValues];
   long long frames = 0;
+  const std::array<double, kNumFaps>& ends = range_ends();
+  const double limit = options.value_limit;
 
   while (sc.next_line()) {
     if (frames == h.frames && options.strict_frame_count)
@@ -362,8 +387,12 @@ FapTrack decode_fap_text(std::string_view text, const std::string& name,
       for (int k = 0; k < kExpressionFields; ++k) expr[k] = v[k];  // init_face, def ignored
     }
     v += expr_n;
-    for (int i = 2; i < kNumFaps; ++i)
-      if (mask[i]) values[i] = *v++;
+    for (int i = 2; i < kNumFaps; ++i) {
+      if (!mask[i]) continue;
+      if (limit > 0 && std::fabs(*v) > limit * ends[i])
+        fail_value(sc, *v, i + 1, static_cast<int>(v - nums) + 1, limit);
+      values[i] = *v++;
+    }
     fill_pairs(values, mask, options);
 
     tr.values.insert(tr.values.end(), values, values + kNumFaps);

@@ -26,6 +26,10 @@ struct DecodeOptions {
   /// A header whose frame count differs from the frames in the file is an error (default);
   /// when false the frames actually present are kept.
   bool strict_frame_count = true;
+  /// A value past this many times the far end of its FAP's range (the table's range, Greta's
+  /// editor) is an error: no face moves that far, so the file is damaged or not in FAPU. The
+  /// shared tracks reach 4.6 times at most. 0 takes every finite value (the parser's own tests).
+  double value_limit = 100;
 };
 
 /// Decodes .fap text. `name` is the file name used in error messages.

@@ -4,17 +4,20 @@
 #include <stdexcept>
 #include <string>
 
+#include "fap/fap_text.h"
+
 namespace fapmuscle {
 
 /// A malformed .fap (or .fdp) file. what() is "file:line: reason" ("file: reason" when the
-/// problem is not tied to a line, line == 0).
+/// problem is not tied to a line, line == 0). Bytes of the file that are not UTF-8 are written
+/// as "\xNN" in file() and reason(), so the message always reaches Python as text.
 class FapFormatError : public std::runtime_error {
  public:
-  FapFormatError(std::string file, int line, std::string reason)
-      : std::runtime_error(format(file, line, reason)),
-        file_(std::move(file)),
+  FapFormatError(const std::string& file, int line, const std::string& reason)
+      : std::runtime_error(format(printable_text(file), line, printable_text(reason))),
+        file_(printable_text(file)),
         line_(line),
-        reason_(std::move(reason)) {}
+        reason_(printable_text(reason)) {}
 
   const std::string& file() const { return file_; }
   int line() const { return line_; }

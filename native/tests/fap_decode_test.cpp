@@ -90,7 +90,9 @@ TEST(FapDecode, NumbersOfEveryLengthMatchStrtod) {
       want.push_back(std::strtod(tok.c_str(), nullptr));
     }
     if (round % 2) text += "\n";
-    FapTrack t = decode_fap_text(text);
+    DecodeOptions every_value;  // 19 digits are far past any FAP's range
+    every_value.value_limit = 0;
+    FapTrack t = decode_fap_text(text, "<text>", every_value);
     for (int i = 0; i < 66; ++i) ASSERT_EQ(t.values[2 + i], want[i]) << "round " << round;
   }
 }

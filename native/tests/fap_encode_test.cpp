@@ -60,7 +60,9 @@ TEST(FapEncode, NumbersReadBackExactly) {
   t.resize(1);
   const double vals[] = {0.1, 1.0 / 3.0, -1e-7, 123456789.125, 1e20, -0.0};
   for (int i = 0; i < 6; ++i) t.mask[2 + i] = 1, t.values[2 + i] = vals[i];
-  FapTrack back = decode_fap_text(encode_fap(t));
+  DecodeOptions every_value;  // 1e20 is far past any FAP's range
+  every_value.value_limit = 0;
+  FapTrack back = decode_fap_text(encode_fap(t), "<text>", every_value);
   for (int i = 0; i < 6; ++i) EXPECT_EQ(back.values[2 + i], vals[i]) << i;
 }
 
