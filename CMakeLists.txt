@@ -25,7 +25,8 @@ find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
 # The core: every .cpp under native/fap and native/rig.
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS native/fap/*.cpp native/rig/*.cpp native/bake/*.cpp)
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS native/fap/*.cpp native/rig/*.cpp native/bake/*.cpp
+     native/fit/*.cpp)
 add_library(fapmuscle_core STATIC ${CORE_SOURCES})
 target_include_directories(fapmuscle_core PUBLIC native)
 target_compile_definitions(fapmuscle_core PUBLIC _USE_MATH_DEFINES FAPMUSCLE_VERSION="${PROJECT_VERSION}"

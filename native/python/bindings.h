@@ -8,5 +8,6 @@ void bind_table(pybind11::module_& m);  // bind_table.cpp
 void bind_fap(pybind11::module_& m);    // bind_fap.cpp
 void bind_rig(pybind11::module_& m);    // bind_rig.cpp
 void bind_bake(pybind11::module_& m);   // bind_bake.cpp
+void bind_fit(pybind11::module_& m);    // bind_fit.cpp
 void bind_rig_regions(pybind11::module_& m);  // bind_rig_regions.cpp (after bind_rig)
 }  // namespace fapmuscle::bind

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_core, m) {
   fapmuscle::bind::bind_rig(m);
   fapmuscle::bind::bind_rig_regions(m);
   fapmuscle::bind::bind_bake(m);
+  fapmuscle::bind::bind_fit(m);
 }

@@ -108,32 +108,25 @@ def detect_in_view(view, parts=None):
                            "on_part": on_part}
 
 
-def detect_feature_points(vertices, polygons, forward=None, parts=None):
-    """Place the MPEG-4 feature points the FAPs need on a face mesh.
+def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=None):
+    """Place the MPEG-4 feature points the FAPs need on a face mesh, by fitting the template.
 
     vertices (N,3) in any axes and scale, polygons (list of index lists); forward ("-Y",
     "+Z", ...) overrides the detected orientation; parts {"eyeball_l": (verts, polys), ...}
-    gives the pupils. Returns {"frame": find_face_frame's dict, "points": {fdp: {"vertex":
-    skin vertex or -1 (off the skin), "co": [x, y, z] in the input's coordinates,
-    "confidence": 0..1, "object": "skin" or the part it lies on (then also "part_vertex")}},
-    "warnings": [plain-word strings]}; "frame" is JSON-ready (lists, not arrays)."""
-    surf = Surface(vertices, polygons)
-    frame, tip = frame_of(surf, forward)
-    if tip is None:
-        tip = _nose_tip_in(surf, frame["R"])
-    view = FaceView(surf, frame, tip)
-    pts, warnings, extra = detect_in_view(view, parts)
-    symmetrize(view, pts)
-    out = {}
-    for fdp, (q, v, c) in pts.items():
-        on_skin = v is not None and v >= 0
-        co = surf.V[v] if on_skin else view.to_input(q)
-        out[fdp] = {"vertex": int(v) if on_skin else -1, "co": [float(t) for t in co],
-                    "confidence": round(float(c) * frame_conf(frame), 3), "object": "skin"}
-        if fdp in extra.get("on_part", {}):
-            name, k = extra["on_part"][fdp]
-            out[fdp]["object"], out[fdp]["part_vertex"] = name, int(k)
-    return {"frame": _plain(frame), "points": out, "warnings": warnings}
+    gives the pupils and the tongue's points; fixed {fdp: (x, y, z)} are points the user placed
+    (kept; the fit moves the others to match). Returns {"frame": find_face_frame's dict,
+    "points": {fdp: {"vertex": skin vertex or -1 (off the skin), "co": [x, y, z] in the input's
+    coordinates, "confidence": 0..1, "object": "skin" or the part it lies on (then also
+    "part_vertex")}}, "warnings": [plain-word strings], "fit": {"residual", "relative_residual",
+    "accepted", "iterations", "fixed"}}; JSON-ready (lists, not arrays)."""
+    from .fitted_points import fitted_points
+
+    points, frame, warnings, fit = fitted_points(vertices, polygons, forward, parts, fixed)
+    conf = frame_conf(frame)
+    for p in points.values():
+        if p["confidence"] < 1.0:
+            p["confidence"] = round(p["confidence"] * conf, 3)
+    return {"frame": _plain(frame), "points": points, "warnings": warnings, "fit": fit}
 
 
 def frame_conf(frame):
