@@ -15,6 +15,7 @@ bl_info = {
 
 
 def register():
+    from . import core  # noqa: F401  first, so that a missing numpy or _core says why
     from .blender import registration
 
     registration.register()

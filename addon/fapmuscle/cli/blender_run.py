@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from ..errors import FapmuscleError
+from ..python_env import clean_environment
 
 HERE = Path(__file__).resolve().parent
 ERROR_TAG = "FAPMUSCLE-ERROR: "
@@ -23,10 +24,16 @@ def blender_binary():
     return exe
 
 
+def run_blender(args):
+    """Blender headless with `args`, in an environment without another Python's settings (its
+    own Python would load that one's standard library): the CompletedProcess, output merged."""
+    cmd = [blender_binary(), "-b", "--factory-startup", "--python-exit-code", "1", *args]
+    return subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          env=clean_environment())
+
+
 def run_job(name, quiet=True, **kwargs):
-    cmd = [blender_binary(), "-b", "--factory-startup", "--python-exit-code", "1",
-           "--python", str(HERE / "in_blender.py"), "--", name, json.dumps(kwargs)]
-    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = run_blender(["--python", str(HERE / "in_blender.py"), "--", name, json.dumps(kwargs)])
     return _finish(proc, name, quiet)
 
 

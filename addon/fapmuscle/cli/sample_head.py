@@ -4,7 +4,6 @@ The skin and its parts (eyeballs, teeth, tongue) are separate OBJ objects in the
 (Y up, facing +Z), so Blender's importer brings the head in upright."""
 
 import os
-import subprocess
 import sys
 from pathlib import Path
 
@@ -65,12 +64,10 @@ def run(args):
 
 
 def write_blend(obj_path, blend_path):
-    from .blender_run import blender_binary
+    from .blender_run import run_blender
 
     script = SCENES / "samplehead_blend.py"
-    cmd = [blender_binary(), "-b", "--factory-startup", "--python-exit-code", "1", "--python", str(script),
-           "--", str(obj_path.resolve()), str(blend_path.resolve())]
-    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = run_blender(["--python", str(script), "--", str(obj_path.resolve()), str(blend_path.resolve())])
     if proc.returncode != 0 or not blend_path.exists():
         sys.stderr.write(proc.stdout)
         raise FapmuscleError(f"Blender could not write {blend_path} (exit status {proc.returncode}); log above")
