@@ -3,7 +3,7 @@
 # check that the Python we build for is the one Blender runs.
 set -euo pipefail
 PKGS=(blender libopenmesh-dev libglm-dev libeigen3-dev pybind11-dev libgtest-dev libbenchmark-dev
-      python3-dev python3-numpy python3-pytest cmake g++ clang libclang-rt-14-dev clang-format
+      python3-dev python3-numpy python3-scipy python3-pytest cmake g++ clang libclang-rt-14-dev clang-format
       ffmpeg espeak-ng make)
 missing=()
 for p in "${PKGS[@]}"; do

@@ -7,7 +7,9 @@
 
 #include "bindings.h"
 #include "rig/face_rig.h"
+#include "rig/fap_coupling.h"
 #include "rig/high_level.h"
+#include "rig/muscle_placement.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -305,9 +307,18 @@ std::unique_ptr<FaceRig> make_rig(const py::object& vertices, const py::object& 
   return std::make_unique<FaceRig>(v, std::move(polys), points, reg, std::move(ps), s);
 }
 
+// What a reimplementation of a frame (native/bench's numpy and scipy peers) needs of the core's
+// own constants, so that it reads them instead of copying them.
+void bind_frame_constants(py::module_& m) {
+  m.def("wide_blend", &wide_blend, "amount"_a, "radius"_a,
+        "Share (0..1) of a FAP's wide field at a displacement `amount` for a field of radius R");
+  m.attr("COUPLING_DAMPING") = FapCoupling{}.damping;
+}
+
 }  // namespace
 
 void bind_rig(py::module_& m) {
+  bind_frame_constants(m);
   py::list regions;
   for (const char* n : kRegionNames) regions.append(n);
   m.attr("REGIONS") = regions;
