@@ -38,6 +38,7 @@ double lerp_geometric(double a, double b, double t) {
 struct Match {
   int vertex;
   Eigen::Vector3d point;
+  double weight;
 };
 
 // For each data vertex: the nearest target vertex, moved onto its tangent plane (at most one
@@ -50,6 +51,12 @@ std::vector<Match> correspondences(const NonrigidFitData& d, const RowPoints& x,
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
     if (!d.data_mask[i]) continue;
     const Eigen::Vector3d q = x.row(i).transpose();
+    if (d.template_boundary[i]) {
+      const int r = d.rim_grid ? d.rim_grid->nearest(q, reject) : -1;
+      if (r >= 0) out.push_back({static_cast<int>(i), d.target_rims.row(r).transpose(),
+                                 d.settings.rim_weight});
+      continue;
+    }
     const int v = d.grid->nearest(q, reject);
     if (v < 0 || d.target_boundary[v]) continue;
     const Eigen::Vector3d n = d.target_normals.row(v).transpose();
@@ -60,7 +67,7 @@ std::vector<Match> correspondences(const NonrigidFitData& d, const RowPoints& x,
     if (slide.norm() > reach) slide *= reach / slide.norm();
     const Eigen::Vector3d c = t + slide;
     if ((c - q).norm() > reject) continue;
-    out.push_back({static_cast<int>(i), c});
+    out.push_back({static_cast<int>(i), c, 1.0});
   }
   return out;
 }
@@ -103,7 +110,8 @@ void similarity_stage(const NonrigidFitData& d, const std::vector<FitLandmark>& 
         correspondences(d, x, vertex_normals(x, d.template_polygons), reject);
     std::vector<Eigen::Vector3d> src, dst;
     std::vector<double> w;
-    for (const Match& k : m) src.push_back(x.row(k.vertex)), dst.push_back(k.point), w.push_back(1);
+    for (const Match& k : m)
+      src.push_back(x.row(k.vertex)), dst.push_back(k.point), w.push_back(k.weight);
     // Landmarks weigh as much as the whole surface at first: they place it, the surface refines.
     const double lw =
         m.empty() ? 1.0 : static_cast<double>(m.size()) / std::max<size_t>(1, lms.size());
@@ -214,6 +222,19 @@ void nonrigid_fit_precomputation(const RowPoints& template_vertices,
   for (Eigen::Index v = 0; v < nv; ++v)
     if (count[v]) data.target_spacing[v] = length[v] / count[v];
   data.grid = std::make_unique<PointGrid>(data.target, settings.reject_distance_end * data.size);
+  data.target_rim_index.clear();
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (data.target_boundary[v]) data.target_rim_index.push_back(static_cast<int>(v));
+  data.target_rims.resize(data.target_rim_index.size(), 3);
+  for (size_t k = 0; k < data.target_rim_index.size(); ++k)
+    data.target_rims.row(k) = target_vertices.row(data.target_rim_index[k]);
+  data.rim_grid.reset();
+  if (data.target_rims.rows())
+    data.rim_grid = std::make_unique<PointGrid>(data.target_rims,
+                                                settings.reject_distance_end * data.size);
+  data.template_boundary.assign(nt, 0);
+  for (const auto& [e, uses] : edge_uses)
+    if (uses == 1) data.template_boundary[e.first] = data.template_boundary[e.second] = 1;
 }
 
 namespace {
@@ -275,7 +296,8 @@ RowPoints nonrigid_fit_solve(const NonrigidFitData& d, const std::vector<FitLand
         rhs.row(i) += alpha * target_edge.transpose();
         rhs.row(j) -= alpha * target_edge.transpose();
       }
-      for (const Match& k : m) diag[k.vertex] += 1.0, rhs.row(k.vertex) += k.point.transpose();
+      for (const Match& k : m)
+        diag[k.vertex] += k.weight, rhs.row(k.vertex) += k.weight * k.point.transpose();
       for (const FitLandmark& l : landmarks) {
         const double w = l.weight * (l.fixed ? s.landmark_weight_start : lw);
         diag[l.vertex] += w, rhs.row(l.vertex) += w * l.target.transpose();

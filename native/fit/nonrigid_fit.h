@@ -30,6 +30,9 @@ struct NonrigidFitSettings {
   double landmark_weight_start = 10.0;  ///< weight of a cue landmark (per unit weight given)...
   double landmark_weight_end = 1.0;     ///< ... easing to this, so the surface decides the rest
   double max_scale = 2.0;               ///< per-vertex scale stays in [1/max, max]
+  /// An opening's rim matches only the target's rims (eye and mouth openings align where both
+  /// have them), with this weight against 1 for the surface; elsewhere rims are no match.
+  double rim_weight = 3.0;
 };
 
 /// What the solve left: how well the template sits on the target.
@@ -47,9 +50,13 @@ struct NonrigidFitData {
   std::vector<char> data_mask;             ///< #T: may take a correspondence
   RowPoints target;                        ///< #V by 3
   RowPoints target_normals;                ///< #V by 3, area weighted, unit
-  std::vector<char> target_boundary;       ///< #V: on an open boundary (never a match)
+  std::vector<char> target_boundary;       ///< #V: on an open boundary
+  std::vector<char> template_boundary;     ///< #T: on an open boundary (an opening's rim)
+  RowPoints target_rims;                   ///< the target's boundary vertices' positions...
+  std::vector<int> target_rim_index;       ///< ... and their target vertex indices
   std::vector<double> target_spacing;      ///< #V: mean edge length at the vertex
-  std::unique_ptr<PointGrid> grid;
+  std::unique_ptr<PointGrid> grid;       ///< over the target's vertices
+  std::unique_ptr<PointGrid> rim_grid;   ///< over its boundary vertices (null: none)
   double size = 1;                        ///< the template's bounding-box diagonal
   Eigen::SparseMatrix<double> laplacian;  ///< uniform graph Laplacian of the template
   NonrigidFitSettings settings;

@@ -38,6 +38,7 @@ void for_each_setting(NonrigidFitSettings& s, F&& f) {
   f("landmark_weight_start", s.landmark_weight_start);
   f("landmark_weight_end", s.landmark_weight_end);
   f("max_scale", s.max_scale);
+  f("rim_weight", s.rim_weight);
 }
 
 NonrigidFitSettings settings_from(const py::dict& given) {

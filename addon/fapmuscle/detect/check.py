@@ -16,8 +16,10 @@ def _edges_with(polys, counts_wanted):
     return e[counts_wanted(counts)]
 
 
-def check_mesh(vertices, polygons):
-    """List of problems {"code", "message", "elements"}; empty when the mesh is fine.
+def check_mesh(vertices, polygons, skin=None):
+    """List of problems {"code", "message", "elements"}, one per code; empty when the mesh is fine.
+    skin: the vertex indices of the skin when the loose parts are known (eyeballs, teeth, ...):
+    then loose parts are no problem and the openings are looked for on the skin alone.
 
     codes and their elements: "loose_parts" (vertices of every part but the largest),
     "unused_vertices" (vertices), "non_manifold_edges" and "zero_length_edges" ([a, b] vertex
@@ -31,7 +33,7 @@ def check_mesh(vertices, polygons):
         return [_problem("no_polygons", "the mesh has no polygons", [])]
     scale = float(np.ptp(V, axis=0).max()) or 1.0
     labels, count = mesh.components(len(V), polys)
-    if count > 1:
+    if count > 1 and skin is None:
         sizes = np.bincount(labels[labels >= 0])
         order = np.argsort(-sizes)
         listed = ", ".join(str(int(s)) for s in sizes[order][:8]) + (" ..." if count > 8 else "")
@@ -62,8 +64,17 @@ def check_mesh(vertices, polygons):
         out.append(_problem("inconsistent_winding", f"{len(flipped)} polygons face the other way "
                             f"from their neighbours (first: polygon {flipped[0]}); recalculate "
                             "normals", flipped))
-    out.extend(_openings(V, polys))
+    out.extend(_openings(V, polys) if skin is None else _skin_openings(V, polys, skin))
     return out
+
+
+def _skin_openings(V, polys, skin):
+    """_openings of the skin's own polygons, its vertices numbered as in the whole mesh."""
+    skin = np.asarray(skin, dtype=np.int64)
+    local = np.full(len(V), -1, dtype=np.int64)
+    local[skin] = np.arange(len(skin))
+    sub = [local[p].tolist() for p in map(np.asarray, polys) if (local[p] >= 0).all()]
+    return _openings(V[skin], sub, skin)
 
 
 def _flipped(polys, n):
@@ -79,8 +90,10 @@ def _flipped(polys, n):
     return np.flatnonzero(ch == minority[poly_label]).tolist()
 
 
-def _openings(V, polys):
-    """Orientation, mouth and stray holes: needs the face frame."""
+def _openings(V, polys, numbering=None):
+    """Orientation, mouth and stray holes: needs the face frame. numbering: the mesh's number of
+    each vertex of V, for the messages and elements."""
+    num = np.arange(len(V)) if numbering is None else numbering
     try:
         surf = Surface(V, polys)
         frame, tip = frame_of(surf)
@@ -96,7 +109,12 @@ def _openings(V, polys):
     if ops["mouth"] is None:
         out.append(_problem("no_mouth_opening", "the lips are joined (no mouth opening): the lips "
                             "cannot part; use the cut mouth step", []))
-    for loop in ops["other"]:
-        out.append(_problem("holes", f"a hole of {len(loop)} edges near vertex {loop[0]} is not "
-                            "the mouth, an eye or the outer rim; fill it", [int(v) for v in loop]))
+    loops = sorted(ops["other"], key=len, reverse=True)
+    if loops:
+        sizes = ", ".join(str(len(lp)) for lp in loops[:6]) + (" ..." if len(loops) > 6 else "")
+        many = len(loops) > 1
+        out.append(_problem("holes", f"{len(loops)} opening{'s' * many} of the skin ({sizes} "
+                            f"edges; the largest near vertex {int(num[loops[0][0]])}) "
+                            f"{'are' if many else 'is'} not the mouth, an eye or the outer rim: "
+                            "the rig leaves their edges free", num[np.concatenate(loops)].tolist()))
     return out

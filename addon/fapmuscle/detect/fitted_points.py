@@ -44,8 +44,8 @@ def _quality(X, Vt, width):
 
 
 def fitted_points(vertices, polygons, forward=None, parts=None, fixed=None):
-    """{fdp: {"vertex", "co", "confidence", "object", "part_vertex"?}}, the frame, warnings and
-    the fit's report. fixed: {fdp: (x, y, z)} points the user placed: kept, the rest follow."""
+    """{fdp: {"vertex", "co", "confidence", "object", "part_vertex"?}}, the frame, warnings, the
+    fit's report and the head's skin (vertices, polygons, input indices) it was fitted to. fixed: {fdp: (x, y, z)} points the user placed: kept, the rest follow."""
     V = np.asarray(vertices, dtype=np.float64)
     res, (Vt, Pt, idx), frame = fit_template(V, polygons, forward, fixed)
     tpl = template()
@@ -95,7 +95,7 @@ def fitted_points(vertices, polygons, forward=None, parts=None, fixed=None):
     fit = {"residual": float(res.report["residual"]), "relative_residual":
            float(res.report["residual"]) / width, "accepted": float(res.report["accepted"]),
            "iterations": int(res.report["iterations"]), "fixed": sorted(fixed or {})}
-    return out, frame, warnings, fit
+    return out, frame, warnings, fit, (Vt, Pt, idx)
 
 
 def _carried(tpl, res, R, co):

@@ -7,6 +7,8 @@ that says how it was found (an opening's vertex ~0.9, a profile extremum ~0.6, a
 
 import numpy as np
 
+from ..errors import FapmuscleError
+
 from . import brows, eyes, midline, mouth, nose, openings, sides, tongue
 from .frame import Surface, frame_of
 from .symmetric import symmetrize
@@ -108,8 +110,17 @@ def detect_in_view(view, parts=None):
                            "on_part": on_part}
 
 
+# A point the rules found (on an opening's rim, the midline profile, a crease) is taken over the
+# fit's when the two agree within CROSS_CHECK of the face's width: the rules land on the exact
+# feature where they find it, the fit decides where they are lost. Where they disagree by more,
+# the fit's point is kept and its confidence scaled by DISAGREE_FACTOR (one of the two is wrong).
+CROSS_CHECK = 0.05
+DISAGREE_FACTOR = 0.6
+
+
 def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=None):
-    """Place the MPEG-4 feature points the FAPs need on a face mesh, by fitting the template.
+    """Place the MPEG-4 feature points the FAPs need on a face mesh, by fitting the template,
+    cross-checked by the rules on the eye and mouth openings where the face has them.
 
     vertices (N,3) in any axes and scale, polygons (list of index lists); forward ("-Y",
     "+Z", ...) overrides the detected orientation; parts {"eyeball_l": (verts, polys), ...}
@@ -121,12 +132,50 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
     "accepted", "iterations", "fixed"}}; JSON-ready (lists, not arrays)."""
     from .fitted_points import fitted_points
 
-    points, frame, warnings, fit = fitted_points(vertices, polygons, forward, parts, fixed)
+    points, frame, warnings, fit, head = fitted_points(vertices, polygons, forward, parts, fixed)
+    rules = rule_points(*head, forward, parts)
+    width = fit["residual"] / fit["relative_residual"] if fit["relative_residual"] else None
+    if rules is not None and width:
+        warnings = rules["warnings"] + [w for w in warnings if w not in rules["warnings"]]
+        for fdp, r in rules["points"].items():
+            p = points.get(fdp)
+            if p is None or fdp in (fixed or {}) or p["object"] != "skin":
+                continue
+            gap = np.linalg.norm(np.asarray(r["co"]) - np.asarray(p["co"])) / width
+            if gap <= CROSS_CHECK:
+                points[fdp] = dict(r, confidence=max(r["confidence"], p["confidence"]))
+            elif gap > CROSS_CHECK:
+                p["confidence"] = round(p["confidence"] * DISAGREE_FACTOR, 3)
     conf = frame_conf(frame)
     for p in points.values():
         if p["confidence"] < 1.0:
             p["confidence"] = round(p["confidence"] * conf, 3)
     return {"frame": _plain(frame), "points": points, "warnings": warnings, "fit": fit}
+
+
+def rule_points(vertices, polygons, index, forward=None, parts=None):
+    """The rule-based points on the head's skin (vertices, polygons; `index` maps its vertices to
+    the input's): {"points", "warnings"}, or None where the rules lose their way on this face."""
+    try:
+        surf = Surface(vertices, polygons)
+        frame, tip = frame_of(surf, forward)
+        if tip is None:
+            tip = _nose_tip_in(surf, frame["R"])
+        view = FaceView(surf, frame, tip)
+        pts, warnings, extra = detect_in_view(view, parts)
+        symmetrize(view, pts)
+    except (FapmuscleError, ValueError, IndexError, TypeError, KeyError):
+        return None  # a face the rules were not written for: the fit stands alone
+    out = {}
+    for fdp, (q, v, c) in pts.items():
+        on_skin = v is not None and v >= 0
+        co = surf.V[v] if on_skin else view.to_input(q)
+        out[fdp] = {"vertex": int(index[v]) if on_skin else -1, "co": [float(t) for t in co],
+                    "confidence": round(float(c), 3), "object": "skin"}
+        if fdp in extra.get("on_part", {}):
+            name, k = extra["on_part"][fdp]
+            out[fdp]["object"], out[fdp]["part_vertex"] = name, int(k)
+    return {"points": out, "warnings": warnings}
 
 
 def frame_conf(frame):
