@@ -51,7 +51,7 @@ def test_bake_a_raw_face_then_bake_its_rig_and_export(head, shared_data, core, t
 
     # the baked scene is a rig: bake it again in basis mode, from the .blend
     out2, rep2_path = tmp_path / "joy_basis.blend", tmp_path / "joy_basis.json"
-    r = fapmuscle("bake", out, track, "--out", out2, "--json", rep2_path)
+    r = fapmuscle("bake", out, track, "--out", out2, "--json", rep2_path, "--mode", "basis")
     assert r.returncode == 0, r.stdout + r.stderr
     rep2 = json.loads(rep2_path.read_text())
     assert rep2["mode"] == "basis" and "rigged" not in rep2  # not rigged again

@@ -9,9 +9,12 @@ import numpy as np
 from ..errors import FapmuscleError
 from . import bake_basis, bake_exact, bake_parts, bake_source, rig_store
 
-DEFAULTS = dict(mode="BASIS", frame_start=None, frame_end=None, tolerance=2e-4, max_shapes=128,
+DEFAULTS = dict(mode="AUTO", frame_start=None, frame_end=None, tolerance=2e-4, max_shapes=128,
                 parts=True)
-MODES = ("BASIS", "EXACT")
+# AUTO (the default) keeps the FAP basis when its linear mix stays within the tolerance of the
+# exact solve at every frame, and bakes exact otherwise: the bake plays back what the preview
+# shows either way.
+MODES = ("AUTO", "BASIS", "EXACT")
 # Why 2e-4 of the head diagonal: the skin solve itself stops at a step of 1e-4 of the mesh and is
 # warm-started, so the same frame reached from different histories differs by several 1e-4; a
 # tighter bake bound would store solver noise in extra shapes.
@@ -55,11 +58,15 @@ class Bake:
         self.settings = dict(DEFAULTS, **settings)
         self.settings["mode"] = self.settings["mode"].upper()
         if self.settings["mode"] not in MODES:
-            raise FapmuscleError(f"bake mode '{self.settings['mode']}': use basis or exact")
+            raise FapmuscleError(f"bake mode '{self.settings['mode']}': use auto, basis or exact")
         if not self.settings["tolerance"] > 0:
             raise FapmuscleError("the bake tolerance must be > 0 (relative to the head size)")
         if not rig_store.is_rigged(obj):
             raise FapmuscleError(f"'{obj.name}' has no FAP Muscle rig: build one first")
+        if bake_source.nothing_to_bake(obj):
+            raise FapmuscleError(f"nothing to bake on '{obj.name}': no FAP is keyed. Import a "
+                                 "track (FAP Animation > Import .fap) or key the preview "
+                                 "sliders first")
         self.obj, self.scene = obj, scene
         self.result = None
 
@@ -76,6 +83,7 @@ class Bake:
         n = len(frames)
         src = bake_source.sample_faps(obj, frames)
         values, viseme, expression = src["values"], src["viseme"], src["expression"]
+        rows = bake_basis.plan(values, src["mask"], viseme, expression)
         neutral = rig_store.local_to_face(obj, rig_store.neutral_positions(obj))
         diag = float(np.linalg.norm(neutral.max(axis=0) - neutral.min(axis=0)))
         bound = s["tolerance"] * diag
@@ -85,15 +93,14 @@ class Bake:
         # neutral face (an all-zero frame resets it exactly) so that it does not depend on history.
         outputs = set(rig.evaluate(np.zeros(68)))
         parts = bake_parts.collect(obj, n, outputs) if s["parts"] else {}
-        basis = s["mode"] == "BASIS"
+        basis, exact_wanted = s["mode"] in ("AUTO", "BASIS"), s["mode"] in ("AUTO", "EXACT")
         ph.start("shapes")
         if basis:
-            rows = bake_basis.plan(values, src["mask"], viseme, expression)
             skin = bake_basis.shapes(rig, neutral, rows, diag, n)
             err_max, err_sum = 0.0, 0.0
             frame_max = np.zeros(n)
             exact = np.empty((min(chunk, n),) + neutral.shape)
-        else:
+        if exact_wanted:
             disp = bake_exact.Displacements(n, neutral)
         yield 0.1
 
@@ -111,7 +118,7 @@ class Bake:
                     saturated.append(int(frames[f]))
                 if basis:
                     exact[f - a] = pos["skin"]
-                else:
+                if exact_wanted:
                     disp.put(f, pos["skin"])
                 for name, (_, pdisp) in parts.items():
                     pdisp.put(f, pos[name])
@@ -125,9 +132,13 @@ class Bake:
             yield 0.1 + 0.8 * b / n
 
         ph.start("svd")
-        if basis:
+        basis_error = err_max / diag if basis else None
+        mode = s["mode"]
+        if mode == "AUTO":
+            mode = "BASIS" if err_max <= bound else "EXACT"
+        if mode == "BASIS":
             stats = dict(max_error=err_max, mean_error=err_sum / (n * len(neutral)),
-                         bound=None, bound_met=True)
+                         bound=None, bound_met=err_max <= bound)
         else:
             skin, stats = bake_exact.svd_keys(disp, bound, s["max_shapes"])
             frame_max = None
@@ -136,7 +147,7 @@ class Bake:
         yield 0.98
 
         self.result = BakeResult(
-            mode=s["mode"], frames=frames, fps=bake_source.scene_fps(self.scene), skin=skin,
+            mode=mode, requested_mode=s["mode"], basis_error=basis_error, frames=frames, fps=bake_source.scene_fps(self.scene), skin=skin,
             parts=part_keys, diag=diag, stats=stats, frame_max=frame_max,
             tolerance=s["tolerance"], unsupported=_unsupported(rig, values, src["mask"]),
             folded_frames=folded, saturated_frames=saturated,
@@ -185,7 +196,10 @@ def finish(obj, result, t0):
                           rigid_residual=pst.get("rigid_residual", 0.0) / d)
                for name, (ob, ks, pst) in result.parts.items()},
         phases=result.phases.report(),
+        requested_mode=result.requested_mode.lower(),
+        basis_error=result.basis_error,
     )
+    rep["warning"] = warning(rep, result.stats)
     bake_write.store_record(obj, rep)
     return rep
 
@@ -197,6 +211,24 @@ def bake(obj, scene, **settings):
     return finish(obj, result, t0)
 
 
+def warning(rep, stats):
+    """What the user should know of the baked playback, and the fix: it departs from the preview
+    by more than the tolerance, or it moves nothing; None when all is well."""
+    tol = 100 * rep["tolerance"]
+    if rep["shape_keys"] == 0:
+        return (f"every FAP stays at 0 in frames {rep['frame_start']}..{rep['frame_end']}, so the "
+                "bake moves nothing: key a FAP to a value, or bake the frames the track covers")
+    if rep["mode"] == "basis" and rep["max_error"] > rep["tolerance"]:
+        return (f"the FAP basis departs from the exact solve by up to {100 * rep['max_error']:.3f}% "
+                f"of the head, over the tolerance {tol:.3f}%: playback is not what the preview "
+                "shows. Bake in Auto or Exact mode")
+    if not stats["bound_met"]:
+        return (f"the exact bake keeps an error of {100 * rep['max_error']:.3f}% of the head, over "
+                f"the tolerance {tol:.3f}%, at {stats['rank']} shapes: "
+                "raise Max shapes (or the tolerance)")
+    return None
+
+
 def summary(rep):
     """One line for the user."""
     s = (f"baked {rep['frames']} frames ({rep['mode']}): {rep['shape_keys']} shape keys, "
@@ -204,6 +236,11 @@ def summary(rep):
          f"{100 * rep['max_error']:.3f}% of the head (mean {100 * rep['mean_error']:.4f}%)")
     if rep["bound"] is not None:
         s += f", bound {100 * rep['bound']:.3f}%" + ("" if rep["bound_met"] else " NOT met")
+    if rep["requested_mode"] == "auto" and rep["mode"] == "exact":
+        s += (f"; exact, as the FAP basis would depart up to {100 * rep['basis_error']:.3f}% "
+              "from the solve")
+    if rep["warning"]:
+        s += f"; WARNING: {rep['warning']}"
     if rep["unsupported_faps"]:
         s += f"; {len(rep['unsupported_faps'])} FAPs this rig cannot show"
     if rep.get("folded_frames"):

@@ -33,6 +33,15 @@ def keyed_range(obj):
     return None if lo is None else (int(round(lo)), int(round(hi)))
 
 
+def nothing_to_bake(obj):
+    """True when no FAP property is keyed and every one is at 0 (the neutral face)."""
+    if keyed_range(obj) is not None:
+        return False
+    props = obj.fapmuscle.faps
+    names = [name for _, name in LOW] + list(VISEME_FIELDS) + list(EXPRESSION_FIELDS)
+    return all(float(getattr(props, name)) == 0.0 for name in names)
+
+
 def bake_range(obj, scene, frame_start=None, frame_end=None):
     """The frames to bake: the given range, else the keyed FAP range, else the scene's."""
     keyed = keyed_range(obj)

@@ -12,6 +12,8 @@ from . import bake_run, bake_write, ops_common, rig_store
 
 REGISTER_ORDER = 60
 MODE_ITEMS = [
+    ("AUTO", "Auto", "FAP basis when its linear mix stays within the tolerance of the exact "
+                     "solve at every frame, else exact: playback matches the preview"),
     ("BASIS", "FAP basis", "One shape key per FAP (and viseme/expression) used, keyed with the "
                            "FAP values: light, editable, mixable; reports how far the linear mix "
                            "departs from the exact solve"),
@@ -22,13 +24,14 @@ SLICE_SECONDS = 0.05  # work per timer tick, so the UI stays responsive and Esc 
 
 
 class FAPMUSCLE_PG_bake_settings(bpy.types.PropertyGroup):
-    mode: EnumProperty(name="Mode", items=MODE_ITEMS, default="BASIS")
+    mode: EnumProperty(name="Mode", items=MODE_ITEMS, default="AUTO")
     tolerance: FloatProperty(
         name="Tolerance", default=2e-4, min=1e-7, max=0.1, precision=6, step=0.001,
-        description="Exact mode and parts: largest vertex error allowed, as a fraction of the "
-                    "head's bounding-box diagonal")
+        description="Largest vertex error allowed against the exact solve, as a fraction of the "
+                    "head's bounding-box diagonal (exact and auto modes, and parts; basis mode "
+                    "warns past it)")
     max_shapes: IntProperty(name="Max shapes", default=128, min=1, max=512,
-                            description="Exact mode and parts: at most this many SVD shape keys")
+                            description="Exact and auto modes, and parts: at most this many SVD shape keys")
     parts: BoolProperty(name="Parts", default=True,
                         description="Bake the eyeballs, teeth and tongue too (their own keys)")
     use_scene_range: BoolProperty(
@@ -67,7 +70,7 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
 
     def _finish(self, context):
         rep = bake_run.finish(self._obj, self._bake.result, self._t0)
-        warn = rep["folded_frames"] or rep["saturated_frames"]
+        warn = rep["folded_frames"] or rep["saturated_frames"] or rep["warning"]
         self.report({"WARNING"} if warn else {"INFO"}, bake_run.summary(rep))
         return {"FINISHED"}
 

@@ -1,12 +1,15 @@
 """The "FAP Animation" panel in the sidebar tab "FAP Muscle": import a track, bake it (mode,
 tolerance, parts, range), the last bake's report, remove the bake, export the FAPs."""
 
+import textwrap
+
 import bpy
 
 from . import bake_write, ops_common
 from .panels import CATEGORY
 
 REGISTER_ORDER = 80  # below the rig helper's panels in the tab
+WARNING_WIDTH = 38  # characters a line at the default sidebar width shows whole
 
 
 class FAPMUSCLE_PT_animation(bpy.types.Panel):
@@ -29,6 +32,7 @@ class FAPMUSCLE_PT_animation(bpy.types.Panel):
         col.separator()
         col.prop(s, "mode", expand=True)
         sub = col.column(align=True)
+        sub.active = s.mode != "BASIS"  # basis mode only measures against the tolerance
         sub.prop(s, "tolerance")
         sub.prop(s, "max_shapes")
         row = col.row(align=True)
@@ -40,14 +44,25 @@ class FAPMUSCLE_PT_animation(bpy.types.Panel):
         rep = bake_write.record(obj)
         if rep:
             box = col.box()
-            box.label(text=f"{rep['mode']}: {rep['frames']} frames, {rep['shape_keys']} keys, "
-                           f"{rep['seconds']:.1f} s")
+            box.label(text=f"{rep['mode']}: {rep['frames']} frames, {rep['shape_keys']} shape "
+                           f"keys, {rep['keys']} keys, {rep['seconds']:.1f} s")
             box.label(text=f"error max {100 * rep['max_error']:.3f}% "
                            f"mean {100 * rep['mean_error']:.4f}% of head")
+            if rep.get("warning"):
+                _draw_warning(box, rep["warning"])
             for k, why in rep.get("unsupported_faps", {}).items():
                 box.label(text=f"FAP {k}: {why}", icon="ERROR")
             if obj.fapmuscle.preview:
                 box.label(text="Live preview is on: it adds to the bake", icon="ERROR")
+
+
+def _draw_warning(layout, text):
+    """The bake's warning, wrapped to lines the sidebar shows whole, and the fix: an exact bake."""
+    col = layout.column(align=True)
+    col.alert = True
+    for i, line in enumerate(textwrap.wrap(f"WARNING: {text}", WARNING_WIDTH)):
+        col.label(text=line, icon="ERROR" if i == 0 else "BLANK1")
+    layout.operator("fapmuscle.bake", text="Bake Exact", icon="REC").mode = "EXACT"
 
 
 CLASSES = (FAPMUSCLE_PT_animation,)

@@ -2,8 +2,9 @@
 
 FACE_OR_RIG is a rigged .blend (from `fapmuscle rig`) or a raw face (.obj, .ply, .glb/.gltf,
 .fbx, .blend), which is rigged first with detected feature points. The scene's frame rate and
-range are set to the track's. Mode "basis": one shape key per FAP used; "exact": an SVD basis of
-the per-frame solve to --tolerance. The JSON report gives frames, fps, shape_keys, fcurves,
+range are set to the track's. Mode "auto" (default): "basis" when its mix stays within
+--tolerance of the solve, else "exact". "basis": one shape key per FAP used; "exact": an SVD
+basis of the per-frame solve to --tolerance. The JSON report gives frames, fps, shape_keys, fcurves,
 seconds, max_error and mean_error (relative to the head's bounding-box diagonal) and
 unsupported_faps, folded_frames (frames that keep folded polygons after fold relaxation) and
 saturated_frames (frames where FAPs past half their range stopped short, as more would fold the
@@ -20,7 +21,8 @@ def add_arguments(p):
     p.add_argument("face", metavar="FACE_OR_RIG", help="rigged .blend or a raw face mesh")
     p.add_argument("track", metavar="TRACK.fap", help="the MPEG-4 FAP track")
     p.add_argument("--out", required=True, metavar="OUT.blend", help="the baked scene to write")
-    p.add_argument("--mode", choices=("basis", "exact"), default="basis")
+    p.add_argument("--mode", choices=("auto", "basis", "exact"), default="auto",
+                   help="auto (default): basis when its mix stays within --tolerance, else exact")
     p.add_argument("--json", metavar="REPORT", help="write the bake report as JSON")
     p.add_argument("--tolerance", type=float, metavar="T", help="exact mode and parts: largest "
                    "vertex error as a fraction of the head diagonal (default 2e-4)")

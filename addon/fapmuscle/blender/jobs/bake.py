@@ -22,7 +22,7 @@ def rigged_face(face, fp_file=None, forward=None):
     return rig_face(face, fp_file, forward)
 
 
-def main(face, track, out, mode="basis", json_out=None, tolerance=None, max_shapes=None,
+def main(face, track, out, mode="auto", json_out=None, tolerance=None, max_shapes=None,
          start_frame=1, fps_policy="SET_SCENE", fp_file=None, forward=None):
     out = Path(out)
     if out.suffix.lower() != ".blend":
@@ -46,5 +46,7 @@ def main(face, track, out, mode="basis", json_out=None, tolerance=None, max_shap
     save_blend(out)
     write_report(json_out, rep)
     print("FAPMUSCLE-OUT: " + bake_run.summary(rep) + f" -> {out}")
+    if rep["warning"]:
+        print(f"FAPMUSCLE-OUT: WARNING: {rep['warning']}")
     for k, why in rep["unsupported_faps"].items():
         print(f"FAPMUSCLE-OUT: FAP {k} cannot be shown on this rig: {why}")
