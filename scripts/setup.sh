@@ -3,8 +3,8 @@
 # check that the Python we build for is the one Blender runs.
 set -euo pipefail
 PKGS=(blender libopenmesh-dev libglm-dev libeigen3-dev pybind11-dev libgtest-dev libbenchmark-dev
-      python3-dev python3-numpy python3-scipy python3-pytest cmake g++ clang libclang-rt-14-dev clang-format
-      ffmpeg espeak-ng make)
+      python3-dev python3-numpy python3-scipy python3-pytest cmake g++ clang libclang-rt-14-dev
+      clang-format ffmpeg espeak-ng make)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

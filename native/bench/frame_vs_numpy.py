@@ -9,7 +9,6 @@ ratios and how close each peer's skin is to the core's.
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -25,7 +24,7 @@ def main(argv=None):
     for n in args.vertices:
         out = subprocess.run([str(ROOT / "bin" / "fapmuscle"), "bench", "--vertices", str(n),
                               "--repeats", str(args.repeats), "--json"], check=True,
-                             capture_output=True, text=True, env=dict(os.environ))
+                             capture_output=True, text=True)
         r = json.loads(out.stdout)
         print(f"{r['vertices']} vertices: full frame {r['core_ms']:.2f} ms, expressions "
               f"{r['expression_ms']:.2f} ms, track {r['track_ms']:.2f} ms")
