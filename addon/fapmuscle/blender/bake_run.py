@@ -69,6 +69,15 @@ class Bake:
                                  "sliders first")
         self.obj, self.scene = obj, scene
         self.result = None
+        self.frames_done = self.frames_total = 0
+        self._solve_t0 = None
+
+    def progress(self):
+        """(frames solved, frames to solve, seconds left or None) for a status line."""
+        done, total = self.frames_done, self.frames_total
+        if not done or self._solve_t0 is None:
+            return done, total, None
+        return done, total, (time.perf_counter() - self._solve_t0) / done * (total - done)
 
     def run(self, chunk=16):
         """Yields progress 0..1; self.result holds the BakeResult at the end."""
@@ -80,7 +89,7 @@ class Bake:
         ph.start("sample")
         start, end = bake_source.bake_range(obj, self.scene, s["frame_start"], s["frame_end"])
         frames = np.arange(start, end + 1)
-        n = len(frames)
+        n = self.frames_total = len(frames)
         src = bake_source.sample_faps(obj, frames)
         values, viseme, expression = src["values"], src["viseme"], src["expression"]
         rows = bake_basis.plan(values, src["mask"], viseme, expression)
@@ -105,6 +114,7 @@ class Bake:
         yield 0.1
 
         rig.evaluate(np.zeros(68))
+        self._solve_t0 = time.perf_counter()
         folded = []  # frames that keep folded polygons after the rig's fold relaxation
         saturated = []  # frames whose FAPs stopped short where more would fold the skin
         for a in range(0, n, chunk):
@@ -129,6 +139,7 @@ class Bake:
                 err_sum += e["sum"]
                 frame_max[a:b] = e["frame_max"]
             ph.stop()
+            self.frames_done = b
             yield 0.1 + 0.8 * b / n
 
         ph.start("svd")
@@ -198,6 +209,7 @@ def finish(obj, result, t0):
         phases=result.phases.report(),
         requested_mode=result.requested_mode.lower(),
         basis_error=result.basis_error,
+        keys_stamp=bake_source.keys_stamp(obj),
     )
     rep["warning"] = warning(rep, result.stats)
     bake_write.store_record(obj, rep)

@@ -2,6 +2,8 @@
 sampled from their F-curves (what the import keyed, or what an animator edited or keyed by hand)
 at the frames asked for. A property without a curve holds its current value."""
 
+import zlib
+
 import numpy as np
 
 from ..core import _core
@@ -31,6 +33,18 @@ def keyed_range(obj):
                 lo = a if lo is None else min(lo, a)
                 hi = b if hi is None else max(hi, b)
     return None if lo is None else (int(round(lo)), int(round(hi)))
+
+
+def keys_stamp(obj):
+    """A checksum of every key on the FAP properties: a bake's report is stale once it changes
+    (a new import, or curves edited since)."""
+    crc = 0
+    for path, fcs in sorted(bake_fcurves.curves_of(obj, PREFIX).items()):
+        for fc in fcs:
+            co = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
+            fc.keyframe_points.foreach_get("co", co)
+            crc = zlib.crc32(co.tobytes(), zlib.crc32(path.encode(), crc))
+    return crc
 
 
 def nothing_to_bake(obj):

@@ -47,6 +47,14 @@ def settings_of(scene):
     return kw
 
 
+def status_text(done, total, seconds_left):
+    """The status bar's line while a bake runs."""
+    text = f"Baking FAP animation: {done}/{total} frames"
+    if seconds_left is not None:
+        text += f", about {seconds_left:.0f} s left"
+    return text + " (Esc cancels)"
+
+
 class FAPMUSCLE_OT_bake(bpy.types.Operator):
     """Bake the keyed FAP values of the rig to shape keys and F-curves (Esc cancels)"""
     bl_idname = "fapmuscle.bake"
@@ -99,6 +107,11 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
         wm = context.window_manager
         wm.event_timer_remove(self._timer)
         wm.progress_end()
+        context.workspace.status_text_set(None)
+
+    def _show_progress(self, context, frac):
+        context.window_manager.progress_update(int(100 * frac))
+        context.workspace.status_text_set(status_text(*self._bake.progress()))
 
     def modal(self, context, event):
         if event.type == "ESC":
@@ -110,9 +123,11 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
             return {"PASS_THROUGH"}
         t_end = time.perf_counter() + SLICE_SECONDS
         try:
-            while time.perf_counter() < t_end:
+            while True:
                 frac = next(self._steps)
-                context.window_manager.progress_update(int(100 * frac))
+                if time.perf_counter() >= t_end:
+                    break
+            self._show_progress(context, frac)
         except StopIteration:
             self._end(context)
             status, out = ops_common.run(self, self._finish, context)

@@ -5,7 +5,7 @@ import textwrap
 
 import bpy
 
-from . import bake_write, ops_common
+from . import bake_source, bake_write, ops_common
 from .panels import CATEGORY
 
 REGISTER_ORDER = 80  # below the rig helper's panels in the tab
@@ -42,7 +42,9 @@ class FAPMUSCLE_PT_animation(bpy.types.Panel):
         row.operator("fapmuscle.bake", icon="REC").mode = "SCENE"
         row.operator("fapmuscle.remove_bake", text="", icon="TRASH")
         rep = bake_write.record(obj)
-        if rep:
+        if rep and rep.get("keys_stamp") != bake_source.keys_stamp(obj):
+            col.label(text="The FAP keys changed since the last bake: bake again", icon="INFO")
+        elif rep:
             box = col.box()
             box.label(text=f"{rep['mode']}: {rep['frames']} frames, {rep['shape_keys']} shape "
                            f"keys, {rep['keys']} keys, {rep['seconds']:.1f} s")
