@@ -311,8 +311,9 @@ FapTrack decode_fap_text(std::string_view text, const std::string& name,
   constexpr int kMaxValues = kNumFaps - 2 + kVisemeTokens + kExpressionTokens;
   double nums[kMaxValues];
   long long frames = 0;
-  const std::array<double, kNumFaps>& ends = range_ends();
-  const double limit = options.value_limit;
+  // The largest |value| each FAP may take, scaled once per track.
+  std::array<double, kNumFaps> max_abs = range_ends();
+  for (double& m : max_abs) m = options.value_limit > 0 ? m * options.value_limit : HUGE_VAL;
 
   while (sc.next_line()) {
     if (frames == h.frames && options.strict_frame_count)
@@ -389,8 +390,8 @@ FapTrack decode_fap_text(std::string_view text, const std::string& name,
     v += expr_n;
     for (int i = 2; i < kNumFaps; ++i) {
       if (!mask[i]) continue;
-      if (limit > 0 && std::fabs(*v) > limit * ends[i])
-        fail_value(sc, *v, i + 1, static_cast<int>(v - nums) + 1, limit);
+      if (std::fabs(*v) > max_abs[i])
+        fail_value(sc, *v, i + 1, static_cast<int>(v - nums) + 1, options.value_limit);
       values[i] = *v++;
     }
     fill_pairs(values, mask, options);
