@@ -1,5 +1,5 @@
-"""What the bake shows while and after it runs: frames done and time left for the status bar,
-and a report the panel drops once the FAP keys change."""
+"""What the bake shows before, while and after it runs: why it is greyed out, frames done and
+time left for the status bar, and a report the panel drops once the FAP keys change."""
 
 import bpy
 
@@ -39,3 +39,19 @@ def test_the_report_goes_stale_when_the_keys_change():
     track = fap_import.read_track(xface("joy.fap"))  # a new import after the bake
     fap_import.import_track(obj, track, bpy.context.scene, start_frame=1, fps_policy="SET_SCENE")
     assert bake_source.keys_stamp(obj) != stamp
+
+
+def test_greyed_out_bake_says_why():
+    from fapmuscle.blender.ops_bake import why_not
+
+    assert why_not(bpy.context) == "Select a face mesh"
+    try:
+        bpy.ops.fapmuscle.bake()
+        raise AssertionError("the bake should be greyed out")
+    except RuntimeError as exc:  # Blender puts the poll message in the error
+        assert "Select a face mesh" in str(exc), exc
+    bpy.ops.mesh.primitive_plane_add()
+    assert "has no face rig" in why_not(bpy.context)
+    obj = rigged_head(1200)
+    bpy.context.view_layer.objects.active = obj
+    assert why_not(bpy.context) is None

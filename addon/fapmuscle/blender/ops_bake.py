@@ -47,6 +47,25 @@ def settings_of(scene):
     return kw
 
 
+def why_not(context):
+    """Why the bake operators are greyed out (shown in F3 and on the button), or None."""
+    obj = ops_common.face_object(context)
+    if obj is None:
+        return "Select a face mesh"
+    if not rig_store.is_rigged(obj):
+        return f"'{obj.name}' has no face rig: build one in the Rig panel first"
+    if context.mode != "OBJECT":
+        return "Switch to Object Mode to bake"
+    return None
+
+
+def _poll(cls, context):
+    why = why_not(context)
+    if why:
+        cls.poll_message_set(why)
+    return why is None
+
+
 def status_text(done, total, seconds_left):
     """The status bar's line while a bake runs."""
     text = f"Baking FAP animation: {done}/{total} frames"
@@ -64,9 +83,7 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
     mode: EnumProperty(name="Mode", items=MODE_ITEMS + [("SCENE", "Scene setting", "")],
                        default="SCENE")
 
-    @classmethod
-    def poll(cls, context):
-        return ops_common.poll_rig(context) and context.mode == "OBJECT"
+    poll = classmethod(_poll)
 
     def _start(self, context):
         self._obj = ops_common.face_object(context)
@@ -147,10 +164,7 @@ class FAPMUSCLE_OT_remove_bake(bpy.types.Operator):
     bl_label = "Remove Bake"
     bl_options = ops_common.OPTIONS
 
-    @classmethod
-    def poll(cls, context):
-        obj = ops_common.face_object(context)
-        return obj is not None and rig_store.is_rigged(obj) and context.mode == "OBJECT"
+    poll = classmethod(_poll)
 
     def execute(self, context):
         obj = ops_common.face_object(context)
