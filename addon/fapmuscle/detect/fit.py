@@ -23,7 +23,7 @@ FIXED_WEIGHT = 200.0
 # size (so an upper-lip point stays on the upper lip where the lips touch).
 _SNAP_RADIUS = 0.03
 _SNAP_COS = 0.3
-# A mesh this many times taller than wide is a body; it is cut into slices to find its head: a slice this much narrower than the head is the
+# A mesh this many times taller than deep is a body; it is cut into slices to find its head: a slice this much narrower than the head is the
 # neck; below it, one this much wider than the head is the shoulders.
 _SLICES = 200
 _BODY_RATIO = 2.5
@@ -32,13 +32,13 @@ _SHOULDER_RATIO = 1.3
 
 
 def head_region(V):
-    """Vertex mask of the head. A standing body (its longest extent several times the others)
+    """Vertex mask of the head. A standing body (its height several times its depth)
     keeps what is above its shoulders, found in slices from the top of that axis: the head's
     widest, then a narrower neck, then the first slice much wider than the head. Heads and busts
     keep everything (the template's face ignores a bust's shoulders)."""
     extent = np.ptp(V, axis=0)
     up = int(np.argmax(extent))
-    if extent[up] < _BODY_RATIO * np.sort(extent)[1]:
+    if extent[up] < _BODY_RATIO * extent.min():
         return np.ones(len(V), dtype=bool)
     z = V[:, up]
     edges = np.linspace(z.max(), z.min(), _SLICES + 1)

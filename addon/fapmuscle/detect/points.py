@@ -118,9 +118,16 @@ CROSS_CHECK = 0.05
 DISAGREE_FACTOR = 0.6
 
 
-def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=None):
-    """Place the MPEG-4 feature points the FAPs need on a face mesh, by fitting the template,
-    cross-checked by the rules on the eye and mouth openings where the face has them.
+METHODS = ("auto", "rules", "fit")
+
+
+def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=None,
+                          method="auto"):
+    """Place the MPEG-4 feature points the FAPs need on a face mesh.
+
+    method "rules": the geometric rules (openings, midline profile, proportions); "fit": the
+    template fitted to the face, cross-checked by the rules; "auto": the rules, or the fit where
+    the rules cannot read the face, for a full body, or when points are fixed.
 
     vertices (N,3) in any axes and scale, polygons (list of index lists); forward ("-Y",
     "+Z", ...) overrides the detected orientation; parts {"eyeball_l": (verts, polys), ...}
@@ -132,7 +139,22 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
     "accepted", "iterations", "fixed"}}; JSON-ready (lists, not arrays)."""
     from .fitted_points import fitted_points
 
+    if method not in METHODS:
+        raise FapmuscleError(f"detection method {method!r}: use one of {', '.join(METHODS)}")
+    from .fit import head_region
+
+    body = method == "auto" and not head_region(np.asarray(vertices, dtype=np.float64)).all()
+    if method == "rules" or (method == "auto" and not fixed and not body):
+        rules = rule_points(vertices, polygons, np.arange(len(vertices)), forward, parts)
+        if rules is not None or method == "rules":
+            if rules is None:
+                raise FapmuscleError("the rules could not read this face: try the fit")
+            return rules
     points, frame, warnings, fit, head = fitted_points(vertices, polygons, forward, parts, fixed)
+    conf = frame_conf(frame)
+    for p in points.values():
+        if p["confidence"] < 1.0:
+            p["confidence"] = round(p["confidence"] * conf, 3)
     rules = rule_points(*head, forward, parts)
     width = fit["residual"] / fit["relative_residual"] if fit["relative_residual"] else None
     if rules is not None and width:
@@ -146,10 +168,6 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
                 points[fdp] = dict(r, confidence=max(r["confidence"], p["confidence"]))
             elif gap > CROSS_CHECK:
                 p["confidence"] = round(p["confidence"] * DISAGREE_FACTOR, 3)
-    conf = frame_conf(frame)
-    for p in points.values():
-        if p["confidence"] < 1.0:
-            p["confidence"] = round(p["confidence"] * conf, 3)
     return {"frame": _plain(frame), "points": points, "warnings": warnings, "fit": fit}
 
 
@@ -164,18 +182,18 @@ def rule_points(vertices, polygons, index, forward=None, parts=None):
         view = FaceView(surf, frame, tip)
         pts, warnings, extra = detect_in_view(view, parts)
         symmetrize(view, pts)
-    except (FapmuscleError, ValueError, IndexError, TypeError, KeyError):
+    except (ValueError, IndexError, TypeError, KeyError):
         return None  # a face the rules were not written for: the fit stands alone
     out = {}
     for fdp, (q, v, c) in pts.items():
         on_skin = v is not None and v >= 0
         co = surf.V[v] if on_skin else view.to_input(q)
         out[fdp] = {"vertex": int(index[v]) if on_skin else -1, "co": [float(t) for t in co],
-                    "confidence": round(float(c), 3), "object": "skin"}
+                    "confidence": round(float(c) * frame_conf(frame), 3), "object": "skin"}
         if fdp in extra.get("on_part", {}):
             name, k = extra["on_part"][fdp]
             out[fdp]["object"], out[fdp]["part_vertex"] = name, int(k)
-    return {"points": out, "warnings": warnings}
+    return {"frame": _plain(frame), "points": out, "warnings": warnings}
 
 
 def frame_conf(frame):

@@ -1,0 +1,84 @@
+"""Feature points by fitting on the heads users bring: ICT-FaceKit's production head (one
+object: skin with mouth and eye sockets, parts beside it) against the kit's own landmarks,
+MakeHuman's standing body, and a re-fit around points the user fixed."""
+
+import json
+
+import numpy as np
+import pytest
+
+from fapmuscle.detect import detect_feature_points
+from fapmuscle.io.axes import to_blender
+from fapmuscle.io.obj import ObjFile
+
+ICT_SKIN = 14062  # the skin part's vertices come first in the kit's OBJ
+# Measured on the ICT head: median 1.8%, 19 of 24 within 3%, 21 within 5% (README).
+ICT_MEDIAN = 2.5  # % of the head's width
+ICT_WITHIN_5 = 20
+
+
+def _obj(path):
+    obj = ObjFile(path)
+    V = obj.vertices @ np.asarray(to_blender("+Z", "+Y")).T
+    return V, obj
+
+
+@pytest.fixture(scope="module")
+def ict(shared_data):
+    folder = shared_data / "faces" / "ict"
+    if not (folder / "generic_neutral_mesh.obj").exists():
+        pytest.skip(f"{folder} is absent")
+    V, obj = _obj(folder / "generic_neutral_mesh.obj")
+    polys = [p for ps in obj.objects.values() for p in ps]
+    ref = json.loads((folder / "fp_reference.json").read_text())["feature_points"]
+    truth = {k: np.asarray(v["co"]) for k, v in ref.items()}
+    skin = V[:ICT_SKIN]
+    eyes = np.mean([truth[k][2] for k in ("3.7", "3.11")])
+    width = float(np.ptp(skin[np.abs(skin[:, 2] - eyes) < 0.05 * np.ptp(skin[:, 2]), 0]))
+    return V, polys, truth, width
+
+
+def _errors(points, truth, width):
+    return {k: 100 * np.linalg.norm(np.asarray(points[k]["co"]) - c) / width
+            for k, c in truth.items()}
+
+
+def test_ict_whole_object_against_the_kits_landmarks(ict):
+    V, polys, truth, width = ict
+    r = detect_feature_points(V, polys, method="fit")  # one object: the skin is found among the loose parts
+    err = _errors(r["points"], truth, width)
+    assert np.median(list(err.values())) <= ICT_MEDIAN, err
+    assert sum(e <= 5 for e in err.values()) >= ICT_WITHIN_5, err
+    for p in r["points"].values():  # every skin point is on the skin part, not a lash or tooth
+        assert p["vertex"] < ICT_SKIN
+    assert r["fit"]["accepted"] > 0.8 and r["fit"]["iterations"] > 0
+
+
+def test_ict_refit_keeps_fixed_points_and_moves_the_rest(ict):
+    V, polys, truth, width = ict
+    free = detect_feature_points(V, polys, method="fit")
+    fixed = {k: truth[k] for k in ("4.1", "4.2", "4.3", "4.4", "4.5", "4.6", "2.1")}
+    r = detect_feature_points(V, polys, fixed=fixed)
+    assert r["fit"]["fixed"] == sorted(fixed)
+    for k, co in fixed.items():
+        assert np.linalg.norm(np.asarray(r["points"][k]["co"]) - co) < 0.005 * width, k
+        assert r["points"][k]["confidence"] == 1.0
+    moved = [np.linalg.norm(np.asarray(r["points"][k]["co"]) - free["points"][k]["co"])
+             for k in ("4.1", "4.3", "4.5")]
+    assert max(moved) > 0  # the fixed points were not where the free fit had them
+
+
+def test_makehuman_body_rigs_its_head(shared_data):
+    path = shared_data / "faces" / "makehuman" / "makehuman_base.obj"
+    if not path.exists():
+        pytest.skip(f"{path} is absent")
+    V, obj = _obj(path)
+    r = detect_feature_points(V, obj.objects["body"])  # auto: the rules cannot read a body
+    pts = {k: np.asarray(p["co"]) for k, p in r["points"].items()}
+    height = np.ptp(V[:, 2])
+    # the face's points are on the head (the top sixth of a standing body), upright
+    for k in ("9.3", "2.1", "3.11", "3.8", "2.2", "2.3", "8.3", "4.1"):
+        assert pts[k][2] > V[:, 2].max() - height / 6, k
+    assert pts["4.1"][2] > pts["3.11"][2] > pts["9.3"][2] > pts["2.2"][2] > pts["2.1"][2]
+    assert pts["3.11"][0] > 0 > pts["3.8"][0]  # the face's left is +X
+    assert pts["9.3"][1] < pts["7.1"][1]  # the nose is in front of the head's centre
