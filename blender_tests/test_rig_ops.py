@@ -190,7 +190,7 @@ def test_cli_rig_report():
         report = json.loads(rep.read_text())
         assert report["forward"] == "-Y" and len(report["feature_points"]) > 30
         assert set(report["confidence"]) == set(report["feature_points"])
-        assert report["parts"]["eyeball_l"] == "eyeball_l", report["parts"]
+        assert report["parts"]["eyeball_l"]["kind"] == "eyeball_l", report["parts"]
         proc = _cli("rig", Path(tmp) / "missing.obj", "--out", out)
         assert proc.returncode == 2 and "missing.obj" in proc.stderr, proc.stderr
 

@@ -1,6 +1,7 @@
 """Step 1 operators: check the face mesh, find its parts, cut a joined mouth open."""
 
 import json
+from collections import Counter
 
 import bpy
 
@@ -34,7 +35,8 @@ class FAPMUSCLE_OT_check_mesh(bpy.types.Operator):
 
 
 class FAPMUSCLE_OT_find_parts(bpy.types.Operator):
-    """Find the eyeballs, teeth and tongue by their names and positions inside the head"""
+    """Tell by their shape and place which loose parts and objects near the head are the skin,
+    eyeballs, teeth, gums, tongue, lashes and eye shells (replaces the parts listed)"""
     bl_idname = "fapmuscle.find_parts"
     bl_label = "Find Face Parts"
     bl_options = ops_common.OPTIONS
@@ -48,8 +50,9 @@ class FAPMUSCLE_OT_find_parts(bpy.types.Operator):
         status, found = ops_common.run(self, workflow.find_and_set_parts, obj,
                                        list(context.scene.objects))
         if found is not None:
-            self.report({"INFO"}, ", ".join(f"{k}: {v}" for k, v in found.items())
-                        if found else "no new parts found (name them eye, teeth, tongue)")
+            counts = Counter(p["label"].lower() for p in found)
+            self.report({"INFO"}, f"'{obj.name}': {len(found)} parts: " +
+                        ", ".join(f"{n} {label}" for label, n in counts.most_common()))
         return status
 
 

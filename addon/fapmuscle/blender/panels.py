@@ -3,6 +3,7 @@
 every operator findable in F3 search."""
 
 import json
+import textwrap
 
 import bpy
 
@@ -12,6 +13,8 @@ from .properties import LOW_LEVEL_FAPS, PART_NAMES, PIVOT_NAMES
 
 REGISTER_ORDER = 70
 CATEGORY = "FAP Muscle"
+CHAR_WIDTH = 7.0  # pixels of an average character of the UI font at scale 1
+LOW_CONFIDENCE = 0.5
 
 
 def _face(context):
@@ -36,6 +39,24 @@ class FAPMUSCLE_UL_points(bpy.types.UIList):
         row.label(text=f"v {item.vertex}" if item.object == "skin" else item.object)
         sub = row.row()
         sub.alert = item.confidence < 0.5
+        sub.label(text=f"{item.confidence:.2f}")
+
+
+def wrapped(layout, context, text, icon="NONE"):
+    """Labels holding `text` wrapped to the panel's width (the first line carries the icon)."""
+    chars = max(20, int(context.region.width / (CHAR_WIDTH * context.preferences.view.ui_scale)))
+    col = layout.column(align=True)
+    for i, line in enumerate(textwrap.wrap(text, chars) or [""]):
+        col.label(text=line, icon=icon if i == 0 else "BLANK1" if icon != "NONE" else "NONE")
+
+
+class FAPMUSCLE_UL_parts(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_prop, index=0):
+        row = layout.row(align=True)
+        row.label(text=item.name, icon="OBJECT_DATA" if item.object else "MESH_DATA")
+        row.prop(item, "kind", text="")
+        sub = row.row()
+        sub.alert = item.confidence < LOW_CONFIDENCE
         sub.label(text=f"{item.confidence:.2f}")
 
 
@@ -64,18 +85,24 @@ class FAPMUSCLE_PT_face(_Panel, bpy.types.Panel):
         col.prop(rig, "forward")
         col.operator("fapmuscle.check_mesh", icon="CHECKMARK")
         findings = json.loads(rig.report) if rig.report else []
-        for f in findings:
+        if findings:
             box = col.box()
-            box.label(text=f["message"], icon="INFO" if f["severity"] == "info" else "ERROR")
-            if f["fix"]:
-                box.label(text="Fix: " + f["fix"])
+            for f in findings:
+                wrapped(box, context, f["message"],
+                        "INFO" if f["severity"] == "info" else "ERROR")
+                if f["fix"]:
+                    wrapped(box, context, "Fix: " + f["fix"], "BLANK1")
         if not rig.is_rig:
             col.operator("fapmuscle.cut_mouth", icon="SCULPTMODE_HLT")
         col.separator()
         col.label(text="Parts")
-        for name in PART_NAMES:
-            col.prop(rig, name)
         col.operator("fapmuscle.find_parts", icon="VIEWZOOM")
+        if len(rig.parts):
+            col.template_list("FAPMUSCLE_UL_parts", "", rig, "parts", rig, "active_part", rows=4)
+        sub = col.column(align=True)
+        sub.label(text="Part objects the core moves:")
+        for name in PART_NAMES:
+            sub.prop(rig, name)
 
 
 class FAPMUSCLE_PT_points(_Panel, bpy.types.Panel):
@@ -221,8 +248,8 @@ def _menu(self, context):
     self.layout.menu(FAPMUSCLE_MT_rig.bl_idname)
 
 
-CLASSES = (FAPMUSCLE_UL_points, FAPMUSCLE_UL_regions, FAPMUSCLE_UL_muscles, FAPMUSCLE_PT_face,
-           FAPMUSCLE_PT_points, FAPMUSCLE_PT_rig, FAPMUSCLE_PT_tune, FAPMUSCLE_PT_preview) + \
+CLASSES = (FAPMUSCLE_UL_points, FAPMUSCLE_UL_parts, FAPMUSCLE_UL_regions, FAPMUSCLE_UL_muscles,
+           FAPMUSCLE_PT_face, FAPMUSCLE_PT_points, FAPMUSCLE_PT_rig, FAPMUSCLE_PT_tune, FAPMUSCLE_PT_preview) + \
     GROUP_PANELS + (FAPMUSCLE_MT_rig,)
 
 

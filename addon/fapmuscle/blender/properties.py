@@ -20,10 +20,10 @@ from bpy.props import (
 )
 
 from ..core import _core
+from ..parts.kinds import KINDS, PART_NAMES
 
 REGISTER_ORDER = 10
 
-PART_NAMES = ("eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue")
 PIVOT_NAMES = ("jaw_pivot", "eye_center_l", "eye_center_r")
 FORWARD_ITEMS = [
     ("AUTO", "Auto", "Find the direction the face looks along from the mesh itself"),
@@ -85,6 +85,29 @@ class FAPMUSCLE_PG_feature_point(bpy.types.PropertyGroup):
                               description="How sure detection was (1 = given or placed by hand)")
     object: StringProperty(name="Object", default="skin",
                            description="'skin' or the part the point lies on (eyeball_l, ...)")
+
+
+def _kind_changed(self, context):
+    from . import parts_store
+
+    if not _quiet[0]:
+        parts_store.kind_changed(self, self.id_data)
+    _touch(self, context)
+
+
+class FAPMUSCLE_PG_part(bpy.types.PropertyGroup):
+    """One piece of the face: a loose part of the face object or of a part object."""
+    # `name` (from PropertyGroup) is the label shown in the list
+    object: PointerProperty(type=bpy.types.Object, name="Object",
+                            description="The part object the piece belongs to (none: the face)")
+    first: IntProperty(name="First vertex", default=-1,
+                       description="The piece's lowest vertex index in its object")
+    count: IntProperty(name="Vertices", description="How many vertices the piece has")
+    kind: EnumProperty(name="Kind", items=[(k, v[0], v[2]) for k, v in KINDS.items()],
+                       default="other", update=_kind_changed,
+                       description="What the piece is, which says how it moves")
+    confidence: FloatProperty(name="Confidence", min=0.0, max=1.0, default=1.0,
+                              description="How sure the geometry was of the kind")
 
 
 class FAPMUSCLE_PG_region(bpy.types.PropertyGroup):
@@ -165,6 +188,8 @@ def _rig_annotations():
         "rig_matrix_set": BoolProperty(default=False),
         "feature_points": CollectionProperty(type=FAPMUSCLE_PG_feature_point),
         "active_point": IntProperty(default=0),
+        "parts": CollectionProperty(type=FAPMUSCLE_PG_part),
+        "active_part": IntProperty(default=0),
         "regions": CollectionProperty(type=FAPMUSCLE_PG_region),
         "active_region": IntProperty(default=0),
         "solver_json": StringProperty(default="", update=_touch,
@@ -199,6 +224,7 @@ FAPMUSCLE_PG_rig = type("FAPMUSCLE_PG_rig", (bpy.types.PropertyGroup,), {
 
 CLASSES = (
     FAPMUSCLE_PG_feature_point,
+    FAPMUSCLE_PG_part,
     FAPMUSCLE_PG_region,
     FAPMUSCLE_PG_muscle,
     FAPMUSCLE_PG_faps,

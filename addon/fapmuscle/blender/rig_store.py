@@ -13,9 +13,11 @@ import numpy as np
 
 from ..core import _core
 from ..errors import FapmuscleError
+from ..parts.object_rig import ObjectRig, core_inputs
 from . import compat
-from .properties import LOW_LEVEL_FAPS, PART_NAMES, PIVOT_NAMES
+from .properties import LOW_LEVEL_FAPS, PIVOT_NAMES
 
+JAW_FAP = 3  # open_jaw
 PREVIEW_KEY = "FAP Preview"
 BASIS_KEY = "Basis"
 REGION_GROUP_PREFIX = "FAP "
@@ -47,9 +49,11 @@ def forget(obj):
 
 
 def rig_parts(obj):
-    """{part name: Object} of the parts set on the rig (eyeball_l, ..., tongue)."""
-    rig = obj.fapmuscle
-    return {n: getattr(rig, n) for n in PART_NAMES if getattr(rig, n) is not None}
+    """{evaluate() key: Object} of the part objects the rig moves: the slot objects by slot name
+    (eyeball_l, ..., tongue), others (lashes, ...) as 'object:<name>'."""
+    from . import parts_store
+
+    return parts_store.rig_outputs(obj)
 
 
 def rig_pivots(obj):
@@ -148,7 +152,7 @@ def mesh_polygons(mesh):
 
 # ---------------------------------------------------------------- stored rig -> core inputs
 def feature_points_for_core(obj):
-    """FDP id -> skin vertex index, or (x, y, z) in face axes for points off the skin."""
+    """FDP id -> face-object vertex index, or (x, y, z) in face axes for points off the skin."""
     out = {}
     m = face_matrix(obj)
     for fp in obj.fapmuscle.feature_points:
@@ -245,16 +249,6 @@ def store_settings(obj, settings):
                 setattr(r, k, vals[k])
 
 
-def part_inputs(obj):
-    """{part name: (verts (M,3) face axes, polygons)} for the parts set on the rig."""
-    out = {}
-    for name, part in rig_parts(obj).items():
-        if part.type != "MESH":
-            continue
-        out[name] = (local_to_face(obj, neutral_positions(part), part), mesh_polygons(part.data))
-    return out
-
-
 def pivots_face(obj):
     """{pivot name: (x, y, z) face axes} of the pivot empties."""
     return {n: tuple(world_to_face(obj, [tuple(e.matrix_world.translation)])[0])
@@ -262,26 +256,25 @@ def pivots_face(obj):
 
 
 def build_inputs(obj):
-    """Everything FaceRig needs, from the stored rig and the neutral mesh."""
-    return dict(
-        vertices=local_to_face(obj, neutral_positions(obj)),
-        polygons=mesh_polygons(obj.data),
-        feature_points=feature_points_for_core(obj),
-        regions=region_weights(obj),
-        parts=part_inputs(obj) or None,
-        settings=rig_settings(obj),
-    )
+    """(FaceRig's arguments, the face's parts.layout.Layout) from the stored rig and the neutral
+    meshes: the skin pieces (cropped to the head) are the core's skin."""
+    from . import parts_store
+
+    layout = parts_store.layout(obj)
+    kw = core_inputs(layout, feature_points_for_core(obj), region_weights(obj))
+    kw["settings"] = rig_settings(obj)
+    return kw, layout
 
 
 def make_rig(obj, **overrides):
-    """A new FaceRig from the stored rig (keyword arguments replace build_inputs entries), with
-    the user's muscle edits applied."""
-    kw = build_inputs(obj)
+    """A new rig from the stored rig (keyword arguments replace FaceRig's arguments), with the
+    user's muscle edits applied: an ObjectRig, answering for every vertex of the objects."""
+    kw, layout = build_inputs(obj)
     kw.update(overrides)
-    face = _core.FaceRig(**kw)
+    face = ObjectRig(_core.FaceRig(**kw), layout)
     apply_muscle_overrides(face, muscle_overrides(obj))
     pivot = obj.fapmuscle.jaw_pivot
-    if pivot is not None:
+    if pivot is not None and has_jaw(face):
         face.set_jaw_pivot(tuple(world_to_face(obj, [tuple(pivot.matrix_world.translation)])[0]))
     eyes = dict(face.eye_centers)
     for empty_name, part in (("eye_center_l", "eyeball_l"), ("eye_center_r", "eyeball_r")):
@@ -290,6 +283,11 @@ def make_rig(obj, **overrides):
             centre = world_to_face(obj, [tuple(empty.matrix_world.translation)])[0]
             face.set_eye_center(part, tuple(centre))
     return face
+
+
+def has_jaw(face):
+    """Whether the rig moves a jaw (open_jaw, FAP 3, needs the jaw's feature points)."""
+    return JAW_FAP not in dict(face.unsupported_faps)
 
 
 def apply_muscle_overrides(face, overrides):
@@ -389,13 +387,16 @@ def write_key(ob, local_positions):
 
 def apply_positions(obj, positions):
     """Write FaceRig.evaluate() output (face axes; 'skin' and parts) into the preview shape keys
-    of the face object and its part objects."""
+    of the face object and its part objects, as displacements from the neutral: a vertex the rig
+    leaves where it was keeps its neutral coordinates exactly."""
     parts = rig_parts(obj)
     for name, pos in positions.items():
         ob = obj if name == "skin" else parts.get(name)
         if ob is None or ob.type != "MESH":
             continue
-        write_key(ob, face_to_local(obj, pos, ob))
+        local = neutral_positions(ob)
+        d = np.asarray(pos) - local_to_face(obj, local, ob)
+        write_key(ob, local + d @ np.linalg.inv(face_matrix(obj, ob)[:3, :3]).T)
 
 
 def reset_preview(obj):

@@ -8,28 +8,36 @@ import numpy as np
 
 from ..core import _core
 from ..errors import FapmuscleError
-from . import mesh_check, properties, rig_store
-from .properties import PART_NAMES, PIVOT_NAMES
+from . import mesh_check, parts_store, properties, rig_store
+from .properties import PIVOT_NAMES
 
 _NOOP = lambda f: None  # noqa: E731  progress callback taking 0..1
 
 
 def face_rotation_for(obj, forward, frame=None):
-    """(3,3) world -> face rotation: from the user's axis, or the detected frame on AUTO."""
+    """(3,3) world -> face rotation: from the user's axis, else from the stored feature points'
+    eyes and mouth, else the frame detected on the skin."""
     from ..detect.frame import find_face_frame
+    from ..parts.anchors import rotation
 
+    if frame is None and forward == "AUTO":
+        world = rig_store.feature_points_world(obj)
+        if rotation(world) is not None:
+            return rotation(world)
     if frame is None:
-        verts, polys = mesh_check.world_mesh(obj)
+        _, verts, polys, _ = skin_world(obj)
         frame = find_face_frame(verts, polys, None if forward == "AUTO" else forward)
     return np.asarray(frame["R"], dtype=np.float64)
 
 
-def parts_world(obj):
-    """{part: (world verts, polygons)} for detection."""
-    out = {}
-    for name, part in rig_store.rig_parts(obj).items():
-        out[name] = mesh_check.world_mesh(part)
-    return out
+def skin_world(obj):
+    """(skin vertex indices of obj, world vertices, polygons numbered within the skin, {core
+    part: (world vertices, polygons)}): the face's skin and parts for detection."""
+    layout = parts_store.layout(obj, crop=False)
+    to_world = np.linalg.inv(rig_store.world_matrix(obj))
+    parts = {n: (rig_store.transform(v, to_world), p) for n, (v, p) in layout.core_parts().items()}
+    return (layout.skin_index, rig_store.transform(layout.skin_rest, to_world),
+            layout.skin_polygons, parts)
 
 
 def detect(obj, forward="AUTO", progress=_NOOP):
@@ -38,15 +46,16 @@ def detect(obj, forward="AUTO", progress=_NOOP):
     from ..detect import detect_feature_points
 
     mesh_check.require_face(obj)
-    verts, polys = mesh_check.world_mesh(obj)
+    skin, verts, polys, parts = skin_world(obj)
     progress(0.1)
     try:
         res = detect_feature_points(verts, polys, forward=None if forward == "AUTO" else forward,
-                                    parts=parts_world(obj) or None)
+                                    parts=parts or None)
     except FapmuscleError as exc:
         raise FapmuscleError(f"'{obj.name}': {exc}") from exc
     progress(0.9)
-    points = res["points"]
+    points = {k: dict(v, vertex=int(skin[v["vertex"]]) if v.get("vertex", -1) >= 0 else -1)
+              for k, v in res["points"].items()}
     if not points:
         raise FapmuscleError(f"no feature points were found on '{obj.name}'")
     store_points(obj, {k: dict(v, object=v.get("object", "skin")) for k, v in points.items()},
@@ -177,6 +186,8 @@ def build(obj, forward=None, reset_regions=False, progress=_NOOP):
     _ensure_pivots(obj, face, bpy)
     rig.vertex_count = len(obj.data.vertices)
     rig.is_rig = True
+    if not rig.parts:  # list the face's own pieces as the rig took them
+        parts_store.find(obj, [])
     rig_store.touch(obj)
     rig_store.remember(obj, face)
     for ob in [obj] + [p for p in rig_store.rig_parts(obj).values() if p.type == "MESH"]:
@@ -221,7 +232,8 @@ def _ensure_pivots(obj, face, bpy):
     rig = obj.fapmuscle
     owned = json.loads(rig.owned_objects or "{}")
     eyes = dict(face.eye_centers)  # by part name, where eyeballs are given
-    places = {"jaw_pivot": face.jaw_pivot, "eye_center_l": eyes.get("eyeball_l"),
+    places = {"jaw_pivot": face.jaw_pivot if rig_store.has_jaw(face) else None,
+              "eye_center_l": eyes.get("eyeball_l"),
               "eye_center_r": eyes.get("eyeball_r")}
     coll = obj.users_collection[0] if obj.users_collection else bpy.context.scene.collection
     for name in PIVOT_NAMES:
@@ -279,12 +291,7 @@ def remove(obj):
 
 
 def find_and_set_parts(obj, candidates):
-    """Fill the unset part slots from `candidates`; returns {part: object name} set."""
-    found = mesh_check.find_parts(obj, candidates)
-    rig = obj.fapmuscle
-    out = {}
-    for name in PART_NAMES:
-        if getattr(rig, name) is None and name in found:
-            setattr(rig, name, found[name])
-            out[name] = found[name].name
-    return out
+    """Classify the face's loose parts and the objects among `candidates` near it, and store
+    them; returns parts_store.summary."""
+    mesh_check.require_face(obj)
+    return parts_store.find(obj, candidates)

@@ -18,9 +18,8 @@ from ..errors import FapmuscleError
 from ..io.axes import to_blender
 from ..io.fp_files import read_points
 from ..io.obj import ObjFile
+from ..parts.kinds import PART_NAMES
 from ..rigging import build_rig
-
-PART_NAMES = ("eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue")
 
 
 def add_arguments(p):

@@ -7,8 +7,7 @@ checks let through, which build_rig turns into a FapmuscleError too."""
 import numpy as np
 
 from ..errors import FapmuscleError
-
-PART_NAMES = ("eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue")
+from ..parts.kinds import PART_NAMES
 # The points FAPU is measured from (docs/ARCHITECTURE.md, fap/fapu.h).
 FAPU_POINTS = ("3.1", "3.3", "3.5", "3.6", "9.15", "2.2", "8.3", "8.4")
 

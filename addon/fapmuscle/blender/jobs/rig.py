@@ -5,7 +5,7 @@ from pathlib import Path
 
 from ...errors import FapmuscleError
 from . import save_blend, write_report
-from .. import face_import, fp_files, mesh_check, mouth_cut, rig_store, workflow
+from .. import face_import, fp_files, mesh_check, mouth_cut, parts_store, rig_store, workflow
 
 
 def rig_face(face, fp_file=None, forward=None):
@@ -13,7 +13,9 @@ def rig_face(face, fp_file=None, forward=None):
     forward = forward or "AUTO"
     obj, others = face_import.import_face(face)
     warnings = []
-    parts = workflow.find_and_set_parts(obj, others)
+    keep_parts = obj.fapmuscle.is_rig and len(obj.fapmuscle.parts)  # a rigged .blend's own
+    if not keep_parts:
+        workflow.find_and_set_parts(obj, others)
     findings, _ = mesh_check.check(obj, forward)
     if fp_file is None and mesh_check.needs_mouth_cut(findings) and not obj.fapmuscle.is_rig:
         n = mouth_cut.cut(obj, forward)
@@ -31,12 +33,16 @@ def rig_face(face, fp_file=None, forward=None):
     else:
         res = workflow.detect(obj, forward)
         warnings += [str(w) for w in res.get("warnings", [])]
+    if not keep_parts:  # again, now that the feature points say where the eyes and mouth are
+        workflow.find_and_set_parts(obj, others)
     face_rig = workflow.build(obj)
-    return obj, report(obj, face_rig, parts, warnings)
+    return obj, report(obj, face_rig, warnings)
 
 
-def report(obj, face_rig, parts, warnings):
+def report(obj, face_rig, warnings):
     table = fp_files.points_table(obj)
+    parts = {p["name"]: {k: p[k] for k in ("object", "loose_part", "kind", "confidence",
+                                          "vertices")} for p in parts_store.summary(obj)}
     return {
         "object": obj.name,
         "vertices": len(obj.data.vertices),
