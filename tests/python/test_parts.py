@@ -65,6 +65,22 @@ def test_ict_with_its_reference_points(ict, shared_data, tmp_path):
     assert Counter(k for k, _ in kinds) == ICT_KINDS
 
 
+def test_ict_with_misplaced_points(ict, shared_data, tmp_path):
+    """Detected points can be far off (lip points at the back of the mouth socket, the chin at
+    the bottom of the bust): the kinds hold, and the crop takes the chin from the mouth."""
+    points = real_heads.write_ict_points(shared_data, tmp_path / "fp.json")
+    co = {k: np.asarray(p["co"]) for k, p in points.items() if not k.startswith("8.")}
+    co["2.2"] = co["2.2"] + [0, 10, 0]
+    co["2.3"] = co["2.3"] + [0, 10, 0]
+    co["2.1"] = np.array([0.0, -5.8, -19.3])
+    objects = _objects(ict)
+    pieces, kinds = parts.find(objects, co)
+    assert Counter(k for k, _ in kinds) == ICT_KINDS
+    lay = Layout(next(iter(objects)), pieces, [k for k, _ in kinds],
+                 {n: v for n, (v, _) in objects.items()}, co)
+    assert lay.weight is not None and lay.skin_rest[:, 2].min() > -13.0, "no crop under the chin"
+
+
 @pytest.mark.parametrize("rename", [False, True])
 def test_makehuman_objects(makehuman, rename):
     objects = _objects(makehuman, rename=rename)

@@ -6,7 +6,7 @@ import numpy as np
 # leans forward by this much (19.5 degrees on ICT's head, 18.9 on MakeHuman's)
 MOUTH_LEAN = np.radians(19.0)
 SITES = {"eye_l": (("3.5",), ("3.7", "3.11")), "eye_r": (("3.6",), ("3.8", "3.12")),
-         "mouth": (("2.2", "2.3"), ("8.1", "8.2"), ("8.3", "8.4")), "chin": (("2.1",),)}
+         "mouth": (("8.1", "8.2"), ("2.2", "2.3"), ("8.3", "8.4")), "chin": (("2.1",),)}
 
 
 def anchors(points):

@@ -3,8 +3,8 @@
 The skin is the largest surface. Eyeballs are closed, round pieces in the eye openings (found as
 the largest mirrored pair of round pieces when no feature points are given). Near an eyeball,
 pieces lying on its surface are tear or occlusion shells and pieces standing off it are lashes.
-Inside the mouth, a piece spanning above and below the lip line is the gums, one deeper than it
-is wide is the tongue, the others are teeth, upper or lower by the widest gap between them.
+Inside the mouth, a piece deeper than it is wide is the tongue, or the gums when it is as wide as
+the teeth's arch; the others are teeth, upper or lower by the widest gap between them.
 Positions are in face axes (the face's left at +X, looking along -Y, +Z up)."""
 
 import numpy as np
@@ -16,7 +16,8 @@ NEAR_EYE = 0.75          # shells and lashes lie this close to an eyeball's cent
 SHELL_REACH = 1.37       # a shell keeps within this many eyeball radii of its centre
 MOUTH_BOX = (0.8, 0.75)  # mouth region half-width, half-height (eye separations)
 MOUTH_DROP = 1.05        # without points: the mouth lies this far below the eyes (separations)
-GUM_SPAN = 0.2           # gums reach this far above and below the lip line
+GUM_WRAP = 0.95          # gums are as wide as the teeth's arch (a tongue lies inside it)
+GUM_SPAN = 0.2           # without teeth: gums reach this far above and below the lip line
 TONGUE_DEPTH = 1.1       # a tongue is deeper (along y) than this times its width
 TONGUE_WIDTH = 0.3       # and wider than this (eye separations): a single tooth is not
 
@@ -121,39 +122,47 @@ def _near_eye(piece, balls, es):
 
 
 def _mouth(anchors, eyes, es):
-    """(mouth centre, from points?): the lip points' centre, else below the eyes' midpoint."""
+    """The mouth's centre: the lip points', else below the eyes' midpoint."""
     if anchors.get("mouth") is not None:
-        return np.asarray(anchors["mouth"], float), True
-    mid = 0.5 * (eyes[0] + eyes[1])
-    return mid - np.array([0.0, 0.0, MOUTH_DROP * es]), False
+        return np.asarray(anchors["mouth"], float)
+    return 0.5 * (eyes[0] + eyes[1]) - np.array([0.0, 0.0, MOUTH_DROP * es])
 
 
 def _in_mouth(s, mouth, es):
-    c, given = mouth
-    d = np.abs(s["centre"] - c) / es
-    behind = not given or s["centre"][1] > c[1] - 0.1 * es  # +y is into the head
-    return d[0] < MOUTH_BOX[0] and d[2] < MOUTH_BOX[1] and behind
+    """Within the mouth's box seen from the front (its depth is left out: detected lip points
+    may lie anywhere from the lips to the back of the mouth)."""
+    d = np.abs(s["centre"] - mouth) / es
+    return d[0] < MOUTH_BOX[0] and d[2] < MOUTH_BOX[1]
 
 
 def _mouth_kinds(pieces, items, mouth, es):
-    """{piece: (kind, confidence)} for the pieces inside the mouth."""
-    c = mouth[0]
-    out, teeth = {}, []
+    """{piece: (kind, confidence)} for the pieces inside the mouth: the deep ones are the tongue,
+    or the gums when they wrap the teeth's arch (as wide as it) or, without teeth, reach above
+    and below the lip line; the others are teeth."""
+    c = mouth
+    out, deep, teeth = {}, [], []
     for i in items:
         s = pieces[i].shape
-        above, below = (s["hi"][2] - c[2]) / es, (c[2] - s["lo"][2]) / es
         width, depth = s["hi"][0] - s["lo"][0], s["hi"][1] - s["lo"][1]
-        if min(above, below) > GUM_SPAN:
-            out[i] = ("gums", round(0.5 + 0.5 * _ramp(min(above, below), GUM_SPAN, 2 * GUM_SPAN), 3))
-        elif depth > TONGUE_DEPTH * width and width > TONGUE_WIDTH * es:
-            out[i] = ("tongue", round(0.5 + 0.5 * _ramp(depth / width, TONGUE_DEPTH, 1.4), 3))
-        else:
-            teeth.append(i)
+        (deep if depth > TONGUE_DEPTH * width and width > TONGUE_WIDTH * es else teeth).append(i)
     z = np.array([pieces[i].shape["centre"][2] for i in teeth])
     split, gap = _split_height(z, c[2])
     for i, zi in zip(teeth, z):
         conf = 0.5 + 0.4 * _ramp(gap / es, 0.0, 0.1)
         out[i] = ("teeth_upper" if zi > split else "teeth_lower", round(conf, 3))
+    arch = np.ptp(np.vstack([pieces[i].vertices for i in teeth])[:, 0]) if teeth else 0.0
+    for i in deep:
+        s = pieces[i].shape
+        width, depth = s["hi"][0] - s["lo"][0], s["hi"][1] - s["lo"][1]
+        if arch > 0:
+            wrap = width / arch
+            gums, conf = wrap > GUM_WRAP, 0.5 + 0.5 * _ramp(abs(wrap - GUM_WRAP), 0.0, 0.1)
+        else:
+            span = min(s["hi"][2] - c[2], c[2] - s["lo"][2]) / es
+            gums, conf = span > GUM_SPAN, 0.5 + 0.5 * _ramp(abs(span - GUM_SPAN), 0.0, GUM_SPAN)
+        if not gums:
+            conf = min(conf, 0.5 + 0.5 * _ramp(depth / width, TONGUE_DEPTH, 1.4))
+        out[i] = ("gums" if gums else "tongue", round(conf, 3))
     return out
 
 

@@ -18,10 +18,15 @@ def rig_face(face, fp_file=None, forward=None):
         workflow.find_and_set_parts(obj, others)
     findings, _ = mesh_check.check(obj, forward)
     if fp_file is None and mesh_check.needs_mouth_cut(findings) and not obj.fapmuscle.is_rig:
-        n = mouth_cut.cut(obj, forward)
-        warnings.append(f"the lips were joined: the mouth was cut open along the lip line "
-                        f"({n} edges split)")
-        findings, _ = mesh_check.check(obj, forward)
+        try:
+            n = mouth_cut.cut(obj, forward)
+        except FapmuscleError as exc:  # e.g. lips that touch but run on into a mouth socket
+            warnings.append(f"the mouth was not cut open: {exc}")
+            findings = [f for f in findings if f["code"] != "no_mouth_opening"]
+        else:
+            warnings.append(f"the lips were joined: the mouth was cut open along the lip line "
+                            f"({n} edges split)")
+            findings, _ = mesh_check.check(obj, forward)
     warnings += [f["message"] + (f" (fix: {f['fix']})" if f["fix"] else "")
                  for f in findings if f["severity"] != "info"]
     if fp_file:
