@@ -14,6 +14,7 @@ from .properties import LOW_LEVEL_FAPS, PART_NAMES, PIVOT_NAMES
 REGISTER_ORDER = 70
 CATEGORY = "FAP Muscle"
 CHAR_WIDTH = 7.0  # pixels of an average character of the UI font at scale 1
+TEXT_MARGIN = 70.0  # pixels of a box's row that are not text (icon, padding) at scale 1
 LOW_CONFIDENCE = 0.5
 
 
@@ -44,7 +45,8 @@ class FAPMUSCLE_UL_points(bpy.types.UIList):
 
 def wrapped(layout, context, text, icon="NONE"):
     """Labels holding `text` wrapped to the panel's width (the first line carries the icon)."""
-    chars = max(20, int(context.region.width / (CHAR_WIDTH * context.preferences.view.ui_scale)))
+    scale = context.preferences.view.ui_scale
+    chars = max(16, int((context.region.width - TEXT_MARGIN * scale) / (CHAR_WIDTH * scale)))
     col = layout.column(align=True)
     for i, line in enumerate(textwrap.wrap(text, chars) or [""]):
         col.label(text=line, icon=icon if i == 0 else "BLANK1" if icon != "NONE" else "NONE")
@@ -52,12 +54,12 @@ def wrapped(layout, context, text, icon="NONE"):
 
 class FAPMUSCLE_UL_parts(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_prop, index=0):
-        row = layout.row(align=True)
-        row.label(text=item.name, icon="OBJECT_DATA" if item.object else "MESH_DATA")
-        row.prop(item, "kind", text="")
-        sub = row.row()
-        sub.alert = item.confidence < LOW_CONFIDENCE
-        sub.label(text=f"{item.confidence:.2f}")
+        split = layout.split(factor=0.3)
+        split.label(text=item.name)  # "#k" for a loose part of the face, else its object
+        split = split.split(factor=0.68)
+        split.prop(item, "kind", text="")
+        split.alert = item.confidence < LOW_CONFIDENCE
+        split.label(text=f"{item.confidence:.2f}")
 
 
 class FAPMUSCLE_UL_regions(bpy.types.UIList):

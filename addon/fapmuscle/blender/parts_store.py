@@ -110,16 +110,19 @@ def find(obj, candidates):
     for name, kind in _whole_objects(pieces, [k for k, _ in found], obj.name).items():
         if getattr(rig, kind) is None or getattr(rig, kind).name not in by_name:
             setattr(rig, kind, by_name[name])
-    counts = Counter(p.source for p in pieces)
+    counts, seen = Counter(p.source for p in pieces), Counter()
     properties._quiet[0] += 1  # the slots are set above, not by each kind's update
     try:
         rig.parts.clear()
-        for k, (piece, (kind, conf)) in enumerate(zip(pieces, found)):
+        for piece, (kind, conf) in zip(pieces, found):
             e = rig.parts.add()
             e.object = by_name.get(piece.source)
             e.first, e.count, e.kind, e.confidence = piece.first, len(piece), kind, conf
-            e.name = piece.source if counts[piece.source] == 1 else \
-                f"{piece.source} #{k} ({len(piece)} vertices)"
+            k = seen[piece.source]
+            seen[piece.source] += 1
+            own = f"#{k}"  # a loose part, numbered in its object
+            e.name = own if e.object is None else piece.source if counts[piece.source] == 1 \
+                else f"{piece.source} {own}"
     finally:
         properties._quiet[0] -= 1
     rig_store.touch(obj)
@@ -152,8 +155,16 @@ def kind_changed(entry, obj):
 
 
 def summary(obj):
-    """[{name, object, loose_part, kind, confidence, vertices}] of the stored parts."""
-    return [{"name": p.name, "object": _owner(obj, p),
-             "loose_part": p.first if p.object is None else None, "kind": p.kind,
-             "label": KINDS[p.kind][0], "confidence": round(p.confidence, 3),
-             "vertices": p.count} for p in obj.fapmuscle.parts]
+    """[{name, object, loose_part, kind, label, confidence, vertices}] of the stored parts:
+    loose_part is the piece's lowest vertex in its object, None for a part object of one piece."""
+    entries = obj.fapmuscle.parts
+    pieces = Counter(_owner(obj, p) for p in entries)
+    out = []
+    for p in entries:
+        owner = _owner(obj, p)
+        whole = p.object is not None and pieces[owner] == 1
+        out.append({"name": p.name if p.object is not None else f"{obj.name} {p.name}",
+                    "object": owner, "loose_part": None if whole else p.first, "kind": p.kind,
+                    "label": KINDS[p.kind][0], "confidence": round(p.confidence, 3),
+                    "vertices": p.count})
+    return out
