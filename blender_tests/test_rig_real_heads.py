@@ -123,6 +123,12 @@ def test_makehuman_character_body_stays_still():
         ob = rig_store.rig_parts(obj)[part]
         assert moved[ob.name].min() > 0, f"{part} did not move"
     workflow.reset(obj)
+    bpy.data.objects.remove(bpy.data.objects["eye_l"])  # a part object deleted: its entry is
+    rig_store.touch(obj)                                # stale, the body stays the skin
+    assert "eyeball_l" not in rig_store.rig_parts(obj)
+    assert set(rig_store.face_rig(obj).layout.parts) == {"eyeball_r", "teeth_upper", "teeth_lower",
+                                                         "tongue"}
+    assert len(_pieces(obj, "skin")) == len(obj.data.vertices)
 
 
 def test_check_face_mesh_groups_its_findings():

@@ -79,7 +79,10 @@ def rig_outputs(obj):
 
 
 def _owner(obj, entry):
-    return entry.object.name if entry.object is not None else obj.name
+    """The name of the object the entry's piece is in; None once that object is gone."""
+    if entry.of_face:
+        return obj.name
+    return entry.object.name if entry.object is not None else None
 
 
 # ---------------------------------------------------------------- finding and storing
@@ -117,11 +120,12 @@ def find(obj, candidates):
         for piece, (kind, conf) in zip(pieces, found):
             e = rig.parts.add()
             e.object = by_name.get(piece.source)
+            e.of_face = piece.source == obj.name
             e.first, e.count, e.kind, e.confidence = piece.first, len(piece), kind, conf
             k = seen[piece.source]
             seen[piece.source] += 1
             own = f"#{k}"  # a loose part, numbered in its object
-            e.name = own if e.object is None else piece.source if counts[piece.source] == 1 \
+            e.name = own if e.of_face else piece.source if counts[piece.source] == 1 \
                 else f"{piece.source} {own}"
     finally:
         properties._quiet[0] -= 1
@@ -157,13 +161,13 @@ def kind_changed(entry, obj):
 def summary(obj):
     """[{name, object, loose_part, kind, label, confidence, vertices}] of the stored parts:
     loose_part is the piece's lowest vertex in its object, None for a part object of one piece."""
-    entries = obj.fapmuscle.parts
+    entries = [p for p in obj.fapmuscle.parts if _owner(obj, p) is not None]
     pieces = Counter(_owner(obj, p) for p in entries)
     out = []
     for p in entries:
         owner = _owner(obj, p)
-        whole = p.object is not None and pieces[owner] == 1
-        out.append({"name": p.name if p.object is not None else f"{obj.name} {p.name}",
+        whole = not p.of_face and pieces[owner] == 1
+        out.append({"name": f"{obj.name} {p.name}" if p.of_face else p.name,
                     "object": owner, "loose_part": None if whole else p.first, "kind": p.kind,
                     "label": KINDS[p.kind][0], "confidence": round(p.confidence, 3),
                     "vertices": p.count})

@@ -98,8 +98,10 @@ def _kind_changed(self, context):
 class FAPMUSCLE_PG_part(bpy.types.PropertyGroup):
     """One piece of the face: a loose part of the face object or of a part object."""
     # `name` (from PropertyGroup) is the label shown in the list
+    of_face: BoolProperty(name="Of the face", default=False,
+                          description="The piece is a loose part of the face object itself")
     object: PointerProperty(type=bpy.types.Object, name="Object",
-                            description="The part object the piece belongs to (none: the face)")
+                            description="The part object the piece belongs to (unless of_face)")
     first: IntProperty(name="First vertex", default=-1,
                        description="The piece's lowest vertex index in its object")
     count: IntProperty(name="Vertices", description="How many vertices the piece has")
