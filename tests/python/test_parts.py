@@ -163,3 +163,32 @@ def test_scatter_moves_the_head_alone(makehuman, shared_data, tmp_path):
     assert np.allclose((pos["eye_l"] - neutral["eye_l"])[used("eye_l")], shift)
     lashes = np.linalg.norm(pos["lashes"] - neutral["lashes"], axis=1)
     assert np.allclose(lashes[used("lashes")], 0.1, atol=1e-9), "the lashes did not follow the lids"
+
+
+def test_object_rig_answers_for_the_whole_object(ict, shared_data, tmp_path, core):
+    """ICT rigged through its layout: evaluate and evaluate_track give every vertex of the
+    object; the cropped bust and the teeth stay exactly still under an eyelid FAP."""
+    from fapmuscle.parts.object_rig import ObjectRig, core_inputs
+
+    points = real_heads.write_ict_points(shared_data, tmp_path / "fp.json")
+    objects = _objects(ict)
+    face = next(iter(objects))
+    pieces, kinds = parts.find(objects, {k: p["co"] for k, p in points.items()})
+    lay = Layout(face, pieces, [k for k, _ in kinds], {n: v for n, (v, _) in objects.items()},
+                 {k: p["co"] for k, p in points.items()})
+    given = {k: p.get("vertex", tuple(p["co"])) for k, p in points.items()}
+    rig = ObjectRig(core.FaceRig(**core_inputs(lay, given)), lay)
+    values = np.zeros((2, 68))
+    values[1, 18] = 600  # close_t_l_eyelid
+    frames = rig.evaluate_track(core.FapTrack(25.0, values))
+    one = rig.evaluate(values[1])["skin"]
+    V = objects[face][0]
+    assert frames.shape == (2,) + V.shape and np.allclose(frames[1], one)
+    assert np.array_equal(frames[0], V), "the neutral frame is not the mesh"
+    moved = np.linalg.norm(one - V, axis=1)
+    skin = next(p.index for p, (k, _) in zip(pieces, kinds) if k == "skin")
+    teeth = np.concatenate([p.index for p, (k, _) in zip(pieces, kinds) if k.startswith("teeth")])
+    lashes = np.concatenate([p.index for p, (k, _) in zip(pieces, kinds) if k == "lashes"])
+    assert moved[teeth].max() == 0 and moved[lashes].max() > 0
+    bust = np.setdiff1d(skin, lay.skin_index)
+    assert len(bust) and moved[bust].max() == 0, "the bust below the neck moved"

@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import parts as face_parts
 from ..parts.kinds import KINDS, PART_NAMES, STILL, motion
-from ..parts.layout import Layout
+from ..parts.layout import Layout, object_key
 from . import properties, rig_store
 
 HEAD_PAD = 0.05  # a part object's centre lies within the face's bounding box grown by this
@@ -74,7 +74,7 @@ def rig_outputs(obj):
     for ob, ks in kinds.items():
         whole = len(ks) == 1 and next(iter(ks)) in PART_NAMES
         if not whole and any(motion(k) != STILL for k in ks):
-            out["object:" + ob.name] = ob
+            out[object_key(ob.name)] = ob
     return out
 
 

@@ -13,13 +13,18 @@ from .bind import SurfaceBinding
 from .kinds import BIND, CORE, PART_NAMES, SKIN, motion
 
 
+def object_key(object_name):
+    """The evaluate() key of a part object that is not one of the core's parts."""
+    return "object:" + object_name
+
+
 def output_name(object_name, kinds):
     """The evaluate() key of a part object whose pieces have `kinds`: the core part's own name
-    when all its pieces are that one part, else 'object:<name>'."""
+    when all its pieces are that one part, else object_key."""
     kinds = set(kinds)
     if len(kinds) == 1 and next(iter(kinds)) in PART_NAMES:
         return next(iter(kinds))
-    return "object:" + object_name
+    return object_key(object_name)
 
 
 class Layout:
