@@ -8,6 +8,13 @@ import bpy
 from . import mesh_check, mouth_cut, ops_common, workflow
 
 
+def _poll_face(cls, context):
+    if ops_common.poll_face(context):
+        return True
+    cls.poll_message_set("Select the face mesh")
+    return False
+
+
 class FAPMUSCLE_OT_check_mesh(bpy.types.Operator):
     """Check the face mesh and say what is wrong, with a fix where one is simple"""
     bl_idname = "fapmuscle.check_mesh"
@@ -16,7 +23,7 @@ class FAPMUSCLE_OT_check_mesh(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return ops_common.poll_face(context)
+        return _poll_face(cls, context)
 
     def execute(self, context):
         obj = ops_common.face_object(context)
@@ -43,7 +50,7 @@ class FAPMUSCLE_OT_find_parts(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return ops_common.poll_face(context)
+        return _poll_face(cls, context)
 
     def execute(self, context):
         obj = ops_common.face_object(context)

@@ -34,12 +34,20 @@ class ObjectRig:
         out = self.core.evaluate(faps, viseme=viseme, expression=expression)
         return {self.layout.names[o]: p for o, p in self.layout.scatter(out).items()}
 
+    def evaluate_track_parts(self, track):
+        """{'skin' and part output names: (frames, n, 3)}, like evaluate() frame by frame."""
+        parts = self.core.evaluate_track_parts(track)
+        names = self.layout.names
+        out = {key: np.empty((track.frames,) + self.layout.neutral[o].shape)
+               for o, key in names.items()}
+        for f in range(track.frames):
+            for o, p in self.layout.scatter({k: v[f] for k, v in parts.items()}).items():
+                out[names[o]][f] = p
+        return out
+
     def evaluate_track(self, track):
         """(frames, n, 3) positions of the face object's vertices."""
-        parts = self.core.evaluate_track_parts(track)
-        frames = [{k: v[f] for k, v in parts.items()} for f in range(track.frames)]
-        return np.stack([self.layout.scatter(f)[self.layout.face] for f in frames]) \
-            if frames else np.zeros((0, len(self.layout.neutral[self.layout.face]), 3))
+        return self.evaluate_track_parts(track)["skin"]
 
     @property
     def regions(self):
