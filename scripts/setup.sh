@@ -4,7 +4,8 @@
 set -euo pipefail
 PKGS=(blender libopenmesh-dev libglm-dev libeigen3-dev pybind11-dev libgtest-dev libbenchmark-dev
       python3-dev python3-numpy python3-scipy python3-pytest cmake g++ clang libclang-rt-14-dev
-      clang-format ffmpeg espeak-ng make)
+      clang-format ffmpeg espeak-ng make
+      libespeak-ng-dev espeak-ng-data pocketsphinx-en-us python3-pocketsphinx)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -15,6 +15,7 @@ VERBS = {
     "export": "export",
     "render": "render",
     "demo": "demo",
+    "say": "say",
 }
 
 

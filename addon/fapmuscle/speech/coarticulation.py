@@ -1,0 +1,59 @@
+"""Cohen-Massaro coarticulation: every phoneme segment has a dominance over time, full (its
+magnitude) inside the segment and falling off exponentially before and after it; a viseme's weight
+at time t is the sum of its segments' dominances over the sum of all.
+
+- Bilabials are strong and fall off fast: they win their own interval against any neighbour (the
+  lips close) without taking over the neighbours' intervals (their onset stays in sync).
+- Rounded phonemes fall off slowly before their onset: the lips start rounding early.
+- Dominances are continuous in time, so weights never jump between frames.
+"""
+
+import math
+
+import numpy as np
+
+NUM_VISEMES = 15
+BILABIAL = 1
+SILENCE = 0
+
+# Dominance magnitude (inside the segment) and fall-off times in seconds.
+MAGNITUDE = 1.0
+MAGNITUDE_BILABIAL = 20.0
+MAGNITUDE_SILENCE = 0.5  # a pause lets neighbours spread into it a little
+FALLOFF = 0.035  # before and after an ordinary phoneme
+FALLOFF_BILABIAL = 0.003
+FALLOFF_ROUNDED_BEFORE = 0.120  # anticipatory rounding
+
+
+def _dominance(segment, times):
+    start, end = segment.start, segment.end
+    before = after = FALLOFF
+    magnitude = MAGNITUDE
+    if segment.viseme == BILABIAL:
+        magnitude, before, after = MAGNITUDE_BILABIAL, FALLOFF_BILABIAL, FALLOFF_BILABIAL
+        # Shrink the plateau so that the bilabial's fall-off meets an ordinary neighbour's
+        # plateau at the segment's edges (the neighbours' onsets stay in sync), but keep the
+        # frame nearest its centre inside it (every closure is seen in at least one frame).
+        overlap = FALLOFF_BILABIAL * math.log(MAGNITUDE_BILABIAL / MAGNITUDE)
+        mid = (start + end) / 2
+        nearest = times[np.argmin(np.abs(times - mid))]
+        start = min(start + overlap, mid, nearest)
+        end = max(end - overlap, mid, nearest)
+    elif segment.viseme == SILENCE:
+        magnitude = MAGNITUDE_SILENCE
+    if segment.rounded:
+        before = FALLOFF_ROUNDED_BEFORE
+    outside = np.where(times < start, (start - times) / before,
+                       np.where(times > end, (times - end) / after, 0.0))
+    return magnitude * np.exp(-outside)
+
+
+def viseme_weights(segments, times):
+    """(frames, 15) weights summing to 1 per frame; frames with no phoneme near are silence."""
+    dominance = np.zeros((len(times), NUM_VISEMES))
+    for segment in segments:
+        dominance[:, segment.viseme] += _dominance(segment, times)
+    total = dominance.sum(axis=1, keepdims=True)
+    weights = np.divide(dominance, total, out=np.zeros_like(dominance), where=total > 0)
+    weights[total[:, 0] == 0, SILENCE] = 1.0
+    return weights

@@ -1,0 +1,44 @@
+"""Phoneme segments (symbol, start, end, viseme) from timed phoneme starts, with the table's
+classes and a record of every symbol that fell back to a nearest class."""
+
+from typing import List, NamedTuple
+
+from . import phonemes
+
+
+class Segment(NamedTuple):
+    symbol: str
+    start: float  # seconds
+    end: float
+    viseme: int
+    rounded: bool
+
+
+class Segments(NamedTuple):
+    items: List[Segment]
+    unknown: dict  # symbol -> viseme it fell back to
+
+
+def from_starts(starts, duration):
+    """`starts` [(symbol, start seconds)] in time order; each phoneme lasts until the next one
+    starts, the last until `duration`. Zero-length events (espeak's clause ends) vanish and
+    consecutive pauses merge into one."""
+    items, unknown = [], {}
+    for i, (symbol, start) in enumerate(starts):
+        end = starts[i + 1][1] if i + 1 < len(starts) else duration
+        if end <= start:
+            continue
+        entry, exact = phonemes.lookup(symbol)
+        if not exact:
+            unknown[symbol] = entry.viseme
+        if items and entry.viseme == 0 and items[-1].viseme == 0:
+            items[-1] = items[-1]._replace(end=end)
+            continue
+        items.append(Segment(symbol, start, end, entry.viseme, entry.rounded))
+    return Segments(items, unknown)
+
+
+def as_report(segments):
+    """The JSON report's `phonemes`: symbol, start, end (seconds), viseme."""
+    return [{"symbol": s.symbol, "start": round(s.start, 4), "end": round(s.end, 4),
+             "viseme": s.viseme} for s in segments.items]
