@@ -12,10 +12,11 @@ from bpy_extras.io_utils import ImportHelper
 
 from ..core import _core
 from ..errors import FapmuscleError
-from . import bake_fcurves, bake_source, compat, ops_common, rig_store
+from . import bake_fcurves, bake_source, compat, ops_common, ops_bake, rig_store
 
 REGISTER_ORDER = 65
 TRACK_RECORD = "fapmuscle_track"  # custom property on the rig: what was imported (JSON)
+FOLDER_PROP = "fapmuscle_fap_folder"  # on the scene: where the file browser opens next time
 FPS_ITEMS = [
     ("RESAMPLE", "Resample to scene", "Resample the track to the scene's frame rate"),
     ("SET_SCENE", "Set scene rate", "Set the scene's frame rate and range to the track's"),
@@ -156,19 +157,24 @@ class FAPMUSCLE_OT_import_fap(bpy.types.Operator, ImportHelper):
     fit_range: BoolProperty(name="Fit scene range", default=True,
                             description="Set the scene's frame range to the imported frames")
     bake: EnumProperty(name="Then bake", default="NONE", items=[
-        ("NONE", "Don't bake", "Only key the FAP properties (bake later from the panel)"),
-        ("BASIS", "FAP basis", "Bake shape keys per FAP used"),
-        ("EXACT", "Exact", "Bake an SVD basis of the per-frame solve")])
+        ("NONE", "Don't bake", "Only key the FAP properties (bake later from the panel)")]
+        + ops_bake.MODE_ITEMS)
 
     @classmethod
     def poll(cls, context):
-        return context.mode == "OBJECT"
+        if context.mode == "OBJECT":
+            return True
+        cls.poll_message_set("Switch to Object Mode to import a FAP track")
+        return False
 
     def invoke(self, context, event):
         obj = ops_common.face_object(context)
         if obj is not None and rig_store.is_rigged(obj):
             self.rig = obj.name
         self.start_frame = context.scene.frame_start
+        folder = getattr(context.scene, FOLDER_PROP)
+        if folder and os.path.isdir(bpy.path.abspath(folder)):
+            self.filepath = os.path.join(bpy.path.abspath(folder), "")
         return ImportHelper.invoke(self, context, event)
 
     def execute(self, context):
@@ -185,6 +191,7 @@ class FAPMUSCLE_OT_import_fap(bpy.types.Operator, ImportHelper):
         status, summary = ops_common.run(self, go)
         if summary is None:
             return status
+        setattr(context.scene, FOLDER_PROP, os.path.dirname(self.filepath))
         for line in summary_lines(summary):
             self.report({"INFO"}, line)
         if self.bake != "NONE":
@@ -201,8 +208,12 @@ CLASSES = (FAPMUSCLE_OT_import_fap,)
 
 
 def register_extra():
+    setattr(bpy.types.Scene, FOLDER_PROP, StringProperty(
+        name="FAP track folder", subtype="DIR_PATH",
+        description="The folder the last .fap track was imported from"))
     bpy.types.TOPBAR_MT_file_import.append(_menu)
 
 
 def unregister_extra():
     bpy.types.TOPBAR_MT_file_import.remove(_menu)
+    delattr(bpy.types.Scene, FOLDER_PROP)

@@ -7,6 +7,16 @@ from bpy.props import IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from . import fp_files, ops_common, rig_store, workflow
+from .ops_rig import NO_FACE, OBJECT_MODE, refuse
+
+NO_POINTS = "Detect or import the feature points first"
+
+
+def _poll_points(cls, context):
+    obj = ops_common.face_object(context)
+    if obj is None:
+        return refuse(cls, NO_FACE)
+    return True if len(obj.fapmuscle.feature_points) else refuse(cls, NO_POINTS)
 
 
 class FAPMUSCLE_OT_detect_points(bpy.types.Operator):
@@ -17,7 +27,9 @@ class FAPMUSCLE_OT_detect_points(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return ops_common.poll_face(context) and context.mode == "OBJECT"
+        if not ops_common.poll_face(context):
+            return refuse(cls, NO_FACE)
+        return context.mode == "OBJECT" or refuse(cls, OBJECT_MODE)
 
     def execute(self, context):
         obj = ops_common.face_object(context)
@@ -44,7 +56,7 @@ class FAPMUSCLE_OT_set_point(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return ops_common.poll_face(context)
+        return ops_common.poll_face(context) or refuse(cls, NO_FACE)
 
     def execute(self, context):
         obj = ops_common.face_object(context)
@@ -93,9 +105,10 @@ class FAPMUSCLE_OT_move_point(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = ops_common.face_object(context)
-        return obj is not None and len(obj.fapmuscle.feature_points) > 0 and \
-            context.area is not None and context.area.type == "VIEW_3D"
+        if not _poll_points(cls, context):
+            return False
+        in_view = context.area is not None and context.area.type == "VIEW_3D"
+        return in_view or refuse(cls, "Start it from the 3D View")
 
     def invoke(self, context, event):
         # started from the sidebar button or from the viewport: work in the viewport's region
@@ -194,7 +207,7 @@ class FAPMUSCLE_OT_import_points(bpy.types.Operator, ImportHelper):
 
     @classmethod
     def poll(cls, context):
-        return ops_common.poll_face(context)
+        return ops_common.poll_face(context) or refuse(cls, NO_FACE)
 
     def execute(self, context):
         obj = ops_common.face_object(context)
@@ -216,8 +229,7 @@ class FAPMUSCLE_OT_export_points(bpy.types.Operator, ExportHelper):
 
     @classmethod
     def poll(cls, context):
-        obj = ops_common.face_object(context)
-        return obj is not None and len(obj.fapmuscle.feature_points) > 0
+        return _poll_points(cls, context)
 
     def execute(self, context):
         obj = ops_common.face_object(context)

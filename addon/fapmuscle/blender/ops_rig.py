@@ -1,9 +1,36 @@
-"""Steps 3 and 5 operators: build the rig, reset to neutral, remove the rig, restore a muscle."""
+"""Steps 3 and 5 operators: build the rig, reset to neutral, remove the rig, restore a muscle,
+key the viseme or expression pickers. Greyed-out operators say why (poll_message_set)."""
+
+import json
 
 import bpy
-from bpy.props import BoolProperty
+from bpy.props import BoolProperty, EnumProperty
 
-from . import ops_common, preview, workflow
+from ..core import _core
+from . import bake_source, compat, ops_common, preview, workflow
+
+FAP_NAMES = {f["number"]: f["name"] for f in _core.fap_table()}
+NO_FACE = "Select a face mesh"
+NO_RIG = "Build the face rig first (Rig panel)"
+OBJECT_MODE = "Switch to Object Mode"
+
+
+def selected_face(context):
+    """The active object when it is a selected mesh: a rig step never acts on an object the
+    user did not select."""
+    obj = ops_common.face_object(context)
+    return obj if obj is not None and obj.select_get() else None
+
+
+def refuse(cls, why):
+    cls.poll_message_set(why)
+    return False
+
+
+def unsupported_lines(face_rig):
+    """'FAP 23 yaw_l_eyeball: reason' for each FAP the rig cannot show, by number."""
+    table = dict(getattr(face_rig, "unsupported_faps", {}) or {})
+    return {int(k): f"FAP {int(k)} {FAP_NAMES[int(k)]}: {why}" for k, why in sorted(table.items())}
 
 
 class FAPMUSCLE_OT_build_rig(bpy.types.Operator):
@@ -19,20 +46,29 @@ class FAPMUSCLE_OT_build_rig(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = ops_common.face_object(context)
-        return obj is not None and context.mode == "OBJECT" and len(obj.fapmuscle.feature_points)
+        obj = selected_face(context)
+        if obj is None:
+            return refuse(cls, NO_FACE)
+        if context.mode != "OBJECT":
+            return refuse(cls, OBJECT_MODE)
+        if not len(obj.fapmuscle.feature_points):
+            return refuse(cls, "Detect or import the feature points first (Feature Points panel)")
+        return True
 
     def execute(self, context):
-        obj = ops_common.face_object(context)
+        obj = selected_face(context)
         with ops_common.progress(context) as step:
             status, face = ops_common.run(self, workflow.build, obj, None, self.reset_regions,
                                           step)
         if face is not None:
             preview.update(obj)
-            unsupported = getattr(face, "unsupported_faps", {}) or {}
-            self.report({"INFO"}, f"rig built: {len(face.muscles)} muscle vectors"
-                        + (f", {len(unsupported)} FAPs unsupported on this face" if unsupported
-                           else ""))
+            lines = unsupported_lines(face)
+            obj.fapmuscle.unsupported_faps = json.dumps(
+                {str(k): str(dict(face.unsupported_faps)[k]) for k in lines})
+            self.report({"INFO"}, f"Face rig built: {len(face.muscles)} muscle vectors"
+                        + (f"; {len(lines)} FAPs this face cannot show:" if lines else ""))
+            for line in lines.values():
+                self.report({"INFO"}, line)
         return status
 
 
@@ -44,7 +80,7 @@ class FAPMUSCLE_OT_reset_neutral(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return ops_common.poll_rig(context)
+        return _poll_rig(cls, context)
 
     def execute(self, context):
         status, _ = ops_common.run(self, workflow.reset, ops_common.face_object(context))
@@ -60,8 +96,13 @@ class FAPMUSCLE_OT_remove_rig(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         obj = ops_common.face_object(context)
-        return obj is not None and context.mode == "OBJECT" and \
-            (obj.fapmuscle.is_rig or len(obj.fapmuscle.feature_points))
+        if obj is None:
+            return refuse(cls, NO_FACE)
+        if context.mode != "OBJECT":
+            return refuse(cls, OBJECT_MODE)
+        if not (obj.fapmuscle.is_rig or len(obj.fapmuscle.feature_points)):
+            return refuse(cls, f"'{obj.name}' has no face rig to remove")
+        return True
 
     def invoke(self, context, event):
         return context.window_manager.invoke_confirm(self, event)
@@ -79,7 +120,7 @@ class FAPMUSCLE_OT_update_preview(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return ops_common.poll_rig(context)
+        return _poll_rig(cls, context)
 
     def execute(self, context):
         status, _ = ops_common.run(self, preview.evaluate, ops_common.face_object(context))
@@ -95,7 +136,11 @@ class FAPMUSCLE_OT_restore_muscle(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         obj = ops_common.face_object(context)
-        return obj is not None and 0 <= obj.fapmuscle.active_muscle < len(obj.fapmuscle.muscles)
+        if obj is None or not obj.fapmuscle.is_rig:
+            return refuse(cls, NO_RIG if obj is not None else NO_FACE)
+        if not 0 <= obj.fapmuscle.active_muscle < len(obj.fapmuscle.muscles):
+            return refuse(cls, "Pick a muscle in the Rig panel's list")
+        return True
 
     def execute(self, context):
         obj = ops_common.face_object(context)
@@ -107,5 +152,44 @@ class FAPMUSCLE_OT_restore_muscle(bpy.types.Operator):
         return status
 
 
+def _poll_rig(cls, context):
+    obj = ops_common.face_object(context)
+    if obj is None:
+        return refuse(cls, NO_FACE)
+    return True if obj.fapmuscle.is_rig else refuse(cls, NO_RIG)
+
+
+HIGH_LEVEL_FIELDS = {"VISEME": bake_source.VISEME_FIELDS,
+                     "EXPRESSION": bake_source.EXPRESSION_FIELDS}
+
+
+class FAPMUSCLE_OT_key_high_level(bpy.types.Operator):
+    """Key the viseme (FAP 1) or expression (FAP 2) pickers at the current frame"""
+    bl_idname = "fapmuscle.key_high_level"
+    bl_label = "Key Viseme or Expression"
+    bl_options = ops_common.OPTIONS
+
+    kind: EnumProperty(name="Kind", items=[("VISEME", "Viseme", "FAP 1: both visemes and the "
+                                            "blend"), ("EXPRESSION", "Expression", "FAP 2: both "
+                                            "expressions and their intensities")])
+
+    @classmethod
+    def poll(cls, context):
+        return _poll_rig(cls, context)
+
+    def execute(self, context):
+        obj = ops_common.face_object(context)
+        frame = context.scene.frame_current
+        for field in HIGH_LEVEL_FIELDS[self.kind]:
+            path = bake_source.PREFIX + field
+            obj.keyframe_insert(path, frame=frame, group="FAP high-level")
+            if field in bake_source.SELECT_FIELDS:  # a picked number holds until the next key
+                fc = compat.action_fcurves(obj.animation_data.action, obj).find(path)
+                for kp in fc.keyframe_points:
+                    kp.interpolation = "CONSTANT"
+        self.report({"INFO"}, f"{self.kind.lower()} keyed at frame {frame}")
+        return {"FINISHED"}
+
+
 CLASSES = (FAPMUSCLE_OT_build_rig, FAPMUSCLE_OT_reset_neutral, FAPMUSCLE_OT_remove_rig,
-           FAPMUSCLE_OT_update_preview, FAPMUSCLE_OT_restore_muscle)
+           FAPMUSCLE_OT_update_preview, FAPMUSCLE_OT_restore_muscle, FAPMUSCLE_OT_key_high_level)

@@ -1,5 +1,6 @@
-"""Viewport overlay of the active face: feature points as small labelled markers, muscles as
-lines v1 -> v2 and, for the active muscle, its cone (zone angle phi out to the falloff end rf).
+"""Viewport overlay of the active face: feature points as small labelled markers, the muscles of
+one FAP group (the Rig panel's choice) as lines v1 -> v2, those of the active muscle's FAP
+highlighted, and the active muscle's cone (zone angle phi out to the falloff end rf).
 Drawn with gpu/blf from SpaceView3D draw handlers, which are not installed in background runs."""
 
 import bpy
@@ -7,13 +8,16 @@ import numpy as np
 from mathutils import Vector
 
 from . import compat, rig_store
+from .properties import FAP_GROUP
 
 CLASSES = ()
 REGISTER_ORDER = 80
 POINT_COLOR = (1.0, 0.75, 0.1, 1.0)
 LOW_CONF_COLOR = (1.0, 0.2, 0.2, 1.0)
-MUSCLE_COLOR = (0.9, 0.25, 0.35, 0.8)
+MUSCLE_COLOR = (0.9, 0.25, 0.35, 0.5)
+HIGHLIGHT_COLOR = (1.0, 0.85, 0.2, 1.0)  # the muscles of the active muscle's FAP
 ACTIVE_COLOR = (0.3, 0.9, 1.0, 1.0)
+MUSCLE_WIDTH, HIGHLIGHT_WIDTH = 1.5, 3.0
 _handles = []
 
 
@@ -40,20 +44,28 @@ def point_positions(obj):
 
 
 def muscle_segments(obj):
-    """(lines (2k, 3) world, cone lines (2j, 3) world of the active muscle)."""
+    """World line pairs (2k, 3): (the chosen FAP group's other muscles, the muscles of the active
+    muscle's FAP, the active muscle's cone)."""
     rig = obj.fapmuscle
-    if not len(rig.muscles):
-        return np.zeros((0, 3)), np.zeros((0, 3))
-    v1 = np.array([m.v1 for m in rig.muscles], dtype=np.float64)
-    v2 = np.array([m.v2 for m in rig.muscles], dtype=np.float64)
-    lines = np.empty((2 * len(v1), 3))
-    lines[0::2] = rig_store.face_to_world(obj, v1)
-    lines[1::2] = rig_store.face_to_world(obj, v2)
+    group = int(rig.muscle_group)
+    active = rig.muscles[rig.active_muscle] if 0 <= rig.active_muscle < len(rig.muscles) else None
+    shown = [m for m in rig.muscles if FAP_GROUP.get(m.fap) == group]
+    lit = [active is not None and m.fap == active.fap for m in shown]
     cone = np.zeros((0, 3))
-    if 0 <= rig.active_muscle < len(rig.muscles):
-        m = rig.muscles[rig.active_muscle]
-        cone = rig_store.face_to_world(obj, cone_lines(np.array(m.v1), np.array(m.v2), m.phi, m.rf))
-    return lines, cone
+    if active is not None and FAP_GROUP.get(active.fap) == group:
+        cone = rig_store.face_to_world(obj, cone_lines(np.array(active.v1), np.array(active.v2),
+                                                       active.phi, active.rf))
+    return (_lines(obj, [m for m, h in zip(shown, lit) if not h]),
+            _lines(obj, [m for m, h in zip(shown, lit) if h]), cone)
+
+
+def _lines(obj, muscles):
+    if not muscles:
+        return np.zeros((0, 3))
+    lines = np.empty((2 * len(muscles), 3))
+    lines[0::2] = rig_store.face_to_world(obj, np.array([m.v1 for m in muscles], np.float64))
+    lines[1::2] = rig_store.face_to_world(obj, np.array([m.v2 for m in muscles], np.float64))
+    return lines
 
 
 def cone_lines(v1, v2, phi, rf, n=16):
@@ -91,14 +103,17 @@ def _draw_3d():
     gpu.state.blend_set("ALPHA")
     gpu.state.depth_test_set("NONE")
     if rig.show_muscles and len(rig.muscles):
-        lines, cone = muscle_segments(obj)
-        gpu.state.line_width_set(1.5)
-        for segs, color in ((lines, MUSCLE_COLOR), (cone, ACTIVE_COLOR)):
+        others, lit, cone = muscle_segments(obj)
+        for segs, color, width in ((others, MUSCLE_COLOR, MUSCLE_WIDTH),
+                                   (lit, HIGHLIGHT_COLOR, HIGHLIGHT_WIDTH),
+                                   (cone, ACTIVE_COLOR, MUSCLE_WIDTH)):
             if len(segs):
+                gpu.state.line_width_set(width)
                 batch = batch_for_shader(shader, "LINES", {"pos": segs.astype(np.float32).tolist()})
                 shader.bind()
                 shader.uniform_float("color", color)
                 batch.draw(shader)
+        gpu.state.line_width_set(1.0)
     if rig.show_points and len(rig.feature_points):
         pts = point_positions(obj)
         gpu.state.point_size_set(7.0)

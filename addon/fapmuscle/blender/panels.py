@@ -7,20 +7,32 @@ import textwrap
 
 import bpy
 
-from ..core import _core as _CORE
 from . import preview, workflow
-from .properties import LOW_LEVEL_FAPS, PART_NAMES, PIVOT_NAMES
+from .properties import (FAP_GROUP, FAP_TABLE, INTENSITY_MAX, LOW_LEVEL_FAPS, PART_NAMES,
+                         PIVOT_NAMES, fap_label)
 
 REGISTER_ORDER = 70
 CATEGORY = "FAP Muscle"
 CHAR_WIDTH = 7.0  # pixels of an average character of the UI font at scale 1
 TEXT_MARGIN = 70.0  # pixels of a box's row that are not text (icon, padding) at scale 1
+DEFAULT_WIDTH = 260.0  # pixels of the sidebar at its default width and scale 1 (no region: tests)
 LOW_CONFIDENCE = 0.5
+LABEL_SPLIT = 0.4  # share of a row a property's label gets where labels are drawn apart
+FAP_NAMES = {f["number"]: f["name"] for f in FAP_TABLE}
+NO_FACE_HINT = "Select a face mesh (click it in the viewport or the Outliner) to rig and animate it"
 
 
 def _face(context):
+    """The face the panels show: the active object when it is a selected mesh."""
     obj = context.object
-    return obj if obj is not None and obj.type == "MESH" else None
+    return obj if obj is not None and obj.type == "MESH" and obj.select_get() else None
+
+
+def labelled(layout, data, prop, text):
+    """`prop` with its label on the left, apart, so neither is cut at the sidebar's width."""
+    split = layout.split(factor=LABEL_SPLIT)
+    split.label(text=text)
+    split.prop(data, prop, text="")
 
 
 class _Panel:
@@ -33,20 +45,33 @@ class _Panel:
         return _face(context) is not None
 
 
+POINT_COLUMNS = (("Point", 0.25), ("On", 0.6))  # header and split factor of each column
+
+
+def _point_columns(layout):
+    """The points list's columns: split factors shared by the header and the rows."""
+    cols = []
+    for _, factor in POINT_COLUMNS:
+        split = layout.split(factor=factor)
+        cols.append(split)
+        layout = split
+    return cols + [layout]
+
+
 class FAPMUSCLE_UL_points(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_prop, index=0):
-        row = layout.row(align=True)
-        row.label(text=item.fdp)
-        row.label(text=f"v {item.vertex}" if item.object == "skin" else item.object)
-        sub = row.row()
-        sub.alert = item.confidence < 0.5
-        sub.label(text=f"{item.confidence:.2f}")
+        point, where, conf = _point_columns(layout)
+        point.label(text=item.fdp)
+        where.label(text=f"vertex {item.vertex}" if item.object == "skin" else item.object)
+        conf.alert = item.confidence < LOW_CONFIDENCE
+        conf.label(text=f"{item.confidence:.2f}")
 
 
 def wrapped(layout, context, text, icon="NONE"):
     """Labels holding `text` wrapped to the panel's width (the first line carries the icon)."""
     scale = context.preferences.view.ui_scale
-    chars = max(16, int((context.region.width - TEXT_MARGIN * scale) / (CHAR_WIDTH * scale)))
+    width = context.region.width if context.region is not None else DEFAULT_WIDTH * scale
+    chars = max(16, int((width - TEXT_MARGIN * scale) / (CHAR_WIDTH * scale)))
     col = layout.column(align=True)
     for i, line in enumerate(textwrap.wrap(text, chars) or [""]):
         col.label(text=line, icon=icon if i == 0 else "BLANK1" if icon != "NONE" else "NONE")
@@ -69,22 +94,45 @@ class FAPMUSCLE_UL_regions(bpy.types.UIList):
         row.label(text=f"k_s {item.k_s:.2g}  gain {item.muscle_gain:.2g}")
 
 
+MUSCLE_SPLIT = 0.78  # the muscle list: FAP words and number | gain
+
+
 class FAPMUSCLE_UL_muscles(bpy.types.UIList):
+    """The muscles of the FAP group the overlay shows, each as its FAP in words and its number
+    among that FAP's muscles; edited ones are marked."""
+
     def draw_item(self, context, layout, data, item, icon, active_data, active_prop, index=0):
-        row = layout.row(align=True)
-        row.label(text=item.name, icon="MODIFIER" if item.edited else "NONE")
-        row.label(text=f"gain {item.gain:.2g}")
+        first = index
+        while first > 0 and data.muscles[first - 1].fap == item.fap:
+            first -= 1
+        split = layout.split(factor=MUSCLE_SPLIT)
+        split.label(text=f"{fap_label(FAP_NAMES[item.fap])} {index - first + 1}",
+                    icon="MODIFIER" if item.edited else "NONE")
+        split.label(text=f"{item.gain:.2g}")
+
+    def filter_items(self, context, data, propname):
+        group = int(data.muscle_group)
+        flags = [self.bitflag_filter_item if FAP_GROUP.get(m.fap) == group else 0
+                 for m in getattr(data, propname)]
+        return flags, []
 
 
 class FAPMUSCLE_PT_face(_Panel, bpy.types.Panel):
     bl_label = "Face"
 
+    @classmethod
+    def poll(cls, context):
+        return True  # without a face it says how to get one: the tab never vanishes unexplained
+
     def draw(self, context):
         obj = _face(context)
+        if obj is None:
+            wrapped(self.layout, context, NO_FACE_HINT, "INFO")
+            return
         rig = obj.fapmuscle
         col = self.layout.column()
         col.label(text=obj.name, icon="OBJECT_DATA")
-        col.prop(rig, "forward")
+        labelled(col, rig, "forward", "Looks along")
         col.operator("fapmuscle.check_mesh", icon="CHECKMARK")
         findings = json.loads(rig.report) if rig.report else []
         if findings:
@@ -104,7 +152,7 @@ class FAPMUSCLE_PT_face(_Panel, bpy.types.Panel):
         sub = col.column(align=True)
         sub.label(text="Part objects the core moves:")
         for name in PART_NAMES:
-            sub.prop(rig, name)
+            labelled(sub, rig, name, rig.bl_rna.properties[name].name)
 
 
 class FAPMUSCLE_PT_points(_Panel, bpy.types.Panel):
@@ -115,6 +163,10 @@ class FAPMUSCLE_PT_points(_Panel, bpy.types.Panel):
         rig = obj.fapmuscle
         col = self.layout.column()
         col.operator("fapmuscle.detect_points", icon="PARTICLE_POINT")
+        if len(rig.feature_points):
+            header = col.box().row()
+            for column, (name, _) in zip(_point_columns(header), POINT_COLUMNS + (("Confidence", 0),)):
+                column.label(text=name)
         col.template_list("FAPMUSCLE_UL_points", "", rig, "feature_points", rig, "active_point",
                           rows=5)
         row = col.row(align=True)
@@ -123,13 +175,26 @@ class FAPMUSCLE_PT_points(_Panel, bpy.types.Panel):
         row = col.row(align=True)
         row.operator("fapmuscle.import_points", text="Import", icon="IMPORT")
         row.operator("fapmuscle.export_points", text="Export", icon="EXPORT")
-        fapu = workflow.fapu(obj) if len(rig.feature_points) else {}
-        if fapu:
-            box = col.box()
-            box.label(text="FAPU (mesh units per 1024 units)")
-            for k in ("MNS", "MW", "ES", "ENS", "IRISD"):
-                if k in fapu:
-                    box.label(text=f"{k}0 = {fapu[k] * 1024:.4g}")
+
+
+class FAPMUSCLE_PT_fapu(_Panel, bpy.types.Panel):
+    """The face's FAP units, folded: they are read, rarely needed, and long."""
+    bl_label = "FAPU"
+    bl_parent_id = "FAPMUSCLE_PT_points"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = _face(context)
+        return obj is not None and len(obj.fapmuscle.feature_points) > 0
+
+    def draw(self, context):
+        fapu = workflow.fapu(_face(context))
+        col = self.layout.column(align=True)
+        col.label(text="Mesh units per 1024 FAP units:")
+        for k in ("MNS", "MW", "ES", "ENS", "IRISD"):
+            if k in fapu:
+                col.label(text=f"{k}0 = {fapu[k] * 1024:.4g}")
 
 
 class FAPMUSCLE_PT_rig(_Panel, bpy.types.Panel):
@@ -140,14 +205,25 @@ class FAPMUSCLE_PT_rig(_Panel, bpy.types.Panel):
         rig = obj.fapmuscle
         col = self.layout.column()
         col.operator("fapmuscle.build_rig", icon="ARMATURE_DATA",
-                     text="Rebuild Rig" if rig.is_rig else "Build Rig")
+                     text="Rebuild Face Rig" if rig.is_rig else "Build Face Rig")
         if not rig.is_rig:
             return
+        unsupported = json.loads(rig.unsupported_faps or "{}")
+        if unsupported:
+            box = col.box()
+            box.label(text=f"{len(unsupported)} FAPs this face cannot show:", icon="INFO")
+            for number, why in unsupported.items():
+                wrapped(box, context, f"{number} {fap_label(FAP_NAMES[int(number)])}: {why}",
+                        "BLANK1")
         for name in PIVOT_NAMES:
-            col.prop(rig, name)
+            labelled(col, rig, name, rig.bl_rna.properties[name].name)
         row = col.row(align=True)
         row.prop(rig, "show_points", toggle=True)
         row.prop(rig, "show_muscles", toggle=True)
+        labelled(col, rig, "muscle_group", "FAP group")
+        header = col.box().split(factor=MUSCLE_SPLIT)
+        header.label(text="Muscle of FAP")
+        header.label(text="Gain")
         col.template_list("FAPMUSCLE_UL_muscles", "", rig, "muscles", rig, "active_muscle", rows=4)
         if 0 <= rig.active_muscle < len(rig.muscles):
             m = rig.muscles[rig.active_muscle]
@@ -175,7 +251,7 @@ class FAPMUSCLE_PT_tune(_Panel, bpy.types.Panel):
             r = rig.regions[rig.active_region]
             for p in ("k_s", "k_d", "k_b", "rest_scale", "muscle_gain"):
                 col.prop(r, p)
-            col.label(text=f"Paint vertex group 'FAP {r.name}', then Rebuild Rig")
+            wrapped(col, context, f"Paint vertex group 'FAP {r.name}', then Rebuild Face Rig")
 
 
 class FAPMUSCLE_PT_preview(_Panel, bpy.types.Panel):
@@ -199,19 +275,20 @@ class FAPMUSCLE_PT_preview(_Panel, bpy.types.Panel):
             box.label(text=error, icon="ERROR")
         faps = rig.faps
         box = col.box()
-        box.label(text="Viseme")
-        row = box.row(align=True)
+        row = box.row()
+        row.label(text="Viseme (FAP 1)")
+        row.operator("fapmuscle.key_high_level", text="", icon="KEY_HLT").kind = "VISEME"
         for i in (1, 2):
-            sel = getattr(faps, f"viseme_select{i}")
-            row.prop(faps, f"viseme_select{i}", text=_CORE.VISEMES[sel] if sel < 15 else "")
-        box.prop(faps, "viseme_blend")
+            labelled(box, faps, f"viseme{i}", f"Viseme {i}")
+        box.prop(faps, "viseme_blend", slider=True, text=f"Blend (0-{INTENSITY_MAX})")
         box = col.box()
-        box.label(text="Expression")
+        row = box.row()
+        row.label(text="Expression (FAP 2)")
+        row.operator("fapmuscle.key_high_level", text="", icon="KEY_HLT").kind = "EXPRESSION"
         for i in (1, 2):
-            row = box.row(align=True)
-            sel = getattr(faps, f"expression_select{i}")
-            row.prop(faps, f"expression_select{i}", text=_CORE.EXPRESSIONS[sel] if sel < 7 else "")
-            row.prop(faps, f"expression_intensity{i}", text="Intensity")
+            labelled(box, faps, f"expression{i}", f"Expression {i}")
+            box.prop(faps, f"expression_intensity{i}", slider=True,
+                     text=f"Intensity (0-{INTENSITY_MAX})")
 
 
 def _group_panel(group, title):
@@ -251,7 +328,8 @@ def _menu(self, context):
 
 
 CLASSES = (FAPMUSCLE_UL_points, FAPMUSCLE_UL_parts, FAPMUSCLE_UL_regions, FAPMUSCLE_UL_muscles,
-           FAPMUSCLE_PT_face, FAPMUSCLE_PT_points, FAPMUSCLE_PT_rig, FAPMUSCLE_PT_tune, FAPMUSCLE_PT_preview) + \
+           FAPMUSCLE_PT_face, FAPMUSCLE_PT_points, FAPMUSCLE_PT_fapu, FAPMUSCLE_PT_rig,
+           FAPMUSCLE_PT_tune, FAPMUSCLE_PT_preview) + \
     GROUP_PANELS + (FAPMUSCLE_MT_rig,)
 
 

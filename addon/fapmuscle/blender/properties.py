@@ -36,6 +36,9 @@ FORWARD_ITEMS = [
 ]
 FAP_TABLE = _core.fap_table()
 LOW_LEVEL_FAPS = [f for f in FAP_TABLE if f["kind"] != "high_level"]
+FAP_GROUP = {f["number"]: f["group"] for f in FAP_TABLE}
+MUSCLE_GROUP_ITEMS = [(str(g), f"{g}: {name}", f"FAP group {g}: {name}") for g, name in
+                      sorted({(f["group"], f["group_name"]) for f in LOW_LEVEL_FAPS})]
 
 
 def _touch(self, context):
@@ -64,6 +67,13 @@ def _preview_toggled(self, context):
     from . import preview
 
     preview.on_preview_toggled(self.id_data)
+
+
+def _muscle_group_changed(self, context):
+    """The list and the overlay show one FAP group: make one of its muscles the active one."""
+    group = int(self.muscle_group)
+    self.active_muscle = next((i for i, m in enumerate(self.muscles)
+                               if FAP_GROUP.get(m.fap) == group), -1)
 
 
 def _is_mesh(self, obj):
@@ -146,25 +156,85 @@ class FAPMUSCLE_PG_muscle(bpy.types.PropertyGroup):
                          description="Set when the user changed this muscle: kept on rebuild")
 
 
+# the words of the table's FAP names: "lower_t_lip_lm" reads "Lower top lip, left middle"
+NAME_WORDS = {"t": "top", "b": "bottom", "l": "left", "r": "right", "m": "middle", "i": "inner",
+              "o": "outer", "lm": "left middle", "rm": "right middle", "midlip": "mid-lip",
+              "cornerlip": "lip corner"}
+UNIT_WORDS = {"MNS": "mouth-nose separation", "MW": "mouth width", "ES": "eye separation",
+              "ENS": "eye-nose separation", "IRISD": "iris diameter", "AU": "angle unit"}
+UNIT_SIZES = {"AU": "1e-5 radian"}  # the other units are 1/1024 of the distance they name
+INTENSITY_MAX = 63  # FAP 1 blend and FAP 2 intensities run 0..63 in the standard
+
+
+def fap_label(name):
+    """The table's FAP name as words: 'stretch_l_cornerlip_o' -> 'Stretch left lip corner, outer'
+    (the trailing _o marks the outer lip contour)."""
+    words = [NAME_WORDS.get(w, w) for w in name.split("_")]
+    outer = name.endswith("_o") and len(words) > 2
+    text = " ".join(words[:-1] if outer else words)
+    return text[0].upper() + text[1:] + (", outer" if outer else "")
+
+
+def fap_tooltip(f):
+    """A slider's tooltip from its FAP table row: number, what a positive value does, the unit."""
+    lo, hi = f["range"]
+    unit = f["unit"]
+    size = UNIT_SIZES.get(unit, f"1/1024 of the {UNIT_WORDS[unit]}")
+    if f["kind"] == "scale":
+        does = f"a positive value makes it {f['direction']}"
+    elif f["kind"] == "rotation":
+        does = f"a positive value turns it {f['direction']}"
+    else:
+        does = f"a positive value moves feature point {f['fdp']} {f['direction']}"
+    return (f"FAP {f['number']} ({f['name']}, {f['group_name']}): {does}. "
+            f"Unit {unit} = {size}; range {lo}..{hi}")
+
+
+VISEME_ITEMS = [(str(i), f"{i}: {', '.join(n.split('_'))}" if i else "None",
+                 f"Viseme {i}, the mouth shape of the phonemes {', '.join(n.split('_'))}" if i
+                 else "No viseme", i) for i, n in enumerate(_core.VISEMES)]
+EXPRESSION_ITEMS = [(str(i), n.capitalize(), f"Expression {i}: {n}", i)
+                    for i, n in enumerate(_core.EXPRESSIONS)]
+
+
+def _picker(field, items, name, description):
+    """A named dropdown over the animatable integer `field` (the value the bake and the .fap
+    import key): the dropdown shows the names, the integer keeps the animation."""
+    return EnumProperty(name=name, items=items, description=description, options=set(),
+                        get=lambda self: int(getattr(self, field)),
+                        set=lambda self, value: setattr(self, field, value))
+
+
 def _faps_annotations():
     ann = {}
     for f in LOW_LEVEL_FAPS:
         lo, hi = f["range"]
         ann[f["name"]] = FloatProperty(
-            name=f["name"].replace("_", " "), default=0.0, soft_min=float(lo), soft_max=float(hi),
-            update=_faps_changed, options={"ANIMATABLE"},
-            description=f"FAP {f['number']} in {f['unit']} units ({f['group_name']})")
-    ann["viseme_select1"] = IntProperty(name="Viseme 1", min=0, max=14, update=_faps_changed)
-    ann["viseme_select2"] = IntProperty(name="Viseme 2", min=0, max=14, update=_faps_changed)
-    ann["viseme_blend"] = FloatProperty(name="Viseme blend", min=0.0, max=63.0,
-                                        update=_faps_changed,
-                                        description="Weight of viseme 1 on a 0..63 scale: 63 = viseme 1 only, 0 = viseme 2 only")
-    ann["expression_select1"] = IntProperty(name="Expression 1", min=0, max=6, update=_faps_changed)
-    ann["expression_select2"] = IntProperty(name="Expression 2", min=0, max=6, update=_faps_changed)
-    ann["expression_intensity1"] = FloatProperty(name="Intensity 1", min=0.0, max=63.0,
-                                                 update=_faps_changed)
-    ann["expression_intensity2"] = FloatProperty(name="Intensity 2", min=0.0, max=63.0,
-                                                 update=_faps_changed)
+            name=fap_label(f["name"]), default=0.0, soft_min=float(lo), soft_max=float(hi),
+            update=_faps_changed, options={"ANIMATABLE"}, description=fap_tooltip(f))
+    n_vis, n_expr = len(_core.VISEMES) - 1, len(_core.EXPRESSIONS) - 1
+    for i, weight in ((1, f"{INTENSITY_MAX} = viseme 1 only"), (2, "0 = viseme 2 only")):
+        ann[f"viseme_select{i}"] = IntProperty(
+            name=f"Viseme {i}", min=0, max=n_vis, update=_faps_changed,
+            description=f"FAP 1: viseme {i} by number (0 none; the dropdown names them)")
+        ann[f"viseme{i}"] = _picker(f"viseme_select{i}", VISEME_ITEMS, f"Viseme {i}",
+                                    f"The mouth shape of a phoneme group, blended by Blend "
+                                    f"({weight})")
+    ann["viseme_blend"] = FloatProperty(
+        name="Blend", min=0.0, max=float(INTENSITY_MAX), update=_faps_changed,
+        description=f"FAP 1 blend: the weight of viseme 1 from 0 to {INTENSITY_MAX}: "
+                    f"{INTENSITY_MAX} = viseme 1 only, 0 = viseme 2 only")
+    for i in (1, 2):
+        ann[f"expression_select{i}"] = IntProperty(
+            name=f"Expression {i}", min=0, max=n_expr, update=_faps_changed,
+            description=f"FAP 2: expression {i} by number (0 neutral; the dropdown names them)")
+        ann[f"expression{i}"] = _picker(f"expression_select{i}", EXPRESSION_ITEMS,
+                                        f"Expression {i}",
+                                        f"Expression {i} of FAP 2, at its own intensity")
+        ann[f"expression_intensity{i}"] = FloatProperty(
+            name=f"Intensity {i}", min=0.0, max=float(INTENSITY_MAX), update=_faps_changed,
+            description=f"How strong expression {i} is: 0 none to {INTENSITY_MAX} full "
+                        f"(FAP 2 intensity{i})")
     return ann
 
 
@@ -201,8 +271,17 @@ def _rig_annotations():
         "faps": PointerProperty(type=FAPMUSCLE_PG_faps),
         "preview": BoolProperty(name="Live preview", default=True, update=_preview_toggled,
                                 description="Deform the mesh through the core as FAPs change"),
-        "show_points": BoolProperty(name="Feature points", default=True),
-        "show_muscles": BoolProperty(name="Muscles", default=True),
+        "show_points": BoolProperty(name="Feature points", default=True,
+                                    description="Draw the feature points, low confidence in red"),
+        "show_muscles": BoolProperty(name="Muscles", default=True,
+                                     description="Draw the muscles of the chosen FAP group, the "
+                                                 "active muscle's FAP highlighted"),
+        "muscle_group": EnumProperty(name="FAP group", items=MUSCLE_GROUP_ITEMS,
+                                     update=_muscle_group_changed,
+                                     description="The FAP group whose muscles the list and the "
+                                                 "overlay show"),
+        "unsupported_faps": StringProperty(
+            default="", description="FAPs the last build cannot show, with the reason (JSON)"),
         "had_shape_keys": BoolProperty(default=False),
         "owned_objects": StringProperty(default="",
                                         description="Names of the empties the rig created"),

@@ -19,7 +19,7 @@ def add_arguments(p):
     p.add_argument("--track", default=str(ROOT / "sample_scenes" / "tracks" / "expressions.fap"))
     p.add_argument("--mode", choices=("basis", "exact"), default="exact",
                    help="bake mode (default exact: playback matches the solve)")
-    p.add_argument("--step", type=int, default=2, help="render every STEP-th frame")
+    p.add_argument("--step", type=int, default=1, help="render every STEP-th frame (default: all, at the track's rate)")
     p.add_argument("--no-render", action="store_true")
 
 

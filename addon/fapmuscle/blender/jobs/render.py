@@ -3,7 +3,8 @@
   before_after.png   one FAP per group: neutral beside the FAP at a telling value, labelled
   animation.mp4      the baked track (frames/ PNGs kept beside it), when the scene holds a bake
 Stills pose the face through the rig's preview key with the baked animation muted, so they show
-the core's solve itself."""
+the core's solve itself. A scene whose camera does not show the face is framed anew; one where
+the face still cannot be seen fails with the reason."""
 
 import shutil
 import subprocess
@@ -22,6 +23,10 @@ GROUP_SHOTS = [("open_jaw", 500), ("close_t_l_eyelid", 900), ("raise_l_m_eyebrow
                ("lift_l_cheek", 250), ("raise_tongue_tip", 400), ("head_yaw", 20000),
                ("stretch_l_cornerlip_o", 200), ("stretch_l_nose", 200), ("raise_l_ear", 300)]
 FAP_NUMBER = {f["name"]: f["number"] for f in _core.fap_table()}
+# Stills: small tiles, enough samples for the sheet; the animation: 512 px at every frame of the
+# track (its own rate), few samples, both cleaned by render_setup.clean_noise.
+STILL_SIZE, STILL_SAMPLES = 256, 16
+ANIM_SIZE, ANIM_SAMPLES = 512, 4
 
 
 def out(msg):
@@ -170,8 +175,20 @@ def animation(scene, face, out_dir, step):
     return mp4
 
 
-def main(scene_path, out_dir, size=256, samples=20, anim_size=256, anim_samples=10, step=1,
-         stills=True, anim=True):
+def open_scene(scene_path, size, samples):
+    """The scene fresh from its file, with a camera that shows the face and the render settings."""
+    bpy.ops.wm.open_mainfile(filepath=str(scene_path))
+    scene = bpy.context.scene
+    face = find_face(scene)
+    problem = render_setup.ensure_view(scene, face, set(rig_store.rig_parts(face).values()))
+    if problem:
+        out(f"{problem}: the face is framed by a camera of its own")
+    render_setup.cycles_settings(scene, size, samples)
+    return scene, face
+
+
+def main(scene_path, out_dir, size=STILL_SIZE, samples=STILL_SAMPLES, anim_size=ANIM_SIZE,
+         anim_samples=ANIM_SAMPLES, step=1, stills=True, anim=True):
     scene_path, out_dir = Path(scene_path), Path(out_dir)
     if not scene_path.exists():
         raise FapmuscleError(f"{scene_path}: no such .blend file")
@@ -179,18 +196,10 @@ def main(scene_path, out_dir, size=256, samples=20, anim_size=256, anim_samples=
     tmp = out_dir / "tiles"
     tmp.mkdir(exist_ok=True)
     if anim:
-        bpy.ops.wm.open_mainfile(filepath=str(scene_path))
-        scene = bpy.context.scene
-        face = find_face(scene)
-        render_setup.ensure_camera(scene, face)
-        render_setup.cycles_settings(scene, anim_size, anim_samples)
+        scene, face = open_scene(scene_path, anim_size, anim_samples)
         animation(scene, face, out_dir, step)
-    if stills:
-        bpy.ops.wm.open_mainfile(filepath=str(scene_path))  # fresh: the animation pass changed keys
-        scene = bpy.context.scene
-        face = find_face(scene)
-        render_setup.ensure_camera(scene, face)
-        render_setup.cycles_settings(scene, size, samples)
+    if stills:  # opened afresh: the animation pass changed keys
+        scene, face = open_scene(scene_path, size, samples)
         mute_bake(face)
         label = label_object(scene, face)
         contact_sheet(scene, face, label, tmp, out_dir / "contact_sheet.png")

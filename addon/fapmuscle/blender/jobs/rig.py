@@ -3,6 +3,8 @@ detect feature points (or read them), build the rig, save the .blend, write the 
 
 from pathlib import Path
 
+import bpy
+
 from ...errors import FapmuscleError
 from . import save_blend, write_report
 from .. import face_import, fp_files, mesh_check, mouth_cut, parts_store, rig_store, workflow
@@ -11,6 +13,8 @@ from .. import face_import, fp_files, mesh_check, mouth_cut, parts_store, rig_st
 def rig_face(face, fp_file=None, forward=None):
     """Import and rig; returns (face object, report dict)."""
     forward = forward or "AUTO"
+    # an empty scene first: Blender's startup Cube, Camera and Light would be saved with the face
+    bpy.ops.wm.read_homefile(use_empty=True)
     obj, others = face_import.import_face(face)
     warnings = []
     keep_parts = obj.fapmuscle.is_rig and len(obj.fapmuscle.parts)  # a rigged .blend's own
