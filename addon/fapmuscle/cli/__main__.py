@@ -16,6 +16,7 @@ VERBS = {
     "render": "render",
     "demo": "demo",
     "say": "say",
+    "align": "align",
 }
 
 

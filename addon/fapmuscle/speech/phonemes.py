@@ -48,7 +48,7 @@ TABLE = {
     # 11 mid front and central vowels
     "e": Phoneme(11, "EH"), "ɛ": Phoneme(11, "EH"), "eɪ": Phoneme(11, "EY"),
     "eə": Phoneme(11, "EH"), "ɛə": Phoneme(11, "EH"), "ə": Phoneme(11, "AH"),
-    "ɜ": Phoneme(11, "ER"), "əl": Phoneme(11, "AH"),
+    "ɜ": Phoneme(11, "ER"), "əl": Phoneme(11, "AH L"),
     # 12 close front vowels and j
     "i": Phoneme(12, "IY"), "ɪ": Phoneme(12, "IH"), "ᵻ": Phoneme(12, "IH"), "j": Phoneme(12, "Y"),
     "iə": Phoneme(12, "IY"), "ɪə": Phoneme(12, "IH"),

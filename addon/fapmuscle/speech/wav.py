@@ -35,7 +35,8 @@ def read(path):
     except FileNotFoundError as exc:
         raise FapmuscleError(f"{path}: no such file") from exc
     except (wave.Error, EOFError) as exc:
-        raise FapmuscleError(f"{path}: not a PCM WAV file ({exc})") from exc
+        reason = f" ({exc})" if str(exc) else ""
+        raise FapmuscleError(f"{path}: not a PCM WAV file{reason}") from exc
     if width not in _SAMPLE_WIDTHS:
         raise FapmuscleError(f"{path}: {8 * width}-bit samples; write it as 16-bit PCM")
     data = np.frombuffer(raw, dtype=_SAMPLE_WIDTHS[width]).astype(np.float64)

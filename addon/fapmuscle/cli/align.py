@@ -1,0 +1,40 @@
+"""Align a recorded line to its transcript: the same viseme track as `say`, timed by
+pocketsphinx's forced alignment of the transcript's phonemes (espeak-ng's) to the recording.
+
+bin/fapmuscle align SPEECH.wav "TRANSCRIPT" --out TRACK.fap [--voice en] [--fps 25]
+                    [--json REPORT]
+
+Audio that does not hold the transcript (silence, noise, another language, other words) exits
+with status 2 and says why; stretches that fail inside an aligned recording are reported
+(stderr and the report's alignment.failed) and kept silent in the track. The report has the keys
+of `say`'s plus alignment (median_deficit, squeezed, failed).
+"""
+
+import sys
+
+from . import speech_output
+
+
+def add_arguments(p):
+    p.add_argument("wav", help="the recording (PCM WAV, any rate, mono or stereo)")
+    p.add_argument("transcript", help="what the recording says")
+    p.add_argument("--out", required=True, help="the .fap track to write")
+    p.add_argument("--voice", default="en",
+                   help="the espeak-ng voice that turns the transcript into phonemes")
+    speech_output.add_common(p)
+
+
+def run(args):
+    from ..core import _core
+    from ..speech import align, timeline
+
+    speech_output.check_fps(args.fps)
+    aligned = align.align(args.wav, args.transcript, args.voice)
+    track = timeline.track_from_segments(_core, aligned.segments, aligned.duration, args.fps,
+                                         "speech")
+    extra = {"alignment": align.verdict_report(aligned.verdict)}
+    speech_output.write(_core, track, aligned.segments, aligned.duration, args, extra)
+    for s in aligned.verdict.failed:
+        print(f"align: {args.wav}: {s.start:.2f}-{s.end:.2f} s failed to align "
+              f"(score {s.deficit:.0f}); silent in the track", file=sys.stderr)
+    return 0

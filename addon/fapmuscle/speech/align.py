@@ -1,0 +1,78 @@
+"""A recording and its transcript -> phoneme segments on the recording's time base.
+
+The transcript's phonemes are those espeak-ng speaks for it (the same phonemes `say` uses), the
+times come from pocketsphinx's forced alignment, and `verify` decides whether to believe them:
+a recording that does not hold the transcript is refused, and stretches that fail inside one
+that does are reported and left silent in the track (no plausible, out-of-sync motion there).
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ..errors import FapmuscleError
+from . import aligner, phonemes, say, segments as segs, verify, wav
+
+MIN_SECONDS = 0.2
+SILENT_PEAK = 10 ** (-40 / 20)  # -40 dBFS: nothing louder means no speech to align
+
+
+class Aligned(NamedTuple):
+    segments: segs.Segments
+    duration: float
+    verdict: verify.Verdict
+
+
+def _check_audio(audio, path):
+    if audio.duration < MIN_SECONDS:
+        raise FapmuscleError(f"{path}: {audio.duration:.2f} s of audio is too short to align")
+    if np.max(np.abs(audio.samples)) < SILENT_PEAK:
+        raise FapmuscleError(f"{path}: the recording is silent (peak below -40 dBFS)")
+
+
+def _timed_starts(spoken, phones, failed):
+    """(symbol, start) for the aligned phones; gaps and failed stretches become pauses."""
+    items = spoken.segments.items
+    starts, last_end = [], 0.0
+    for p in phones:
+        symbol = items[p.index].symbol
+        if any(s.start < p.end and p.start < s.end for s in failed):
+            symbol = phonemes.SILENCE
+        if p.start > last_end + aligner.FRAME_SECONDS:
+            starts.append((phonemes.SILENCE, last_end))
+        starts.append((symbol, max(p.start, last_end)))
+        last_end = p.end
+    starts.append((phonemes.SILENCE, last_end))
+    return starts
+
+
+def align(path, transcript, voice="en"):
+    audio = wav.read(path)
+    _check_audio(audio, path)
+    spoken = say.speak(transcript, voice)
+    arpabet = [phonemes.lookup(s.symbol)[0].arpabet for s in spoken.segments.items]
+    audio16 = aligner.resample(audio.samples, audio.rate)
+    phones = aligner.align_phones(audio16, arpabet)
+    if not phones:
+        raise FapmuscleError(f"{path}: the recording cannot be aligned to the transcript (no "
+                             "speech that reaches its end: silence, noise or other words?)")
+    verdict = verify.verify(phones, arpabet, aligner.free_phones(audio16))
+    if verdict.refused:
+        raise FapmuscleError(
+            f"{path}: the recording does not match the transcript as English speech (score "
+            f"{verdict.median_deficit:.0f} against a free phone loop, refused below "
+            f"{verify.REFUSE_MEDIAN_DEFICIT:.0f}; {verdict.squeezed:.0%} of phones squeezed to "
+            f"the minimum length, refused above {verify.REFUSE_SQUEEZED:.0%})")
+    starts = _timed_starts(spoken, phones, verdict.failed)
+    segments = segs.from_starts(starts, audio.duration)
+    return Aligned(segs.Segments(segments.items, spoken.segments.unknown), audio.duration,
+                   verdict)
+
+
+def verdict_report(verdict):
+    return {
+        "median_deficit": round(verdict.median_deficit, 1),
+        "squeezed": round(verdict.squeezed, 3),
+        "failed": [{"start": round(s.start, 3), "end": round(s.end, 3),
+                    "deficit": round(s.deficit, 1)} for s in verdict.failed],
+    }
