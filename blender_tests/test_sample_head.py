@@ -48,7 +48,8 @@ def test_importer_brings_the_head_in_upright_with_named_objects():
         left = _world_coords(objs["eyeball_l"])
         assert left[:, 0].min() > 0, "eyeball_l is not the face's left (+X) eye"
         assert np.allclose(left, head.parts["eyeball_l"][0], atol=1e-5)
-        assert {m.name for m in objs["skin"].data.materials} >= {"skin", "lips", "mouth"}
+        assert {m.name for m in objs["skin"].data.materials} == {"skin", "mouth"}
+        assert "Color" in objs["skin"].data.attributes  # the hair, brow and lip masks
 
 
 def test_blend_script_saves_separate_objects_in_blender_axes():

@@ -1,5 +1,5 @@
-"""Inside Blender: render the sample head with Cycles on the CPU (no denoiser: Debian's Blender
-has no OpenImageDenoise) to a PNG.
+"""Inside Blender: render the sample head with Cycles on the CPU to a PNG (Debian's Blender has
+no OpenImageDenoise: the add-on's bilateral clean-up stands in).
 
     blender -b --factory-startup --python-exit-code 1 --python render_head.py -- HEAD.obj OUT.png \
         [SIZE] [SAMPLES] [VIEW]      # VIEW: front (default), three_quarter, side, eye, mouth, nose
@@ -17,6 +17,8 @@ from mathutils import Vector
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from samplehead_blend import import_head  # noqa: E402
+
+from fapmuscle.blender.render_setup import clean_noise  # noqa: E402  (samplehead_blend's path)
 
 # name -> yaw, pitch (degrees), camera target, distance (metres)
 VIEWS = {"front": (0.0, 0.0, (0.0, -0.04, -0.035), 0.62), "three_quarter": (30.0, 4.0, (0.0, -0.035, -0.02), 0.70),
@@ -54,6 +56,7 @@ def setup(size, samples, view):
     scene.render.image_settings.color_mode = "RGB"
     scene.render.image_settings.compression = 90
     scene.view_settings.view_transform = "Filmic"
+    clean_noise(scene)
     world = bpy.data.worlds.new("world")
     world.use_nodes = True
     world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.05, 0.055, 0.065, 1)

@@ -6,13 +6,17 @@ vertices), smooth shading and simple materials.
 """
 
 import sys
+from pathlib import Path
 
 import bpy
 from mathutils import Matrix
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import head_shading  # noqa: E402
+
 OBJECTS = ["skin", "eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue"]
 # material name -> (roughness, subsurface weight)
-SURFACE = {"skin": (0.55, 0.0), "lips": (0.45, 0.0), "hair": (0.85, 0.0), "brows": (0.9, 0.0), "mouth": (0.6, 0.0),
+SURFACE = {"mouth": (0.6, 0.0),
            "sclera": (0.25, 0.0), "iris": (0.3, 0.0), "pupil": (0.2, 0.0), "teeth": (0.35, 0.0),
            "tongue": (0.4, 0.0)}
 
@@ -32,6 +36,7 @@ def import_head(obj_path):
         o.data.polygons.foreach_set("use_smooth", [True] * len(o.data.polygons))
     for mat in {m for o in objs.values() for m in o.data.materials if m}:
         tune_material(mat)
+    head_shading.shade_skin(objs["skin"].data.materials["skin"])
     return objs
 
 

@@ -1,7 +1,9 @@
 """The sample scene's look, inside Blender (add-on enabled): materials for skin, eyes, teeth and
-tongue, then the add-on's camera, lights and Cycles settings."""
+tongue (the sample head's skin by its vertex-colour masks), then the add-on's camera, lights and
+Cycles settings."""
 
 import bpy
+import head_shading
 from fapmuscle.blender import render_setup
 from mathutils import Vector
 
@@ -75,6 +77,8 @@ def dress(objects, part_info):
         for mat in obj.data.materials:
             if mat is not None:
                 no_subsurface(mat)
+                if mat.name.split(".")[0] == "skin" and head_shading.has_masks(obj):
+                    head_shading.shade_skin(mat)
         if len(obj.data.materials):
             continue
         if name.startswith("eyeball") and name in part_info:

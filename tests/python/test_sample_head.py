@@ -266,7 +266,7 @@ def _read_obj(path):
         if line.startswith("o "):
             cur = objs.setdefault(line[2:], {"v": [], "f": []})
         elif line.startswith("v "):
-            cur["v"].append([float(t) for t in line.split()[1:]])
+            cur["v"].append([float(t) for t in line.split()[1:4]])  # then r g b on the skin
         elif line.startswith("f "):
             cur["f"].append([int(t) for t in line.split()[1:]])
     return objs

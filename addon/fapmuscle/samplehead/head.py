@@ -27,6 +27,7 @@ class Head:
     region_names: list = field(default_factory=lambda: list(REGION_NAMES))
     shape: dict = field(default_factory=dict)
     face_materials: dict = field(default_factory=dict)  # object name -> material name per polygon
+    vertex_colors: dict = field(default_factory=dict)  # object name -> (n, 3) materials.MASKS
 
 
 def generate(vertices=20000, shape=None):
@@ -52,7 +53,7 @@ def generate(vertices=20000, shape=None):
     verts = _positions(P, lay)
     polys = faces(lay)
     from .features import feature_points
-    from .regions import hair_vertices, skin_regions, vermilion
+    from .regions import D, brow_field, hair_field, lip_field, skin_regions
 
     part_v, part_p, info, anchors = _parts(P, verts, lay, vertices)
     fps = feature_points(P, lay, verts, part_v, anchors)
@@ -60,15 +61,18 @@ def generate(vertices=20000, shape=None):
     cavity = np.zeros(len(verts), bool)
     cavity[lay.cavity_ids[1:].ravel()] = True
     cavity[lay.cavity_cap] = True
-    hair = hair_vertices(lay, regions)
-    red = vermilion(P, lay)
-    red[lay.lower_ids] = red[lay.roof_ids] = True
-    red[lay.cavity_ids[0]] = True
-    mats = {"skin": materials.skin_materials(polys, regions, cavity, hair, red)}
+    lips = lip_field(P, lay)
+    lips[lay.lower_ids] = lips[lay.roof_ids] = lips[lay.cavity_ids[0]] = materials.MASK_RANGE
+    on_grid = np.isfinite(lay.vert_beta)
+    brows = np.where(on_grid, brow_field(np.nan_to_num(lay.vert_alpha, nan=0.0),
+                                         np.nan_to_num(lay.vert_beta, nan=-90 * D),
+                                         lay.holes[0].alpha), -np.pi)
+    mats = {"skin": materials.skin_materials(polys, cavity)}
     for k in part_v:
         mats[k] = materials.part_materials(k, part_p[k], info[k])
+    colors = {"skin": materials.skin_colors(hair_field(lay), brows, lips)}
     return Head(verts, polys, {k: (part_v[k], part_p[k]) for k in part_v}, info, fps, regions,
-                shape=dict(shape or {}), face_materials=mats)
+                shape=dict(shape or {}), face_materials=mats, vertex_colors=colors)
 
 
 def _positions(P, lay):

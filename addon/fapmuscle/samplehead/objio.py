@@ -16,9 +16,13 @@ def to_obj_axes(v):
     return np.stack([v[:, 0], v[:, 2], -v[:, 1]], axis=1)
 
 
-def _vertex_lines(v):
+def _vertex_lines(v, colors=None):
+    """`v x y z`, or `v x y z r g b` with vertex colours (Blender's importer reads them)."""
     v = to_obj_axes(v) + 0.0  # + 0.0 turns -0.0 into 0.0 so the bytes do not depend on signs of zero
-    return "".join("v %.6f %.6f %.6f\n" % tuple(p) for p in np.round(v, 6) + 0.0)
+    if colors is None:
+        return "".join("v %.6f %.6f %.6f\n" % tuple(p) for p in np.round(v, 6) + 0.0)
+    rows = np.hstack([np.round(v, 6) + 0.0, np.asarray(colors, float)])
+    return "".join("v %.6f %.6f %.6f %.6f %.6f %.6f\n" % tuple(p) for p in rows)
 
 
 def _face_lines(polys, offset, mats):
@@ -50,7 +54,7 @@ def write_obj(head, path):
     offset = 1
     for name, verts, polys in objects:
         out.append(f"o {name}\n")
-        out.append(_vertex_lines(verts))
+        out.append(_vertex_lines(verts, head.vertex_colors.get(name)))
         out.append("s 1\n")
         mats = head.face_materials.get(name) or ["skin"] * len(polys)
         out.append(_face_lines(polys, offset, mats))

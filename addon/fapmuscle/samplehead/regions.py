@@ -11,22 +11,37 @@ OTHER, LIPS, CHEEKS, FOREHEAD, BROWS, EYELIDS, NOSE, JAW, CHIN, NECK = range(10)
 D = RAD
 
 
-def brow_band(a, b, ea):
-    """The eyebrow: an arch from above the inner eye corner out past the outer one."""
-    u = (np.abs(a) - ea) / (15 * D)  # -1 inner end .. +1 outer end
+BROW_HALF_LENGTH = 15 * D
+
+
+def brow_field(a, b, ea):
+    """The eyebrow, an arch from above the inner eye corner out past the outer one, as a signed
+    angular distance (radians): > 0 inside, 0 on its edge."""
+    u = (np.abs(a) - ea) / BROW_HALF_LENGTH  # -1 inner end .. +1 outer end
     centre = 10.3 * D - 2.2 * D * u * u + 0.8 * D * u
     half = (2.5 - 1.3 * np.abs(u)) * D
-    return (np.abs(u) <= 1.05) & (np.abs(b - centre) <= half)
+    return np.minimum(half - np.abs(b - centre), (1.05 - np.abs(u)) * BROW_HALF_LENGTH)
 
 
-def vermilion(P, lay):
-    """The red of the lips: between the slit and the lip borders (per skin vertex)."""
+def brow_band(a, b, ea):
+    return brow_field(a, b, ea) >= 0
+
+
+def lip_field(P, lay):
+    """The red of the lips, between the slit and the lip borders, as a signed angular distance
+    per skin vertex (radians, > 0 on the red; -pi off the head's grid)."""
     a = np.nan_to_num(lay.vert_alpha, nan=0.0)
     b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
     hu, hl = lip_heights(a, P)
     db = b - P.mouth_beta
-    lips = (np.abs(a) <= mouth_corner_alpha(P) * 1.02) & (db <= hu + 0.2 * D) & (db >= -hl - 0.2 * D)
-    return np.isfinite(lay.vert_beta) & lips
+    d = np.minimum(np.minimum(hu + 0.2 * D - db, db + hl + 0.2 * D),
+                   mouth_corner_alpha(P) * 1.02 - np.abs(a))
+    return np.where(np.isfinite(lay.vert_beta), d, -np.pi)
+
+
+def vermilion(P, lay):
+    """The red of the lips (per skin vertex)."""
+    return lip_field(P, lay) >= 0
 
 
 def skin_regions(P, lay, verts):
@@ -65,12 +80,15 @@ def skin_regions(P, lay, verts):
     return reg
 
 
-def hair_vertices(lay, regions):
-    """Short hair: above the hairline, over the back of the skull down to the nape, not on the
-    ears. Only used for the material (the hair is painted on, not modelled)."""
+def hair_field(lay):
+    """Short hair over the skull down to the nape, not on the ears, as a signed angular distance
+    from the hairline per skin vertex (radians, > 0 on the hair). Only used for the colour (the
+    hair is painted on, not modelled)."""
     a = np.abs(np.nan_to_num(lay.vert_alpha, nan=0.0))
     b = np.nan_to_num(lay.vert_beta, nan=-90 * D)
-    # flat across the forehead on the 47 degree grid row (a straight hairline), then down the sides
-    line = np.interp(a / D, [0, 24, 55, 75, 95, 115, 140, 180], [46.5, 46.5, 32, 20, 14, 12, -22, -30]) * D
-    ear = (np.abs(a - 95 * D) < 16 * D) & (b > -36 * D) & (b < 12 * D)
-    return np.isfinite(lay.vert_beta) & (b > line) & ~ear & (lay.vert_kind == 0)
+    # a gently rounded hairline across the forehead, then down the sides and the back
+    line = np.interp(a / D, [0, 12, 24, 40, 55, 75, 95, 115, 140, 180],
+                     [45.5, 45.8, 45.0, 39.5, 32, 20, 14, 12, -22, -30]) * D
+    ear = np.maximum(np.abs(a - 95 * D) - 16 * D, np.abs(b + 12 * D) - 24 * D)  # > 0 off the ear
+    d = np.minimum(b - line, ear)
+    return np.where(np.isfinite(lay.vert_beta) & (lay.vert_kind == 0), d, -np.pi)
