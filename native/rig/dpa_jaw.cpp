@@ -4,8 +4,9 @@
 
 namespace fapmuscle {
 
-JawDpa::JawDpa(const MatX3& rest, const FaceLandmarks& marks, const DpaSettings& settings)
-    : marks_(&marks), settings_(settings) {
+JawDpa::JawDpa(const MatX3& rest, const FaceLandmarks& marks, const LipSplit* lips,
+               const DpaSettings& settings)
+    : marks_(&marks), lips_(lips), settings_(settings) {
   if (!marks.has("2.1")) {
     problem_ = "the jaw needs feature point 2.1 (chin)";
     return;
@@ -56,12 +57,13 @@ void JawDpa::compute_weights(const MatX3& rest) {
     const Vec3 p = rest.row(i).transpose();
     const double lateral = std::max(0.0, std::abs(p.x() - xm) - half);
     const double mz = m.has_mouth() ? m.mouth_z(p.x()) : mouth_z0;
-    // Between the corners the mouth slit splits the face: the lower lip goes, the upper stays.
-    // Past the corners the boundary bends down toward the jaw line and blurs over `cheek`.
-    // (blurred over 0.05 MNS0 each side: inside an open slit's gap, across joined lips; more
-    // toward the corners, where the lips join)
-    const double b = std::max(0.05 * mns_, m.has_mouth() ? m.corner_blur(p.x()) : 0.0);
-    const double hard = 1.0 - smoothstep(mz - b, mz + b, p.z());
+    // Between the corners the mouth slit splits the face: the lower lip goes, the upper stays
+    // (told apart along the surface where the lips are apart, LipSplit). Past the corners the
+    // boundary bends down toward the jaw line and blurs over `cheek`; toward them, where the
+    // lips join, the blur widens.
+    const double b = std::max(kSlitBlur * mns_, m.has_mouth() ? m.corner_blur(p.x()) : 0.0);
+    const double h = lips_ ? lips_->height(i, p.z() - mz, b) : p.z() - mz;
+    const double hard = 1.0 - smoothstep(-b, b, h);
     const double soft = smoothstep(-0.5 * cheek, 0.5 * cheek, mz - 0.5 * lateral - p.z());
     const double t = smoothstep(0.0, 0.3 * half, lateral);
     double w = (1.0 - t) * hard + t * soft;

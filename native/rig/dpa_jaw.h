@@ -7,6 +7,7 @@
 
 #include "rig/dpa_common.h"
 #include "rig/face_landmarks.h"
+#include "rig/lip_split.h"
 #include "rig/rig_settings.h"
 
 namespace fapmuscle {
@@ -14,8 +15,10 @@ namespace fapmuscle {
 class JawDpa {
  public:
   JawDpa() = default;
-  /// rest: #V by 3 skin. Needs feature point 2.1 (chin) and MNS; problem() says why not.
-  JawDpa(const MatX3& rest, const FaceLandmarks& marks, const DpaSettings& settings);
+  /// rest: #V by 3 skin. Needs feature point 2.1 (chin) and MNS; problem() says why not. lips
+  /// (borrowed, may be null) tells the lower lip from the upper one between the corners.
+  JawDpa(const MatX3& rest, const FaceLandmarks& marks, const LipSplit* lips,
+         const DpaSettings& settings);
 
   bool ok() const { return problem_.empty(); }
   const std::string& problem() const { return problem_; }
@@ -38,6 +41,7 @@ class JawDpa {
   void compute_weights(const MatX3& rest);
   std::string problem_;
   const FaceLandmarks* marks_ = nullptr;
+  const LipSplit* lips_ = nullptr;
   DpaSettings settings_;
   Vec3 chin_ = Vec3::Zero(), pivot_ = Vec3::Zero();
   int chin_vertex_ = -1;

@@ -152,7 +152,8 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
   }
 
   // Muscles.
-  PlacementInput in{topology_.get(), &rest_, &normals_, &region_, &marks_, &settings_};
+  lips_ = LipSplit(*topology_, rest_, marks_, settings_.muscles.lip_split);
+  PlacementInput in{topology_.get(), &rest_, &normals_, &region_, &marks_, &settings_, &lips_};
   for (int fap = 3; fap <= kNumFaps; ++fap) {
     if (!is_muscle_fap(fap)) continue;
     try {
@@ -170,7 +171,7 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
     eye_[s] = EyeDpa(s == 0 ? 1 : -1, rest_, *topology_, marks_,
                      ball_part_[s] >= 0 ? &ball_[s] : nullptr, settings_.dpa);
   }
-  jaw_ = JawDpa(rest_, marks_, settings_.dpa);
+  jaw_ = JawDpa(rest_, marks_, &lips_, settings_.dpa);
   head_ = HeadDpa(rest_, marks_, settings_.dpa);
   const int tongue = part_index("tongue");
   if (tongue >= 0) tongue_ = TongueDpa(parts_[tongue].rest, marks_);
@@ -587,7 +588,7 @@ void FaceRig::set_muscles(const std::vector<Muscle>& muscles) {
   if (muscles.size() != total)
     fail("set_muscles: got " + std::to_string(muscles.size()) + " muscles, the rig has " +
          std::to_string(total) + " (edit the list muscles returns)");
-  PlacementInput in{topology_.get(), &rest_, &normals_, &region_, &marks_, &settings_};
+  PlacementInput in{topology_.get(), &rest_, &normals_, &region_, &marks_, &settings_, &lips_};
   std::vector<FapField> fields = fields_;
   size_t k = 0;
   for (FapField& f : fields) {

@@ -25,6 +25,7 @@
 #include "rig/face_landmarks.h"
 #include "rig/fap_coupling.h"
 #include "rig/fold_relax.h"
+#include "rig/lip_split.h"
 #include "rig/mesh_topology.h"
 #include "rig/muscle_placement.h"
 #include "rig/rig_settings.h"
@@ -135,6 +136,7 @@ class FaceRig {
   MatX3 normals_;
   Eigen::VectorXi region_;
   FaceLandmarks marks_;
+  LipSplit lips_;  ///< borrowed by the jaw and the muscle fields
   std::vector<FapField> fields_;
   FapCoupling coupling_;  ///< joint scaling of fields active together
   std::vector<double> field_value_, field_wide_, field_scale_, field_pair_;  ///< per-frame scratch

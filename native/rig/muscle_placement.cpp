@@ -275,7 +275,9 @@ double muscle_field(const PlacementInput& in, const FapField& f, const std::vect
         // Between the corners the slit divides the lips sharply; toward and past them the skin
         // is whole, so the divide blurs.
         const double blur = marks.corner_blur(p.x());
-        const double above = (p.z() - marks.mouth_z(p.x())) * zone.lip_side;
+        const double h = p.z() - marks.mouth_z(p.x());
+        const double margin = std::max(blur, kSlitBlur * fapu_length(marks, Fapu::MNS));
+        const double above = (in.lips ? in.lips->height(v, h, margin) : h) * zone.lip_side;
         if (blur <= 0) {
           if (above <= 0) return Vec3::Zero();
         } else {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rig/face_landmarks.h"
+#include "rig/lip_split.h"
 #include "rig/mesh_topology.h"
 #include "rig/muscle.h"
 #include "rig/rig_settings.h"
@@ -56,6 +57,7 @@ struct PlacementInput {
   const Eigen::VectorXi* region = nullptr;
   const FaceLandmarks* marks = nullptr;
   const RigSettings* settings = nullptr;
+  const LipSplit* lips = nullptr;  ///< may be null: the lips are told apart by height alone
 };
 
 /// True for the FAPs the rig moves with muscles (lips, chin, brows, cheeks, nose, ears).

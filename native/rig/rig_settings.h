@@ -41,6 +41,11 @@ struct MuscleSettings {
   /// Large values blend into the same muscles scaled by this about their point, so that big
   /// motions spread wider instead of folding the skin (<= 1: off).
   double wide_scale = 3.5;
+  /// Between the corners the lips are told apart along the skin (LipSplit) where the way to the
+  /// other lip is this much longer than to a vertex's own, in MW0 (twice the distance to the
+  /// nearer corner on the lip's edge); nearer the corners the mouth line's height decides.
+  /// 0: by height alone.
+  double lip_split = 0.3;
 };
 
 /// Direct parameterized approach: jaw, eyelids, head.

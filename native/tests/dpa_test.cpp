@@ -55,7 +55,7 @@ TEST(DpaCommon, AngleForShiftMovesTheCoordinateExactly) {
 
 TEST(JawDpa, ChinLandsOnEveryCommandedDisplacement) {
   FlatFace f;
-  JawDpa jaw(f.rest, f.marks, DpaSettings{});
+  JawDpa jaw(f.rest, f.marks, nullptr, DpaSettings{});
   ASSERT_TRUE(jaw.ok()) << jaw.problem();
   EXPECT_TRUE(jaw.pivot_estimated());
   EXPECT_GT(jaw.pivot().y(), f.marks.at("2.1").co.y());  // behind the chin
@@ -71,7 +71,7 @@ TEST(JawDpa, ChinLandsOnEveryCommandedDisplacement) {
 
 TEST(JawDpa, LowerLipGoesUpperLipStaysCheeksBlend) {
   FlatFace f;
-  JawDpa jaw(f.rest, f.marks, DpaSettings{});
+  JawDpa jaw(f.rest, f.marks, nullptr, DpaSettings{});
   Eigen::VectorXd w = Eigen::VectorXd::Zero(f.rest.rows());
   for (size_t j = 0; j < jaw.weights().vertex.size(); ++j)
     w[jaw.weights().vertex[j]] = jaw.weights().weight[j];
