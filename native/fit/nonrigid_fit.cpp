@@ -53,8 +53,9 @@ std::vector<Match> correspondences(const NonrigidFitData& d, const RowPoints& x,
     const Eigen::Vector3d q = x.row(i).transpose();
     if (d.template_boundary[i]) {
       const int r = d.rim_grid ? d.rim_grid->nearest(q, reject) : -1;
-      if (r >= 0) out.push_back({static_cast<int>(i), d.target_rims.row(r).transpose(),
-                                 d.settings.rim_weight});
+      if (r >= 0)
+        out.push_back(
+            {static_cast<int>(i), d.target_rims.row(r).transpose(), d.settings.rim_weight});
       continue;
     }
     const int v = d.grid->nearest(q, reject);
@@ -102,9 +103,9 @@ double rms(const std::vector<Match>& m, const RowPoints& x) {
 }
 
 // The similarity stage: global ICP rounds of one scaled rotation for the whole template.
-void similarity_stage(const NonrigidFitData& d, const std::vector<FitLandmark>& lms, RowPoints& x,
-                      NonrigidFitReport& report) {
-  const double reject = d.settings.reject_distance_start * d.size;
+void similarity_stage(const NonrigidFitData& d, const std::vector<FitLandmark>& lms, double size,
+                      RowPoints& x, NonrigidFitReport& report) {
+  const double reject = d.settings.reject_distance_start * size;
   for (int it = 0; it < d.settings.similarity_iterations; ++it) {
     const std::vector<Match> m =
         correspondences(d, x, vertex_normals(x, d.template_polygons), reject);
@@ -230,14 +231,27 @@ void nonrigid_fit_precomputation(const RowPoints& template_vertices,
     data.target_rims.row(k) = target_vertices.row(data.target_rim_index[k]);
   data.rim_grid.reset();
   if (data.target_rims.rows())
-    data.rim_grid = std::make_unique<PointGrid>(data.target_rims,
-                                                settings.reject_distance_end * data.size);
+    data.rim_grid =
+        std::make_unique<PointGrid>(data.target_rims, settings.reject_distance_end * data.size);
   data.template_boundary.assign(nt, 0);
   for (const auto& [e, uses] : edge_uses)
     if (uses == 1) data.template_boundary[e.first] = data.template_boundary[e.second] = 1;
 }
 
 namespace {
+double diagonal(const RowPoints& x) {
+  return (x.colwise().maxCoeff() - x.colwise().minCoeff()).norm();
+}
+
+const RowPoints& start_of(const NonrigidFitData& d, const RowPoints* start) {
+  if (!start) return d.template_rest;
+  if (start->rows() != d.template_rest.rows() || !start->allFinite())
+    throw std::invalid_argument("fit: the start has " + std::to_string(start->rows()) +
+                                " positions for " + std::to_string(d.template_rest.rows()) +
+                                " template vertices, or one is not finite");
+  return *start;
+}
+
 void check_landmarks(const NonrigidFitData& d, const std::vector<FitLandmark>& landmarks) {
   for (const FitLandmark& l : landmarks)
     if (l.vertex < 0 || l.vertex >= d.template_rest.rows() || !l.target.allFinite())
@@ -245,32 +259,42 @@ void check_landmarks(const NonrigidFitData& d, const std::vector<FitLandmark>& l
                                   " is out of range or not finite");
 }
 
-void final_report(const NonrigidFitData& d, const RowPoints& x, NonrigidFitReport& report) {
-  const std::vector<Match> m = correspondences(d, x, vertex_normals(x, d.template_polygons),
-                                               d.settings.reject_distance_end * d.size);
+void final_report(const NonrigidFitData& d, const RowPoints& x, double size,
+                  NonrigidFitReport& report) {
+  const double reach = d.settings.reject_distance_end * size;
+  const std::vector<Match> m = correspondences(d, x, vertex_normals(x, d.template_polygons), reach);
   report.residual = rms(m, x);
   const long data_count = std::count(d.data_mask.begin(), d.data_mask.end(), 1);
   report.accepted = data_count ? static_cast<double>(m.size()) / data_count : 0.0;
+  // The other way round: how much of the target the template reaches (a template too small
+  // matches well but covers little).
+  const PointGrid fitted(x, reach);
+  long covered = 0;
+  for (Eigen::Index v = 0; v < d.target.rows(); ++v)
+    covered += fitted.nearest(d.target.row(v).transpose(), reach) >= 0;
+  report.coverage = static_cast<double>(covered) / d.target.rows();
 }
 }  // namespace
 
 RowPoints similarity_fit(const NonrigidFitData& d, const std::vector<FitLandmark>& landmarks,
-                         NonrigidFitReport& report) {
+                         NonrigidFitReport& report, const RowPoints* start) {
   check_landmarks(d, landmarks);
   report = NonrigidFitReport{};
-  RowPoints x = d.template_rest;
-  similarity_stage(d, landmarks, x, report);
-  final_report(d, x, report);
+  RowPoints x = start_of(d, start);
+  const double size = diagonal(x);
+  similarity_stage(d, landmarks, size, x, report);
+  final_report(d, x, size, report);
   return x;
 }
 
 RowPoints nonrigid_fit_solve(const NonrigidFitData& d, const std::vector<FitLandmark>& landmarks,
-                             NonrigidFitReport& report) {
+                             NonrigidFitReport& report, const RowPoints* start) {
   const Eigen::Index n = d.template_rest.rows();
   check_landmarks(d, landmarks);
   report = NonrigidFitReport{};
-  RowPoints x = d.template_rest;
-  similarity_stage(d, landmarks, x, report);
+  RowPoints x = start_of(d, start);
+  const double size = diagonal(x);
+  similarity_stage(d, landmarks, size, x, report);
   const RowPoints rest = x;
 
   const NonrigidFitSettings& s = d.settings;
@@ -282,8 +306,7 @@ RowPoints nonrigid_fit_solve(const NonrigidFitData& d, const std::vector<FitLand
   for (int step = 0; step < s.stiffness_steps; ++step) {
     const double t = s.stiffness_steps > 1 ? double(step) / (s.stiffness_steps - 1) : 1.0;
     const double alpha = lerp_geometric(s.stiffness_start, s.stiffness_end, t);
-    const double reject =
-        lerp_geometric(s.reject_distance_start, s.reject_distance_end, t) * d.size;
+    const double reject = lerp_geometric(s.reject_distance_start, s.reject_distance_end, t) * size;
     const double lw = lerp_geometric(s.landmark_weight_start, s.landmark_weight_end, t);
     for (int it = 0; it < s.iterations_per_step; ++it) {
       m = correspondences(d, x, vertex_normals(x, d.template_polygons), reject);
@@ -311,7 +334,7 @@ RowPoints nonrigid_fit_solve(const NonrigidFitData& d, const std::vector<FitLand
       ++report.iterations;
     }
   }
-  final_report(d, x, report);
+  final_report(d, x, size, report);
   return x;
 }
 

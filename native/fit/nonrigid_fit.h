@@ -39,6 +39,7 @@ struct NonrigidFitSettings {
 struct NonrigidFitReport {
   double residual = 0;          ///< RMS distance of the accepted correspondences, mesh units
   double accepted = 0;          ///< fraction of the data vertices with a correspondence
+  double coverage = 0;          ///< fraction of the target's vertices near the fitted template
   int iterations = 0;           ///< ICP rounds in all
   double similarity_scale = 1;  ///< the similarity stage's scale
 };
@@ -55,10 +56,10 @@ struct NonrigidFitData {
   RowPoints target_rims;                   ///< the target's boundary vertices' positions...
   std::vector<int> target_rim_index;       ///< ... and their target vertex indices
   std::vector<double> target_spacing;      ///< #V: mean edge length at the vertex
-  std::unique_ptr<PointGrid> grid;       ///< over the target's vertices
-  std::unique_ptr<PointGrid> rim_grid;   ///< over its boundary vertices (null: none)
-  double size = 1;                        ///< the template's bounding-box diagonal
-  Eigen::SparseMatrix<double> laplacian;  ///< uniform graph Laplacian of the template
+  std::unique_ptr<PointGrid> grid;         ///< over the target's vertices
+  std::unique_ptr<PointGrid> rim_grid;     ///< over its boundary vertices (null: none)
+  double size = 1;                         ///< the template's bounding-box diagonal
+  Eigen::SparseMatrix<double> laplacian;   ///< uniform graph Laplacian of the template
   NonrigidFitSettings settings;
 };
 
@@ -80,14 +81,15 @@ void nonrigid_fit_precomputation(const RowPoints& template_vertices,
                                  const std::vector<std::vector<int>>& target_polygons,
                                  const NonrigidFitSettings& settings, NonrigidFitData& data);
 
-/// Outputs: fitted #T by 3 template positions; report. Throws std::invalid_argument when a
-/// landmark names a vertex out of range.
+/// start: #T by 3 positions to begin from (null: the template as given; the reject distances
+/// scale with its size). Outputs: fitted #T by 3 template positions; report. Throws
+/// std::invalid_argument when a landmark names a vertex out of range.
 RowPoints nonrigid_fit_solve(const NonrigidFitData& data, const std::vector<FitLandmark>& landmarks,
-                             NonrigidFitReport& report);
+                             NonrigidFitReport& report, const RowPoints* start = nullptr);
 
 /// The similarity stage alone (for choosing among starting poses): the template moved by one
 /// scaled rotation; report.residual and report.accepted are at the final reject distance.
 RowPoints similarity_fit(const NonrigidFitData& data, const std::vector<FitLandmark>& landmarks,
-                         NonrigidFitReport& report);
+                         NonrigidFitReport& report, const RowPoints* start = nullptr);
 
 }  // namespace fapmuscle

@@ -66,11 +66,19 @@ class NonrigidFit {
     nonrigid_fit_precomputation(t, tp, m, g, gp, s, data_);
   }
 
-  py::dict solve(const std::vector<py::tuple>& landmarks) const { return run(landmarks, false); }
-  py::dict align(const std::vector<py::tuple>& landmarks) const { return run(landmarks, true); }
+  py::dict solve(const std::vector<py::tuple>& landmarks, const py::object& start) const {
+    return run(landmarks, start, false);
+  }
+  py::dict align(const std::vector<py::tuple>& landmarks, const py::object& start) const {
+    return run(landmarks, start, true);
+  }
 
  private:
-  py::dict run(const std::vector<py::tuple>& landmarks, bool similarity_only) const {
+  py::dict run(const std::vector<py::tuple>& landmarks, const py::object& start_given,
+               bool similarity_only) const {
+    RowPoints start;
+    if (!start_given.is_none()) start = points_of(start_given.cast<CArray<double>>(), "fit start");
+    const RowPoints* from = start_given.is_none() ? nullptr : &start;
     std::vector<FitLandmark> lms;
     for (const py::tuple& l : landmarks) {
       if (l.size() != 4)
@@ -88,8 +96,8 @@ class NonrigidFit {
     RowPoints x;
     {
       py::gil_scoped_release release;
-      x = similarity_only ? similarity_fit(data_, lms, report)
-                          : nonrigid_fit_solve(data_, lms, report);
+      x = similarity_only ? similarity_fit(data_, lms, report, from)
+                          : nonrigid_fit_solve(data_, lms, report, from);
     }
     py::array_t<double> out({x.rows(), Eigen::Index(3)});
     std::copy(x.data(), x.data() + x.size(), out.mutable_data());
@@ -97,6 +105,7 @@ class NonrigidFit {
     d["vertices"] = out;
     d["residual"] = report.residual;
     d["accepted"] = report.accepted;
+    d["coverage"] = report.coverage;
     d["iterations"] = report.iterations;
     d["similarity_scale"] = report.similarity_scale;
     return d;
@@ -126,9 +135,12 @@ void bind_fit(py::module_& m) {
            py::arg("target_polygons"), py::arg("data_mask") = std::vector<bool>{},
            py::arg("settings") = py::dict())
       .def("solve", &NonrigidFit::solve, py::arg("landmarks") = std::vector<py::tuple>{},
-           "landmarks: [(template vertex, (x, y, z), weight, fixed)]. Returns {vertices (T, 3),\n"
-           "residual, accepted, iterations, similarity_scale}.")
+           py::arg("start") = py::none(),
+           "landmarks: [(template vertex, (x, y, z), weight, fixed)]; start: (T, 3) positions to\n"
+           "begin from (None: the template as given). Returns {vertices (T, 3),\n"
+           "residual, accepted, coverage, iterations, similarity_scale}.")
       .def("align", &NonrigidFit::align, py::arg("landmarks") = std::vector<py::tuple>{},
+           py::arg("start") = py::none(),
            "The similarity stage alone; returns what solve returns.");
 }
 

@@ -23,38 +23,52 @@ FIXED_WEIGHT = 200.0
 # size (so an upper-lip point stays on the upper lip where the lips touch).
 _SNAP_RADIUS = 0.03
 _SNAP_COS = 0.3
-# A mesh this many times taller than deep is a body; it is cut into slices to find its head: a slice this much narrower than the head is the
+# The fit's target is split until its edges are at most this many template spacings, with at
+# most this many splits (each quadruples the triangles).
+_DENSE_RATIO = 2.0
+_DENSE_MAX_SPLITS = 4
+# A body is cut into slices to find its head (at most _HEAD_SHARE of its height): a slice this much narrower than the head is the
 # neck; below it, one this much wider than the head is the shoulders.
 _SLICES = 200
-_BODY_RATIO = 2.5
+_NECK_DROP = 0.6
+_SLICE_MIN_POINTS = 3  # fewer say nothing of the width
+_HEAD_SHARE = 0.4
 _NECK_RATIO = 0.75
 _SHOULDER_RATIO = 1.3
 
 
-def head_region(V):
-    """Vertex mask of the head. A standing body (its height several times its depth)
-    keeps what is above its shoulders, found in slices from the top of that axis: the head's
-    widest, then a narrower neck, then the first slice much wider than the head. Heads and busts
-    keep everything (the template's face ignores a bust's shoulders)."""
-    extent = np.ptp(V, axis=0)
-    up = int(np.argmax(extent))
-    if extent[up] < _BODY_RATIO * extent.min():
-        return np.ones(len(V), dtype=bool)
+def head_region(V, polygons):
+    """Vertex mask of the head. A body keeps what is above its shoulders, found in slices from
+    the top of its longest axis: the head's widest, then a narrower neck, then the first slice
+    much wider than the head, with the head a small part of the height. Heads, busts and face
+    masks keep everything (the template's face ignores a bust's shoulders)."""
+    up = int(np.argmax(np.ptp(V, axis=0)))
     z = V[:, up]
+    # Triangle corners and centroids: a coarse mesh's rows of vertices leave slices between
+    # them nearly empty, which would read as a neck.
+    tris, _ = mesh.triangulate(polygons)
+    S = np.vstack([V, V[tris].mean(axis=1), 0.5 * (V[tris[:, 0]] + V[tris[:, 1]])])
     edges = np.linspace(z.max(), z.min(), _SLICES + 1)
+    slice_of = np.clip(((z.max() - S[:, up]) / (z.max() - z.min()) * _SLICES).astype(int), 0,
+                       _SLICES - 1)
     other = [a for a in range(3) if a != up]
-    head = 0.0
-    neck = False
+    width = np.full(_SLICES, np.nan)
     for k in range(_SLICES):
-        band = (z <= edges[k]) & (z > edges[k + 1])
-        if band.sum() < 3:
+        band = S[slice_of == k]
+        if len(band) >= _SLICE_MIN_POINTS:
+            width[k] = max(np.ptp(band[:, other[0]]), np.ptp(band[:, other[1]]))
+    head, neck = 0.0, False
+    for k in range(_SLICES):
+        if np.isnan(width[k]):
             continue
-        w = float(max(np.ptp(V[band, other[0]]), np.ptp(V[band, other[1]])))
         if not neck:
-            head = max(head, w)
-            neck = w < _NECK_RATIO * head
-        elif w > _SHOULDER_RATIO * head:
-            return z > edges[k]
+            head = max(head, width[k])
+            # a neck lies below a head about as tall as wide (not a face mask's ragged top)
+            neck = width[k] < _NECK_RATIO * head and z.max() - edges[k] > _NECK_DROP * head
+        elif width[k] > _SHOULDER_RATIO * head:
+            if z.max() - edges[k] < _HEAD_SHARE * (z.max() - z.min()):
+                return z > edges[k]
+            break
     return np.ones(len(V), dtype=bool)
 
 
@@ -90,7 +104,7 @@ def fit_template(vertices, polygons, forward=None, fixed=None):
     from ..core import _core
 
     V = np.asarray(vertices, dtype=np.float64)
-    keep = head_region(V)
+    keep = head_region(V, polygons)
     used = np.zeros(len(V), dtype=bool)
     for p in polygons:
         used[p] = True
@@ -111,19 +125,43 @@ def fit_template(vertices, polygons, forward=None, fixed=None):
     for fdp, co in (fixed or {}).items():
         if tpl.vertex(fdp) >= 0:
             landmarks.append((tpl.vertex(fdp), tuple(map(float, co)), FIXED_WEIGHT, True))
+    spacing = _template_spacing(tpl) * estimate
+    Vd, Td = dense_target(surf.V, surf.polys, surf.normals, spacing)
+    fit = _core.NonrigidFit(_to_target(tpl.vertices, R, estimate, tip_t, tip), tpl.polygons, Vd,
+                            Td.tolist(), tpl.data_mask.tolist())
     best = None
-    polys_t = tpl.polygons
     for k in _SCALE_TRIES:
         start = _to_target(tpl.vertices, R, k * estimate, tip_t, tip)
-        fit = _core.NonrigidFit(start, polys_t, surf.V, surf.polys, tpl.data_mask.tolist())
-        rep = fit.align(landmarks)
-        score = rep["accepted"]
+        rep = fit.align(landmarks, start)
+        score = rep["accepted"] * rep["coverage"]  # matched both ways: not too small, nor too big
         if best is None or score > best[0]:
-            best = (score, k, fit)
-    _, k, fit = best
-    rep = fit.solve(landmarks)
+            best = (score, k, start)
+    _, k, start = best
+    rep = fit.solve(landmarks, start)
     X = np.asarray(rep.pop("vertices"))
     return FitResult(X, rep, idx, k * estimate * rep["similarity_scale"]), (surf.V, surf.polys, idx), frame
+
+
+def _template_spacing(tpl):
+    e = np.asarray([(p[0], p[1]) for p in tpl.polygons])
+    return float(np.median(np.linalg.norm(tpl.vertices[e[:, 0]] - tpl.vertices[e[:, 1]], axis=1)))
+
+
+def dense_target(V, polys, normals, spacing):
+    """The target as outward-wound triangles (normals: the outward vertex normals) no coarser
+    than _DENSE_RATIO times the template's spacing: a
+    coarse face (Candide-3's 113 vertices) would leave most template vertices without a near
+    target vertex to match."""
+    tris, _ = mesh.triangulate(polys)
+    wound = mesh.vertex_normals(V, tris)
+    if np.sum(wound * normals) < 0:  # the core reads normals from the winding: make it outward
+        tris = tris[:, ::-1]
+    for _ in range(_DENSE_MAX_SPLITS):
+        e = np.linalg.norm(V[tris[:, 0]] - V[tris[:, 1]], axis=1)
+        if np.median(e) <= _DENSE_RATIO * spacing:
+            break
+        V, tris = mesh.subdivide(V, tris)
+    return V, tris
 
 
 def snap(points_xyz, normals, Vt, Nt, size):

@@ -264,3 +264,20 @@ def outward_normals(V, polys, oriented=False):
         if np.sum(w[m] * np.einsum("ij,ij->i", n[m], V[m] - c)) < 0:
             n[m] = -n[m]
     return n
+
+
+def subdivide(V, tris):
+    """One midpoint split of every triangle into four: (vertices, triangles); the new vertices
+    follow the old ones, one per edge."""
+    V = np.asarray(V, dtype=np.float64)
+    tris = np.asarray(tris, dtype=np.int64)
+    e = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    keys = np.sort(e, axis=1)
+    uniq, inv = np.unique(keys, axis=0, return_inverse=True)
+    mid = len(V) + inv.reshape(3, -1).T  # (T, 3): the midpoints of edges 01, 12, 20
+    out_v = np.vstack([V, 0.5 * (V[uniq[:, 0]] + V[uniq[:, 1]])])
+    a, b, c = tris.T
+    m01, m12, m20 = mid.T
+    out_t = np.concatenate([np.column_stack([a, m01, m20]), np.column_stack([m01, b, m12]),
+                            np.column_stack([m20, m12, c]), np.column_stack([m01, m12, m20])])
+    return out_v, out_t

@@ -143,7 +143,8 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
         raise FapmuscleError(f"detection method {method!r}: use one of {', '.join(METHODS)}")
     from .fit import head_region
 
-    body = method == "auto" and not head_region(np.asarray(vertices, dtype=np.float64)).all()
+    body = method == "auto" and not head_region(np.asarray(vertices, dtype=np.float64),
+                                                    polygons).all()
     if method == "rules" or (method == "auto" and not fixed and not body):
         rules = rule_points(vertices, polygons, np.arange(len(vertices)), forward, parts)
         if rules is not None or method == "rules":
