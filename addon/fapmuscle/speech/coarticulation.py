@@ -1,6 +1,6 @@
 """Cohen-Massaro coarticulation: every phoneme segment has a dominance over time, full (its
 magnitude) inside the segment and falling off exponentially before and after it; a viseme's weight
-at time t is the sum of its segments' dominances over the sum of all.
+at time t is its strongest segment's dominance over the sum of every viseme's.
 
 - Bilabials are strong and fall off fast: they win their own interval against any neighbour (the
   lips close) without taking over the neighbours' intervals (their onset stays in sync).
@@ -18,7 +18,7 @@ SILENCE = 0
 
 # Dominance magnitude (inside the segment) and fall-off times in seconds.
 MAGNITUDE = 1.0
-MAGNITUDE_BILABIAL = 20.0
+MAGNITUDE_BILABIAL = 40.0
 MAGNITUDE_SILENCE = 0.5  # a pause lets neighbours spread into it a little
 FALLOFF = 0.035  # before and after an ordinary phoneme
 FALLOFF_BILABIAL = 0.003
@@ -32,11 +32,13 @@ def _dominance(segment, times):
     if segment.viseme == BILABIAL:
         magnitude, before, after = MAGNITUDE_BILABIAL, FALLOFF_BILABIAL, FALLOFF_BILABIAL
         # Shrink the plateau so that the bilabial's fall-off meets an ordinary neighbour's
-        # plateau at the segment's edges (the neighbours' onsets stay in sync), but keep the
-        # frame nearest its centre inside it (every closure is seen in at least one frame).
+        # plateau at the segment's edges (the neighbours' onsets stay in sync), but keep one
+        # frame inside it (every closure is seen): the one nearest its centre that does not
+        # come after its end, so that a closure shorter than a frame delays no onset.
         overlap = FALLOFF_BILABIAL * math.log(MAGNITUDE_BILABIAL / MAGNITUDE)
         mid = (start + end) / 2
-        nearest = times[np.argmin(np.abs(times - mid))]
+        candidates = times[times <= end] if times[0] <= end else times[:1]
+        nearest = candidates[np.argmin(np.abs(candidates - mid))]
         start = min(start + overlap, mid, nearest)
         end = max(end - overlap, mid, nearest)
     elif segment.viseme == SILENCE:
@@ -52,7 +54,10 @@ def viseme_weights(segments, times):
     """(frames, 15) weights summing to 1 per frame; frames with no phoneme near are silence."""
     dominance = np.zeros((len(times), NUM_VISEMES))
     for segment in segments:
-        dominance[:, segment.viseme] += _dominance(segment, times)
+        # The strongest segment of each viseme, not their sum: two schwas around a 'th' do not
+        # outvote it.
+        np.maximum(dominance[:, segment.viseme], _dominance(segment, times),
+                   out=dominance[:, segment.viseme])
     total = dominance.sum(axis=1, keepdims=True)
     weights = np.divide(dominance, total, out=np.zeros_like(dominance), where=total > 0)
     weights[total[:, 0] == 0, SILENCE] = 1.0
