@@ -54,8 +54,8 @@ def align(path, transcript, voice="en"):
     audio16 = aligner.resample(audio.samples, audio.rate)
     phones = aligner.align_phones(audio16, arpabet)
     if not phones:
-        raise FapmuscleError(f"{path}: the recording cannot be aligned to the transcript (no "
-                             "speech that reaches its end: silence, noise or other words?)")
+        raise FapmuscleError(f"{path}: the recording does not match the transcript: no "
+                             "alignment reaches its end (silence, noise or other words?)")
     verdict = verify.verify(phones, arpabet, aligner.free_phones(audio16))
     if verdict.refused:
         raise FapmuscleError(

@@ -1,0 +1,86 @@
+"""`align` on `say`'s own WAV recovers say's timings; audio without the transcript is refused."""
+import subprocess
+import wave
+
+import numpy as np
+import pytest
+
+from speech_support import SENTENCES, run, say
+
+# Measured on these sentences (espeak-ng's voice against pocketsphinx's en-us model): median
+# 12-17 ms, 70-90% within 40 ms, worst 60-110 ms.
+MEDIAN_ERROR = 0.025
+WITHIN_40MS = 0.65
+WORST_ERROR = 0.15
+SAME_VISEME_FRAMES = 0.8
+
+
+@pytest.fixture(scope="module")
+def tmp(tmp_path_factory):
+    return tmp_path_factory.mktemp("align")
+
+
+def aligned(tmp, wav, transcript):
+    out = tmp / f"{wav.stem}-aligned"
+    r = run("align", wav, transcript, "--out", f"{out}.fap", "--json", f"{out}.json")
+    return r, out
+
+
+@pytest.mark.parametrize("sentence", SENTENCES)
+def test_align_recovers_says_timings(core, tmp, sentence):
+    import json
+
+    fap, wav, said = say(str(tmp), sentence)
+    r, out = aligned(tmp, wav, sentence)
+    assert r.returncode == 0, r.stderr
+    report = json.loads(out.with_suffix(".json").read_text())
+    assert report["alignment"]["failed"] == [] and report["frames"] == said["frames"]
+    spoken = [p for p in said["phonemes"] if p["viseme"]]
+    found = [p for p in report["phonemes"] if p["viseme"]]
+    assert [p["symbol"] for p in found] == [p["symbol"] for p in spoken]
+    err = np.abs([a["start"] - b["start"] for a, b in zip(found, spoken)])
+    assert np.median(err) <= MEDIAN_ERROR and err.max() <= WORST_ERROR
+    assert np.mean(err <= 0.04) >= WITHIN_40MS
+    # Frame by frame, the aligned track shows what say's shows in that frame or one beside it.
+    a = core.decode_fap(str(fap)).viseme[:, 0]
+    b = core.decode_fap(f"{out}.fap").viseme[:, 0]
+    near = (b == a) | (b == np.roll(a, 1)) | (b == np.roll(a, -1))
+    assert np.mean(near) >= SAME_VISEME_FRAMES, np.mean(near)
+
+
+def write_wav(path, samples, rate=16000):
+    with wave.open(str(path), "wb") as w:
+        w.setnchannels(1)
+        w.setsampwidth(2)
+        w.setframerate(rate)
+        w.writeframes(np.asarray(samples, dtype="<i2").tobytes())
+    return path
+
+
+def test_silence_noise_and_not_audio_are_refused(tmp):
+    rng = np.random.default_rng(3)
+    cases = {
+        write_wav(tmp / "silence.wav", np.zeros(48000)): "silent",
+        write_wav(tmp / "noise.wav", rng.normal(0, 8000, 48000).clip(-32768, 32767)):
+            "does not match the transcript",
+        write_wav(tmp / "short.wav", np.zeros(800)): "too short",
+    }
+    (tmp / "text.wav").write_text("not audio at all\n")
+    cases[tmp / "text.wav"] = "not a PCM WAV file"
+    cases[tmp / "missing.wav"] = "no such file"
+    for path, message in cases.items():
+        r, out = aligned(tmp, path, SENTENCES[0])
+        assert r.returncode == 2 and message in r.stderr, (path, r.stderr)
+        assert "Traceback" not in r.stderr and not out.with_suffix(".fap").exists()
+
+
+@pytest.mark.parametrize("voice, text", [
+    ("fr", "Le petit chat dort tranquillement sur le canapé pendant que nous regardons la télé."),
+    ("de", "Der kleine Hund schläft ruhig auf dem Sofa, während wir fernsehen und Tee trinken."),
+    ("en", SENTENCES[1]),  # English, but other words
+])
+def test_speech_without_the_transcript_is_refused(tmp, voice, text):
+    wav = tmp / f"other-{voice}.wav"
+    subprocess.run(["espeak-ng", "-v", voice, "-w", str(wav), text], check=True)
+    r, out = aligned(tmp, wav, SENTENCES[0])
+    assert r.returncode == 2 and "does not match the transcript" in r.stderr, r.stderr
