@@ -118,7 +118,8 @@ def test_build_lists_the_unsupported_faps_with_reasons():
         stored = json.loads(obj.fapmuscle.unsupported_faps)
         assert set(map(int, stored)) == set(expected)
         if expected:  # the sample head lacks ears that move, for one
-            log = _draw(panels.FAPMUSCLE_PT_rig)
+            assert panels.FAPMUSCLE_PT_unsupported.poll(bpy.context)
+            log = _draw(panels.FAPMUSCLE_PT_unsupported)
             labels = [text for kind, text in log if kind == "label"]
             number, why = next(iter(stored.items()))
             assert any(text.startswith(f"{number} ") for text in labels), labels
@@ -161,8 +162,8 @@ def test_fapu_is_folded_in_its_own_subpanel():
         _rigged(tmp)
         labels = [text for kind, text in _draw(panels.FAPMUSCLE_PT_points) if kind == "label"]
         assert not any(text.startswith("MW0") for text in labels)
-        assert ["Point", "On", "Confidence"] == [t for t in labels if t in
-                                                 ("Point", "On", "Confidence")]
+        assert ["Point", "Vertex", "Confidence"] == [t for t in labels if t in
+                                                     ("Point", "Vertex", "Confidence")]
 
 
 def test_split_labels_fit_the_default_sidebar_width():

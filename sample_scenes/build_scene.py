@@ -38,9 +38,8 @@ def detection_error(obj, report, exact):
 
 def build(head_obj, fp_json, track_path, out_path, mode="basis"):
     """The whole scene from the generator's OBJ and exact points; returns the bake report."""
-    bpy.ops.wm.read_homefile(use_empty=True)
+    obj, report = rig_face(head_obj)  # in a scene of its own, emptied first
     scene = bpy.context.scene
-    obj, report = rig_face(head_obj)
     exact = json.loads(Path(fp_json).read_text())
     errs = detection_error(obj, report, exact)
     worst = max(errs, key=errs.get) if errs else None

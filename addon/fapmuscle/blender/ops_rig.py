@@ -27,10 +27,19 @@ def refuse(cls, why):
     return False
 
 
+def unsupported_reasons(face_rig):
+    """{FAP number: why the rig cannot show it}, without the core's 'FAP n (name): ' prefix."""
+    table = dict(getattr(face_rig, "unsupported_faps", {}) or {})
+    out = {}
+    for k, why in sorted((int(k), str(v)) for k, v in table.items()):
+        prefix = f"FAP {k} ({FAP_NAMES[k]}): "
+        out[k] = why[len(prefix):] if why.startswith(prefix) else why
+    return out
+
+
 def unsupported_lines(face_rig):
     """'FAP 23 yaw_l_eyeball: reason' for each FAP the rig cannot show, by number."""
-    table = dict(getattr(face_rig, "unsupported_faps", {}) or {})
-    return {int(k): f"FAP {int(k)} {FAP_NAMES[int(k)]}: {why}" for k, why in sorted(table.items())}
+    return {k: f"FAP {k} {FAP_NAMES[k]}: {why}" for k, why in unsupported_reasons(face_rig).items()}
 
 
 class FAPMUSCLE_OT_build_rig(bpy.types.Operator):
@@ -64,7 +73,7 @@ class FAPMUSCLE_OT_build_rig(bpy.types.Operator):
             preview.update(obj)
             lines = unsupported_lines(face)
             obj.fapmuscle.unsupported_faps = json.dumps(
-                {str(k): str(dict(face.unsupported_faps)[k]) for k in lines})
+                {str(k): why for k, why in unsupported_reasons(face).items()})
             self.report({"INFO"}, f"Face rig built: {len(face.muscles)} muscle vectors"
                         + (f"; {len(lines)} FAPs this face cannot show:" if lines else ""))
             for line in lines.values():

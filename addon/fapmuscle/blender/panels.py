@@ -15,9 +15,9 @@ REGISTER_ORDER = 70
 CATEGORY = "FAP Muscle"
 CHAR_WIDTH = 7.0  # pixels of an average character of the UI font at scale 1
 TEXT_MARGIN = 70.0  # pixels of a box's row that are not text (icon, padding) at scale 1
-DEFAULT_WIDTH = 260.0  # pixels of the sidebar at its default width and scale 1 (no region: tests)
+DEFAULT_WIDTH = 200.0  # pixels of the sidebar's rows at its default width, scale 1 (no region: tests)
 LOW_CONFIDENCE = 0.5
-LABEL_SPLIT = 0.4  # share of a row a property's label gets where labels are drawn apart
+LABEL_SPLIT = 0.5  # share of a row a property's label gets where labels are drawn apart
 FAP_NAMES = {f["number"]: f["name"] for f in FAP_TABLE}
 NO_FACE_HINT = "Select a face mesh (click it in the viewport or the Outliner) to rig and animate it"
 
@@ -45,24 +45,23 @@ class _Panel:
         return _face(context) is not None
 
 
-POINT_COLUMNS = (("Point", 0.25), ("On", 0.6))  # header and split factor of each column
+POINT_COLUMNS = (("Point", 0.22), ("Vertex", 0.45))  # header, share of the rest it leaves
 
 
 def _point_columns(layout):
-    """The points list's columns: split factors shared by the header and the rows."""
-    cols = []
-    for _, factor in POINT_COLUMNS:
-        split = layout.split(factor=factor)
-        cols.append(split)
-        layout = split
-    return cols + [layout]
+    """The points list's three columns, split alike in the header and the rows."""
+    (_, first), (_, second) = POINT_COLUMNS
+    split = layout.split(factor=first)
+    point = split.column()
+    rest = split.split(factor=second)
+    return point, rest.column(), rest.column()
 
 
 class FAPMUSCLE_UL_points(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_prop, index=0):
         point, where, conf = _point_columns(layout)
         point.label(text=item.fdp)
-        where.label(text=f"vertex {item.vertex}" if item.object == "skin" else item.object)
+        where.label(text=str(item.vertex) if item.object == "skin" else item.object)
         conf.alert = item.confidence < LOW_CONFIDENCE
         conf.label(text=f"{item.confidence:.2f}")
 
@@ -208,13 +207,6 @@ class FAPMUSCLE_PT_rig(_Panel, bpy.types.Panel):
                      text="Rebuild Face Rig" if rig.is_rig else "Build Face Rig")
         if not rig.is_rig:
             return
-        unsupported = json.loads(rig.unsupported_faps or "{}")
-        if unsupported:
-            box = col.box()
-            box.label(text=f"{len(unsupported)} FAPs this face cannot show:", icon="INFO")
-            for number, why in unsupported.items():
-                wrapped(box, context, f"{number} {fap_label(FAP_NAMES[int(number)])}: {why}",
-                        "BLANK1")
         for name in PIVOT_NAMES:
             labelled(col, rig, name, rig.bl_rna.properties[name].name)
         row = col.row(align=True)
@@ -234,6 +226,26 @@ class FAPMUSCLE_PT_rig(_Panel, bpy.types.Panel):
             if m.edited:
                 box.operator("fapmuscle.restore_muscle", icon="LOOP_BACK")
         col.operator("fapmuscle.remove_rig", icon="TRASH")
+
+
+class FAPMUSCLE_PT_unsupported(_Panel, bpy.types.Panel):
+    """The FAPs the last Build Face Rig found this face cannot show, and why (folded: long)."""
+    bl_label = "Unsupported FAPs"
+    bl_parent_id = "FAPMUSCLE_PT_rig"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = _face(context)
+        return obj is not None and obj.fapmuscle.is_rig and obj.fapmuscle.unsupported_faps not in ("", "{}")
+
+    def draw_header(self, context):
+        self.layout.label(text=str(len(json.loads(_face(context).fapmuscle.unsupported_faps))))
+
+    def draw(self, context):
+        col = self.layout.column()
+        for number, why in json.loads(_face(context).fapmuscle.unsupported_faps).items():
+            wrapped(col, context, f"{number} {fap_label(FAP_NAMES[int(number)])}: {why}")
 
 
 class FAPMUSCLE_PT_tune(_Panel, bpy.types.Panel):
@@ -329,7 +341,7 @@ def _menu(self, context):
 
 CLASSES = (FAPMUSCLE_UL_points, FAPMUSCLE_UL_parts, FAPMUSCLE_UL_regions, FAPMUSCLE_UL_muscles,
            FAPMUSCLE_PT_face, FAPMUSCLE_PT_points, FAPMUSCLE_PT_fapu, FAPMUSCLE_PT_rig,
-           FAPMUSCLE_PT_tune, FAPMUSCLE_PT_preview) + \
+           FAPMUSCLE_PT_unsupported, FAPMUSCLE_PT_tune, FAPMUSCLE_PT_preview) + \
     GROUP_PANELS + (FAPMUSCLE_MT_rig,)
 
 
