@@ -1,0 +1,65 @@
+"""Speak Text keys a spoken line on the rig with its sound as a packed strip at the start frame,
+bakes it, and all of it survives a save and reload."""
+
+import tempfile
+from pathlib import Path
+
+import bpy
+
+from test_bake import rigged_head
+
+TEXT = "Maybe the baby bumped the moped."
+
+
+def _speak(obj, **kw):
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    assert bpy.ops.fapmuscle.speak_text(text=TEXT, **kw) == {"FINISHED"}
+
+
+def test_speak_keys_visemes_adds_the_sound_and_bakes():
+    from fapmuscle.blender import bake_run, bake_source
+
+    obj = rigged_head(1200)
+    scene = bpy.context.scene
+    _speak(obj, start_frame=5, bake="NONE")
+    strip = scene.sequence_editor.sequences["FAP speech"]
+    assert strip.frame_start == 5 and strip.sound.packed_file is not None
+    fps = bake_source.scene_fps(scene)
+    curves = {fc.data_path: fc for fc in obj.animation_data.action.fcurves}
+    select = curves[bake_source.PREFIX + "viseme_select1"]
+    keyed = sorted(int(k.co[0]) for k in select.keyframe_points)
+    assert keyed[0] == 5 == scene.frame_start and scene.frame_end == keyed[-1]
+    # The track spans the sound: the strip's frames equal the keyed ones, within a frame.
+    assert abs(strip.frame_final_duration - len(keyed)) <= 1, (strip.frame_final_duration, keyed)
+    assert {int(k.co[1]) for k in select.keyframe_points} >= {1, 10, 11}  # b/m, a, e
+    assert scene.sync_mode == "AUDIO_SYNC" and fps == 24
+    rep = bake_run.bake(obj, scene)
+    assert rep["frames"] == len(keyed) and rep["shape_keys"] > 0, rep
+
+    path = Path(tempfile.mkdtemp()) / "spoken.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    scene = bpy.context.scene
+    strip = scene.sequence_editor.sequences["FAP speech"]
+    assert strip.sound.packed_file is not None and strip.frame_start == 5
+
+
+def test_speaking_again_replaces_the_strip_and_bad_voices_are_refused():
+    obj = rigged_head(1200)
+    _speak(obj, bake="NONE")
+    _speak(obj, bake="NONE")
+    assert [s.name for s in bpy.context.scene.sequence_editor.sequences] == ["FAP speech"]
+    assert len(bpy.data.sounds) == 1
+    try:
+        bpy.ops.fapmuscle.speak_text(text=TEXT, voice="xx-none", bake="NONE")
+        raise AssertionError("a missing voice should be refused")
+    except RuntimeError as exc:
+        assert "no voice 'xx-none'" in str(exc), exc
+
+
+def test_in_the_panel_and_the_menu():
+    from fapmuscle.blender import ops_speech
+
+    assert ops_speech._draw_speak in bpy.types.FAPMUSCLE_PT_animation._dyn_ui_initialize()
+    assert ops_speech._menu_item in bpy.types.FAPMUSCLE_MT_rig._dyn_ui_initialize()
