@@ -63,3 +63,27 @@ def test_in_the_panel_and_the_menu():
 
     assert ops_speech._draw_speak in bpy.types.FAPMUSCLE_PT_animation._dyn_ui_initialize()
     assert ops_speech._menu_item in bpy.types.FAPMUSCLE_MT_rig._dyn_ui_initialize()
+    assert bpy.ops.fapmuscle.align_recording.get_rna_type().name == "Align Recording"
+
+
+def test_align_recording_keys_the_recording():
+    from fapmuscle.speech import say, wav
+
+    obj = rigged_head(1200)
+    spoken = say.speak(TEXT)
+    path = Path(tempfile.mkdtemp()) / "line.wav"
+    wav.write(path, spoken.utterance.samples, spoken.utterance.rate)
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.fapmuscle.align_recording(filepath=str(path), transcript=TEXT,
+                                             bake="NONE") == {"FINISHED"}
+    strip = bpy.context.scene.sequence_editor.sequences["FAP speech"]
+    assert strip.sound.packed_file is not None
+    select = next(fc for fc in obj.animation_data.action.fcurves
+                  if fc.data_path.endswith("viseme_select1"))
+    assert {int(k.co[1]) for k in select.keyframe_points} >= {1, 10, 11}
+    try:
+        bpy.ops.fapmuscle.align_recording(filepath=str(path), transcript="Something else "
+                                          "entirely, said by nobody here.", bake="NONE")
+        raise AssertionError("a transcript the recording does not hold should be refused")
+    except RuntimeError as exc:
+        assert "does not match the transcript" in str(exc), exc

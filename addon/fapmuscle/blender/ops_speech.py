@@ -1,12 +1,14 @@
-"""Speak Text: espeak-ng says a line, its viseme track is keyed on the rig at the scene's rate,
-and the speech becomes a packed sound strip at the start frame (saved in the .blend; playback
-syncs to the audio). Then it bakes like Import .fap. In the FAP Animation panel and the
-Object > FAP Muscle menu (so F3 finds it)."""
+"""Speak Text (espeak-ng says a line) and Align Recording (a WAV and its transcript, aligned by
+pocketsphinx): the viseme track is keyed on the rig at the scene's rate, and the speech becomes a
+packed sound strip at the start frame (saved in the .blend; playback syncs to the audio). Then
+they bake like Import .fap. In the FAP Animation panel and the Object > FAP Muscle menu (so F3
+finds them)."""
 
 import os
 
 import bpy
 from bpy.props import EnumProperty, IntProperty, StringProperty
+from bpy_extras.io_utils import ImportHelper
 
 from . import bake_source, compat, fap_import, ops_bake, ops_common
 from .panel_bake import FAPMUSCLE_PT_animation
@@ -32,9 +34,19 @@ def _replace_sound_strip(scene, wav_path, start_frame):
     return strip
 
 
+def _key_speech(obj, scene, track, wav_path, segments, duration, start_frame):
+    """Key the track, add the sound: the import summary plus the speech's phoneme count,
+    unknown phonemes and duration."""
+    summary = fap_import.import_track(obj, track, scene, start_frame, "RESAMPLE",
+                                      source="speech")
+    strip = _replace_sound_strip(scene, wav_path, start_frame)
+    summary.update(phonemes=len(segments.items), unknown=segments.unknown, duration=duration,
+                   strip=strip.name)
+    return summary
+
+
 def speak_onto(obj, scene, text, voice="en", rate=None, start_frame=1, progress=None):
-    """Say `text`, key its track on obj from start_frame, add the sound; the import summary
-    plus the speech's phoneme count and unknown phonemes."""
+    """Say `text`, key its track on obj from start_frame and add the speech's sound."""
     from ..core import _core
     from ..speech import espeak, say, wav
 
@@ -45,14 +57,60 @@ def speak_onto(obj, scene, text, voice="en", rate=None, start_frame=1, progress=
     wav_path = os.path.join(bpy.app.tempdir or "/tmp", f"fapmuscle_speech_{obj.name}.wav")
     wav.write(wav_path, spoken.utterance.samples, spoken.utterance.rate)
     step(0.6)
-    summary = fap_import.import_track(obj, track, scene, start_frame, "RESAMPLE",
-                                      source="speech")
-    strip = _replace_sound_strip(scene, wav_path, start_frame)
+    summary = _key_speech(obj, scene, track, wav_path, spoken.segments, spoken.duration,
+                          start_frame)
     os.remove(wav_path)  # packed: the .blend holds the sound now
     step(1.0)
-    summary.update(phonemes=len(spoken.segments.items), unknown=spoken.segments.unknown,
-                   duration=spoken.duration, strip=strip.name)
     return summary
+
+
+def align_onto(obj, scene, wav_path, transcript, start_frame=1, progress=None):
+    """Align the recording to its transcript, key the track and add the recording's sound;
+    the summary also names the stretches that failed to align."""
+    from ..core import _core
+    from ..speech import align, timeline
+
+    step = progress or (lambda f: None)
+    path = bpy.path.abspath(wav_path)
+    aligned = align.align(path, transcript)
+    step(0.7)
+    track = timeline.track_from_segments(_core, aligned.segments, aligned.duration,
+                                         bake_source.scene_fps(scene), "speech")
+    summary = _key_speech(obj, scene, track, path, aligned.segments, aligned.duration,
+                          start_frame)
+    step(1.0)
+    summary["failed"] = [(s.start, s.end) for s in aligned.verdict.failed]
+    return summary
+
+
+def _report(op, summary):
+    for line in fap_import.summary_lines(summary):
+        op.report({"INFO"}, line)
+    if summary["unknown"]:
+        named = ", ".join(f"'{s}' as viseme {v}" for s, v in summary["unknown"].items())
+        op.report({"WARNING"}, f"phonemes outside the table, shown as the nearest: {named}")
+    for start, end in summary.get("failed", ()):
+        op.report({"WARNING"}, f"{start:.2f}-{end:.2f} s did not align: the mouth rests there")
+
+
+def _bake(op, context, obj):
+    if op.bake != "NONE":
+        with compat.temp_override(context, object=obj, active_object=obj):
+            bpy.ops.fapmuscle.bake("INVOKE_DEFAULT", mode=op.bake)
+
+
+_BAKE_ITEMS = [("NONE", "Don't bake", "Only key the FAP properties (bake later from the panel)")] \
+    + ops_bake.MODE_ITEMS
+
+
+def _poll(cls, context):
+    if context.mode != "OBJECT":
+        cls.poll_message_set("Switch to Object Mode to speak")
+        return False
+    if not ops_common.poll_rig(context):
+        cls.poll_message_set("Select a face with a FAP Muscle rig")
+        return False
+    return True
 
 
 class FAPMUSCLE_OT_speak_text(bpy.types.Operator):
@@ -68,19 +126,8 @@ class FAPMUSCLE_OT_speak_text(bpy.types.Operator):
     rate: IntProperty(name="Rate", default=175, min=80, max=450,
                       description="Words per minute")
     start_frame: IntProperty(name="Start frame", default=1)
-    bake: EnumProperty(name="Then bake", default="AUTO", items=[
-        ("NONE", "Don't bake", "Only key the FAP properties (bake later from the panel)")]
-        + ops_bake.MODE_ITEMS)
-
-    @classmethod
-    def poll(cls, context):
-        if context.mode != "OBJECT":
-            cls.poll_message_set("Switch to Object Mode to speak")
-            return False
-        if not ops_common.poll_rig(context):
-            cls.poll_message_set("Select a face with a FAP Muscle rig")
-            return False
-        return True
+    bake: EnumProperty(name="Then bake", default="AUTO", items=_BAKE_ITEMS)
+    poll = classmethod(_poll)
 
     def invoke(self, context, event):
         self.start_frame = context.scene.frame_start
@@ -93,14 +140,38 @@ class FAPMUSCLE_OT_speak_text(bpy.types.Operator):
                                              self.voice, self.rate, self.start_frame, step)
         if summary is None:
             return status
-        for line in fap_import.summary_lines(summary):
-            self.report({"INFO"}, line)
-        if summary["unknown"]:
-            named = ", ".join(f"'{s}' as viseme {v}" for s, v in summary["unknown"].items())
-            self.report({"WARNING"}, f"phonemes outside the table, shown as the nearest: {named}")
-        if self.bake != "NONE":
-            with compat.temp_override(context, object=obj, active_object=obj):
-                bpy.ops.fapmuscle.bake("INVOKE_DEFAULT", mode=self.bake)
+        _report(self, summary)
+        _bake(self, context, obj)
+        return {"FINISHED"}
+
+
+class FAPMUSCLE_OT_align_recording(bpy.types.Operator, ImportHelper):
+    """Align a recorded line (WAV) to its transcript: key its visemes on the rig, add the
+    recording as a sound strip at the start frame, then bake"""
+    bl_idname = "fapmuscle.align_recording"
+    bl_label = "Align Recording"
+    bl_options = ops_common.OPTIONS
+
+    filter_glob: StringProperty(default="*.wav", options={"HIDDEN"})
+    transcript: StringProperty(name="Transcript", description="What the recording says")
+    start_frame: IntProperty(name="Start frame", default=1)
+    bake: EnumProperty(name="Then bake", default="AUTO", items=_BAKE_ITEMS)
+    poll = classmethod(_poll)
+
+    def invoke(self, context, event):
+        self.start_frame = context.scene.frame_start
+        return ImportHelper.invoke(self, context, event)
+
+    def execute(self, context):
+        obj = ops_common.face_object(context)
+        with ops_common.progress(context) as step:
+            status, summary = ops_common.run(self, align_onto, obj, context.scene,
+                                             self.filepath, self.transcript, self.start_frame,
+                                             step)
+        if summary is None:
+            return status
+        _report(self, summary)
+        _bake(self, context, obj)
         return {"FINISHED"}
 
 
@@ -108,14 +179,17 @@ def _draw_speak(self, context):
     col = self.layout.column()
     col.separator()
     col.label(text="Speak", icon="SPEAKER")
-    col.operator(FAPMUSCLE_OT_speak_text.bl_idname, icon="PLAY_SOUND")
+    row = col.row(align=True)
+    row.operator(FAPMUSCLE_OT_speak_text.bl_idname, icon="PLAY_SOUND")
+    row.operator(FAPMUSCLE_OT_align_recording.bl_idname, icon="SOUND")
 
 
 def _menu_item(self, context):
     self.layout.operator(FAPMUSCLE_OT_speak_text.bl_idname)
+    self.layout.operator(FAPMUSCLE_OT_align_recording.bl_idname)
 
 
-CLASSES = (FAPMUSCLE_OT_speak_text,)
+CLASSES = (FAPMUSCLE_OT_speak_text, FAPMUSCLE_OT_align_recording)
 
 
 def register_extra():
