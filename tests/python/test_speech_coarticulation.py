@@ -32,14 +32,6 @@ def test_short_bilabial_between_open_vowels_has_a_closed_frame():
         assert encode.bilabial_share(pairs).max() >= 60 / 63, offset
 
 
-def test_the_seal_closes_only_near_a_closure():
-    segs = line(("a", 0.2, 10), ("m", 0.05, 1), ("a", 0.2, 10))
-    pairs = encode.viseme_pairs(co.viseme_weights(segs, frames(segs)))
-    seal, share = encode.lip_seal(pairs), encode.bilabial_share(pairs)
-    assert (seal[share < encode.SEAL_GATE[0]] == 0).all()
-    assert seal.max() > 0 and (seal[share == 1] == 0).all()
-
-
 def test_rounded_vowel_anticipates_and_unrounded_does_not():
     times = np.arange(0, 1.0, 0.001)
     for viseme, rounded in ((14, True), (12, False)):
@@ -62,9 +54,12 @@ def test_weights_are_continuous():
 
 def test_onsets_within_one_frame():
     segs = line(("m", 0.08, 1), ("a", 0.12, 10), ("n", 0.07, 8), ("u", 0.15, 14, True),
-                ("p", 0.06, 1), ("i", 0.1, 12), ("z", 0.09, 7))
+                ("p", 0.06, 1), ("i", 0.1, 12), ("z", 0.09, 7), ("", 0.2, 0), ("w", 0.08, 14, True),
+                ("a", 0.1, 10))
     t = frames(segs)
     select = encode.viseme_pairs(co.viseme_weights(segs, t))[:, 0]
     for s in segs[1:-1]:
-        first = t[np.argmax((select == s.viseme) & (t >= s.start - 1 / FPS))]
-        assert abs(first - s.start) <= 1 / FPS + 1e-9, s
+        first = np.argmax((select == s.viseme) & (t >= s.start - 1 / FPS))
+        while first > 0 and select[first - 1] == s.viseme:  # a run begun earlier
+            first -= 1
+        assert abs(t[first] - s.start) <= 1 / FPS + 1e-9, s

@@ -63,7 +63,11 @@ def test_viseme_onsets_within_one_frame(core, tmp, sentence):
         if not new or v == 0 or p["end"] - p["start"] < frame:
             continue  # the same mouth as before, or shorter than a frame
         hits = np.flatnonzero((select == v) & (t >= p["start"] - frame - 1e-9))
-        assert len(hits) and abs(t[hits[0]] - p["start"]) <= frame + 1e-9, p
+        assert len(hits), p
+        first = hits[0]
+        while first > 0 and select[first - 1] == v:  # a run begun earlier: anticipated
+            first -= 1
+        assert abs(t[first] - p["start"]) <= frame + 1e-9, p
 
 
 def test_unknown_phonemes_are_reported(tmp):

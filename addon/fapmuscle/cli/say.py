@@ -1,4 +1,4 @@
-"""Speak a line of text: a viseme track (FAP 1 plus a lip seal) and its speech, via espeak-ng.
+"""Speak a line of text: a viseme track (FAP 1) and its speech, via espeak-ng.
 
 bin/fapmuscle say "TEXT" --out TRACK.fap [--wav SPEECH.wav] [--voice en] [--rate WPM]
                   [--fps 25] [--json REPORT]

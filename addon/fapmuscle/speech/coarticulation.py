@@ -4,7 +4,8 @@ at time t is its strongest segment's dominance over the sum of every viseme's.
 
 - Bilabials are strong and fall off fast: they win their own interval against any neighbour (the
   lips close) without taking over the neighbours' intervals (their onset stays in sync).
-- Rounded phonemes fall off slowly before their onset: the lips start rounding early.
+- Rounded phonemes fall off slowly before their onset: the lips start rounding early, as the
+  second viseme of FAP 1; equal magnitudes keep them from taking over before their onset.
 - Dominances are continuous in time, so weights never jump between frames.
 """
 
@@ -19,7 +20,6 @@ SILENCE = 0
 # Dominance magnitude (inside the segment) and fall-off times in seconds.
 MAGNITUDE = 1.0
 MAGNITUDE_BILABIAL = 40.0
-MAGNITUDE_SILENCE = 0.5  # a pause lets neighbours spread into it a little
 FALLOFF = 0.035  # before and after an ordinary phoneme
 FALLOFF_BILABIAL = 0.003
 FALLOFF_ROUNDED_BEFORE = 0.120  # anticipatory rounding
@@ -41,8 +41,6 @@ def _dominance(segment, times):
         nearest = candidates[np.argmin(np.abs(candidates - mid))]
         start = min(start + overlap, mid, nearest)
         end = max(end - overlap, mid, nearest)
-    elif segment.viseme == SILENCE:
-        magnitude = MAGNITUDE_SILENCE
     if segment.rounded:
         before = FALLOFF_ROUNDED_BEFORE
     outside = np.where(times < start, (start - times) / before,

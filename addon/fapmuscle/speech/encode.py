@@ -1,9 +1,8 @@
-"""Viseme weights -> a FapTrack: FAP 1 (the two strongest visemes and their blend) every frame,
-plus a lip seal on the inner and outer mid-lip FAPs while a bilabial closes.
+"""Viseme weights -> a FapTrack of FAP 1 every frame: the two strongest visemes and their blend.
 
-The seal: FAP 1 can hold only two visemes, and a bilabial's share is rarely the full 63/63, so the
-other viseme keeps the jaw a little open. The seal lowers the upper and raises the lower mid-lip
-in proportion to that missing share, only near closure (a smoothstep on the bilabial's share).
+No low-level lip FAPs: with the bilabial's dominance (coarticulation.py) its share of a closure
+frame is at least 60/63, which already brings the inner lips within 0.007-0.015 MNS0 on the
+sample head; a seal on FAPs 4/5 pushed them through each other instead (0.015-0.027 apart).
 """
 
 import numpy as np
@@ -11,11 +10,6 @@ import numpy as np
 from .coarticulation import BILABIAL
 
 BLEND_MAX = 63
-# MNS units per lip, per unit of share the bilabial misses; from the sample head, where a 'p'
-# at 60/63 beside 'a' leaves the inner lips 0.036 MNS0 apart.
-SEAL_PER_MISSING_SHARE = 380.0
-SEAL_GATE = (0.75, 1.0)  # the bilabial's share over which the seal fades in
-SEAL_FAPS = (4, 5, 51, 52)  # lower_t_midlip, raise_b_midlip and their outer-lip counterparts
 
 
 def viseme_pairs(weights):
@@ -36,25 +30,9 @@ def bilabial_share(pairs):
     return np.where(s1 == BILABIAL, blend, 0.0) + np.where(s2 == BILABIAL, 1.0 - blend, 0.0)
 
 
-def _smoothstep(x, lo, hi):
-    t = np.clip((x - lo) / (hi - lo), 0.0, 1.0)
-    return t * t * (3 - 2 * t)
-
-
-def lip_seal(pairs):
-    """(frames,) MNS units for each lip toward the other."""
-    share = bilabial_share(pairs)
-    return SEAL_PER_MISSING_SHARE * (1.0 - share) * _smoothstep(share, *SEAL_GATE)
-
-
 def to_track(core, weights, fps, name):
-    pairs = viseme_pairs(weights)
     frames = len(weights)
-    values = np.zeros((frames, core.NUM_FAPS))
     mask = np.zeros((frames, core.NUM_FAPS), dtype=bool)
     mask[:, 0] = True
-    seal = lip_seal(pairs)
-    for fap in SEAL_FAPS:
-        values[:, fap - 1] = np.round(seal, 1)
-        mask[:, fap - 1] = True
-    return core.FapTrack(fps, values, mask=mask, viseme=pairs, name=name)
+    return core.FapTrack(fps, np.zeros((frames, core.NUM_FAPS)), mask=mask,
+                         viseme=viseme_pairs(weights), name=name)
