@@ -8,7 +8,7 @@ import pytest
 from speech_support import SENTENCES, run, say
 
 # Measured on these sentences (espeak-ng's voice against pocketsphinx's en-us model): median
-# 12-17 ms, 70-90% within 40 ms, worst 60-110 ms.
+# 12-15 ms, 77-88% within 40 ms, worst 51-59 ms (docs/speech.md: more voices and rates).
 MEDIAN_ERROR = 0.025
 WITHIN_40MS = 0.65
 WORST_ERROR = 0.15
