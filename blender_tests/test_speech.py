@@ -59,11 +59,17 @@ def test_speaking_again_replaces_the_strip_and_bad_voices_are_refused():
 
 
 def test_in_the_panel_and_the_menu():
+    from test_rig_ui import Recorder
+
     from fapmuscle.blender import ops_speech
 
     assert ops_speech._draw_speak in bpy.types.FAPMUSCLE_PT_animation._dyn_ui_initialize()
     assert ops_speech._menu_item in bpy.types.FAPMUSCLE_MT_rig._dyn_ui_initialize()
-    assert bpy.ops.fapmuscle.align_recording.get_rna_type().name == "Align Recording"
+    for draw in (ops_speech._draw_speak, ops_speech._menu_item):
+        log = []
+        draw(type("FakeUI", (), {"layout": Recorder(log)})(), bpy.context)
+        assert [e for e in log if e[0] == "operator"] == [
+            ("operator", "fapmuscle.speak_text"), ("operator", "fapmuscle.align_recording")]
 
 
 def test_align_recording_keys_the_recording():
