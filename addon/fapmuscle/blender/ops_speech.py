@@ -179,9 +179,9 @@ def _draw_speak(self, context):
     col = self.layout.column()
     col.separator()
     col.label(text="Speak", icon="SPEAKER")
-    row = col.row(align=True)
-    row.operator(FAPMUSCLE_OT_speak_text.bl_idname, icon="PLAY_SOUND")
-    row.operator(FAPMUSCLE_OT_align_recording.bl_idname, icon="SOUND")
+    sub = col.column(align=True)  # one per line: side by side the sidebar cuts the names
+    sub.operator(FAPMUSCLE_OT_speak_text.bl_idname, icon="PLAY_SOUND")
+    sub.operator(FAPMUSCLE_OT_align_recording.bl_idname, icon="SOUND")
 
 
 def _menu_item(self, context):
