@@ -90,6 +90,7 @@ def test_a_page_of_text(core, tmp):
     (("hello", "--voice", "xx-none"), "no voice 'xx-none'"),
     (("hello", "--rate", "10"), "outside espeak-ng's 80..450"),
     (("hello", "--fps", "-5"), "--fps -5"),
+    (("hello", "--wav", "/nonexistent/x.wav"), "/nonexistent/x.wav: No such file"),
 ])
 def test_bad_input_exits_2(tmp_path, args, message):
     r = run("say", *args, "--out", tmp_path / "x.fap")

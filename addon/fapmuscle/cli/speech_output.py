@@ -31,6 +31,9 @@ def write(core, track, segments, duration, args, extra=None):
     report = timeline.report(segments, track, duration, getattr(args, "wav", None))
     report.update(extra or {})
     if args.json:
-        with open(args.json, "w", encoding="utf-8") as f:
-            json.dump(report, f, indent=1, ensure_ascii=False)
+        try:
+            with open(args.json, "w", encoding="utf-8") as f:
+                json.dump(report, f, indent=1, ensure_ascii=False)
+        except OSError as exc:
+            raise FapmuscleError(f"{args.json}: {exc.strerror or exc}") from exc
     return report

@@ -20,11 +20,15 @@ class Audio(NamedTuple):
 
 
 def write(path, samples, rate):
-    with wave.open(str(path), "wb") as w:
-        w.setnchannels(1)
-        w.setsampwidth(2)
-        w.setframerate(rate)
-        w.writeframes(np.asarray(samples, dtype="<i2").tobytes())
+    try:
+        # Open the file first: wave.open(name) that fails leaves a half-made writer behind.
+        with open(path, "wb") as f, wave.open(f, "wb") as w:
+            w.setnchannels(1)
+            w.setsampwidth(2)
+            w.setframerate(rate)
+            w.writeframes(np.asarray(samples, dtype="<i2").tobytes())
+    except OSError as exc:
+        raise FapmuscleError(f"{path}: {exc.strerror or exc}") from exc
 
 
 def read(path):
