@@ -84,3 +84,24 @@ def test_speech_without_the_transcript_is_refused(tmp, voice, text):
     subprocess.run(["espeak-ng", "-v", voice, "-w", str(wav), text], check=True)
     r, out = aligned(tmp, wav, SENTENCES[0])
     assert r.returncode == 2 and "does not match the transcript" in r.stderr, r.stderr
+
+
+def test_a_noise_burst_is_a_failed_stretch_and_silent(core, tmp):
+    import json
+
+    from fapmuscle.speech import wav
+
+    _, clean, _ = say(str(tmp), SENTENCES[0])
+    audio = wav.read(clean)
+    samples = np.rint(audio.samples * 32767)
+    burst = slice(int(1.0 * audio.rate), int(1.6 * audio.rate))
+    samples[burst] = np.random.default_rng(0).normal(0, 6000, burst.stop - burst.start)
+    path = write_wav(tmp / "burst.wav", samples.clip(-32768, 32767), audio.rate)
+    r, out = aligned(tmp, path, SENTENCES[0])
+    assert r.returncode == 0 and "failed to align" in r.stderr, r.stderr
+    failed = json.loads(out.with_suffix(".json").read_text())["alignment"]["failed"]
+    assert len(failed) == 1 and failed[0]["start"] < 1.6 and failed[0]["end"] > 1.0, failed
+    track = core.decode_fap(f"{out}.fap")
+    t = np.arange(track.frames) / track.fps
+    inside = (t > failed[0]["start"] + 0.1) & (t < failed[0]["end"] - 0.1)
+    assert (track.viseme[inside, 0] == 0).all()
