@@ -12,7 +12,7 @@ from fapmuscle.io.axes import to_blender
 from fapmuscle.io.obj import ObjFile
 
 ICT_SKIN = 14062  # the skin part's vertices come first in the kit's OBJ
-# Measured on the ICT head: median 1.8%, 19 of 24 within 3%, 21 within 5% (README).
+# Measured on the ICT head: median 1.9%, 19 of 24 within 3%, 21 within 5% (README).
 ICT_MEDIAN = 2.5  # % of the head's width
 ICT_WITHIN_5 = 20
 
@@ -45,7 +45,7 @@ def _errors(points, truth, width):
 
 def test_ict_whole_object_against_the_kits_landmarks(ict):
     V, polys, truth, width = ict
-    r = detect_feature_points(V, polys, method="fit")  # one object: the skin is found among the loose parts
+    r = detect_feature_points(V, polys)  # one object: the skin is found among the loose parts
     err = _errors(r["points"], truth, width)
     assert np.median(list(err.values())) <= ICT_MEDIAN, err
     assert sum(e <= 5 for e in err.values()) >= ICT_WITHIN_5, err

@@ -16,9 +16,10 @@ from .template import template
 # Starting scales tried around the estimate from the widths (shoulders widen a bust, a face
 # mask lacks the ears).
 _SCALE_TRIES = (0.55, 0.7, 0.85, 1.0, 1.2, 1.45)
-# Landmark weights: the nose tip cue eases off over the fit; a user's point holds.
+# Landmark weights: the nose tip and other cues ease off over the fit; a user's point holds.
 NOSE_WEIGHT = 20.0
 FIXED_WEIGHT = 200.0
+CUE_WEIGHT = 10.0
 # A point snaps to the nearest target vertex facing its way within this fraction of the head's
 # size (so an upper-lip point stays on the upper lip where the lips touch).
 _SNAP_RADIUS = 0.03
@@ -98,9 +99,9 @@ class FitResult:
         self.X, self.report, self.idx, self.scale = X, report, idx, scale
 
 
-def fit_template(vertices, polygons, forward=None, fixed=None):
+def fit_template(vertices, polygons, forward=None, fixed=None, cues=None):
     """Register the template on the target. fixed: {fdp: (x, y, z)} the user placed (input
-    coordinates). Returns (FitResult, target sub-mesh (V, polys, idx), frame)."""
+    coordinates), held; cues: {fdp: (x, y, z)} points found otherwise, easing off like the nose. Returns (FitResult, target sub-mesh (V, polys, idx), frame)."""
     from ..core import _core
 
     V = np.asarray(vertices, dtype=np.float64)
@@ -122,6 +123,9 @@ def fit_template(vertices, polygons, forward=None, fixed=None):
     tip_t = tpl.vertices[tpl.vertex("9.3")]
     estimate = float(frame["scale"]) / float(np.ptp(tpl.vertices[:, 0]))
     landmarks = [(tpl.vertex("9.3"), tuple(map(float, tip)), NOSE_WEIGHT, False)]
+    for fdp, co in (cues or {}).items():
+        if tpl.vertex(fdp) >= 0 and fdp not in (fixed or {}):
+            landmarks.append((tpl.vertex(fdp), tuple(map(float, co)), CUE_WEIGHT, False))
     for fdp, co in (fixed or {}).items():
         if tpl.vertex(fdp) >= 0:
             landmarks.append((tpl.vertex(fdp), tuple(map(float, co)), FIXED_WEIGHT, True))

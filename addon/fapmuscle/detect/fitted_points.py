@@ -43,11 +43,13 @@ def _quality(X, Vt, width):
     return np.clip(1.0 - dist / (_QUALITY_DISTANCE * width), 0.0, 1.0)
 
 
-def fitted_points(vertices, polygons, forward=None, parts=None, fixed=None):
+def fitted_points(vertices, polygons, forward=None, parts=None, fixed=None, cues=None):
     """{fdp: {"vertex", "co", "confidence", "object", "part_vertex"?}}, the frame, warnings, the
-    fit's report and the head's skin (vertices, polygons, input indices) it was fitted to. fixed: {fdp: (x, y, z)} points the user placed: kept, the rest follow."""
+    fit's report and the head's skin (vertices, polygons, input indices) it was fitted to.
+    fixed: {fdp: (x, y, z)} points the user placed: kept, the rest follow; cues: points found
+    otherwise that guide the fit."""
     V = np.asarray(vertices, dtype=np.float64)
-    res, (Vt, Pt, idx), frame = fit_template(V, polygons, forward, fixed)
+    res, (Vt, Pt, idx), frame = fit_template(V, polygons, forward, fixed, cues)
     tpl = template()
     width = float(res.scale * np.ptp(tpl.vertices[:, 0]))  # the face's width, target units
     R = np.asarray(frame["R"], dtype=np.float64)

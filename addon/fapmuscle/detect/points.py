@@ -115,10 +115,16 @@ def detect_in_view(view, parts=None):
 # feature where they find it, the fit decides where they are lost. Where they disagree by more,
 # the fit's point is kept and its confidence scaled by DISAGREE_FACTOR (one of the two is wrong).
 CROSS_CHECK = 0.05
+# A rule point this sure (an opening's own vertex) is taken even where the fit disagrees.
+RULE_TRUST = 0.8
 DISAGREE_FACTOR = 0.6
+# With MIN_CUES points agreed within CUE_AGREEMENT, the fit runs again guided by them.
+MIN_CUES = 4
+CUE_AGREEMENT = 0.03
 
 
 METHODS = ("auto", "rules", "fit")
+LOW_POLY = 1500
 
 
 def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=None,
@@ -126,8 +132,9 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
     """Place the MPEG-4 feature points the FAPs need on a face mesh.
 
     method "rules": the geometric rules (openings, midline profile, proportions); "fit": the
-    template fitted to the face, cross-checked by the rules; "auto": the rules, or the fit where
-    the rules cannot read the face, for a full body, or when points are fixed.
+    template fitted to the face, cross-checked by the rules; "auto": the fit, except on a
+    low-poly mask (fewer than LOW_POLY polygons, coarser than the template) where the rules read
+    its few vertices exactly, unless they cannot or points are fixed.
 
     vertices (N,3) in any axes and scale, polygons (list of index lists); forward ("-Y",
     "+Z", ...) overrides the detected orientation; parts {"eyeball_l": (verts, polys), ...}
@@ -141,35 +148,49 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
 
     if method not in METHODS:
         raise FapmuscleError(f"detection method {method!r}: use one of {', '.join(METHODS)}")
-    from .fit import head_region
-
-    body = method == "auto" and not head_region(np.asarray(vertices, dtype=np.float64),
-                                                    polygons).all()
-    if method == "rules" or (method == "auto" and not fixed and not body):
+    low_poly = len(polygons) < LOW_POLY
+    if method == "rules" or (method == "auto" and not fixed and low_poly):
         rules = rule_points(vertices, polygons, np.arange(len(vertices)), forward, parts)
         if rules is not None or method == "rules":
             if rules is None:
                 raise FapmuscleError("the rules could not read this face: try the fit")
             return rules
     points, frame, warnings, fit, head = fitted_points(vertices, polygons, forward, parts, fixed)
+    rules = rule_points(*head, forward, parts)
+    if rules is not None:
+        agreed = {fdp: rules["points"][fdp]["co"]
+                  for fdp in _agreeing(points, rules, fit, fixed, CUE_AGREEMENT)}
+        if len(agreed) >= MIN_CUES:  # fit again, guided by the points both found
+            points, frame, warnings, fit, head = fitted_points(vertices, polygons, forward, parts,
+                                                               fixed, agreed)
     conf = frame_conf(frame)
     for p in points.values():
         if p["confidence"] < 1.0:
             p["confidence"] = round(p["confidence"] * conf, 3)
-    rules = rule_points(*head, forward, parts)
-    width = fit["residual"] / fit["relative_residual"] if fit["relative_residual"] else None
-    if rules is not None and width:
+    if rules is not None:
         warnings = rules["warnings"] + [w for w in warnings if w not in rules["warnings"]]
+        agree = _agreeing(points, rules, fit, fixed, CROSS_CHECK)
         for fdp, r in rules["points"].items():
             p = points.get(fdp)
             if p is None or fdp in (fixed or {}) or p["object"] != "skin":
                 continue
-            gap = np.linalg.norm(np.asarray(r["co"]) - np.asarray(p["co"])) / width
-            if gap <= CROSS_CHECK:
+            if fdp in agree or r["confidence"] >= RULE_TRUST:
                 points[fdp] = dict(r, confidence=max(r["confidence"], p["confidence"]))
-            elif gap > CROSS_CHECK:
+            else:
                 p["confidence"] = round(p["confidence"] * DISAGREE_FACTOR, 3)
     return {"frame": _plain(frame), "points": points, "warnings": warnings, "fit": fit}
+
+
+def _agreeing(points, rules, fit, fixed, within):
+    """The skin points the rules and the fit put within `within` (of the width) of each other."""
+    width = fit["residual"] / fit["relative_residual"] if fit["relative_residual"] else None
+    out = set()
+    for fdp, r in rules["points"].items():
+        p = points.get(fdp)
+        if width and p is not None and p["object"] == "skin" and fdp not in (fixed or {}):
+            if np.linalg.norm(np.asarray(r["co"]) - np.asarray(p["co"])) <= within * width:
+                out.add(fdp)
+    return out
 
 
 def rule_points(vertices, polygons, index, forward=None, parts=None):
