@@ -343,15 +343,31 @@ void compute_fap_field(const PlacementInput& in, FapField& f) {
   f.wide = SparseField{};
   if (scale > 1.0) {
     const Vec3 p0 = in.rest->row(f.fp_vertex).transpose();
-    std::vector<Muscle> wide = f.muscles;
-    for (Muscle& m : wide) {
-      m.v1 = p0 + scale * (m.v1 - p0);
-      m.v2 = p0 + scale * (m.v2 - p0);
-      m.rs *= scale;
-      m.rf *= scale;
-    }
+    auto scaled = [&](double by) {
+      std::vector<Muscle> wide = f.muscles;
+      for (Muscle& m : wide) {
+        m.v1 = p0 + by * (m.v1 - p0);
+        m.v2 = p0 + by * (m.v2 - p0);
+        m.rs *= by;
+        m.rf *= by;
+      }
+      return wide;
+    };
+    // A sideways FAP and its mirror (lip corners drawn in, brows squeezed) pull toward each
+    // other: spread past the midline, each would push the skin there into the other's pull and
+    // squeeze the middle of the face into a ridge (viseme 14 on ICT's head, from the chin up
+    // the nose). Paired, the wide field reaches no farther than the midline.
+    const double to_midline = std::abs(p0.x() - in.marks->midline_x());
+    const double paired_scale =
+        fap_info(f.fap).axis == 0 ? std::clamp(to_midline / f.radius, 1.0, scale) : scale;
     // The same fade, not scaled: the wide field reaches farther, but still stays in its regions.
-    muscle_field(in, f, wide, fade, f.wide, one_sided ? &f.wide_paired : nullptr);
+    const bool apart = one_sided && paired_scale < scale;
+    muscle_field(in, f, scaled(scale), fade, f.wide,
+                 one_sided && !apart ? &f.wide_paired : nullptr);
+    if (apart) {
+      SparseField alone;
+      muscle_field(in, f, scaled(paired_scale), fade, alone, &f.wide_paired);
+    }
   }
 }
 

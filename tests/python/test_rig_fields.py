@@ -117,10 +117,12 @@ def test_a_step_at_a_region_border_would_fold_the_dense_head(dense):
 
 def test_a_pucker_and_a_frown_do_not_crease_the_midline():
     """Mirrored FAPs moving the same way (viseme 14 "u" pulls both lip corners in, anger both
-    inner brows) overlap across paired_band; with the one-sided band they fold the midline."""
+    inner brows) overlap across paired_band; with the one-sided band anger folds the midline.
+    (Viseme 14 no longer does: paired, the corners' wide fields stop at the midline.)"""
     h = head(10000)
-    frames = [(np.zeros(68), [14, 0, 63], None), (np.zeros(68), None, [3, 63, 0, 0])]
-    for paired, folds in ((None, lambda n: n == 0), (0.16, lambda n: n > 0)):
+    pucker, frown = (np.zeros(68), [14, 0, 63], None), (np.zeros(68), None, [3, 63, 0, 0])
+    for paired, frames, folds in ((None, (pucker, frown), lambda n: n == 0),
+                                  (0.16, (frown,), lambda n: n > 0)):
         s = _settings() if paired is None else _settings(paired_band=paired)
         s.fold_rounds = 0
         rig = _rig(h, s)

@@ -11,6 +11,10 @@ from rig_support import inverted_polygons
 
 ICT_SKIN = 14062  # the skin part's vertices come first in the kit's OBJ
 POSES = [("viseme", v) for v in range(1, 15)] + [("expression", e) for e in range(1, 7)]
+LIPS_ASIDE = 0.75  # MNS0 above and below the mouth line: lips that pucker may fold at the middle
+# degrees; measured on ICT at most 11 (disgust's wrinkled nose); viseme 14 creased the face from
+# the chin up the nose by 40 when both lip corners' wide fields reached past the midline
+MAX_CREASE = 15.0
 
 
 @pytest.fixture(scope="module")
@@ -121,3 +125,40 @@ def test_no_fold_at_full_intensity(ict, rig, kind, n):
     out = _pose(rig, kind, n)
     assert rig.last_report["folds_left"] == 0
     assert len(inverted_polygons(V, out, polys)) == 0
+
+
+def _vertex_normals(X, polys):
+    n = np.zeros_like(X)
+    for p in polys:
+        q = X[p]
+        n[p] += np.cross(q, np.roll(q, -1, axis=0)).sum(axis=0)
+    return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+
+def _midline_crease(ict, rig, out):
+    """The largest change (degrees) of the angle between the normals of the front skin at a
+    hair's width each side of the midline, from the chin to the brows, lips aside (a pucker rounds
+    them): a crease shades one half of the face differently from the other."""
+    V, polys, points = ict
+    mns = _mns0(rig)
+    lip = V[points["2.2"]]
+    n0, n = _vertex_normals(V, polys), _vertex_normals(out, polys)
+    worst = 0.0
+    for dz in np.arange(-1.5, 4.01, 0.25):
+        if abs(dz) < LIPS_ASIDE:
+            continue
+        row = np.flatnonzero((np.abs(V[:, 2] - lip[2] - dz * mns) < 0.04 * mns)
+                             & (V[:, 1] < lip[1] + 2.5 * mns))
+        for off in (0.05, 0.12):
+            sides = [row[np.abs(V[row, 0] - lip[0] - s * off * mns) < 0.03 * mns] for s in (1, -1)]
+            if min(map(len, sides)) == 0:
+                continue
+            a, b = (s[np.argmin(V[s, 1])] for s in sides)  # the front-most: skin, not a cavity
+            angle = lambda m: np.degrees(np.arccos(np.clip(m[a] @ m[b], -1, 1)))  # noqa: E731
+            worst = max(worst, angle(n) - angle(n0))
+    return worst
+
+
+@pytest.mark.parametrize("kind,n", POSES)
+def test_no_midline_crease_at_full_intensity(ict, rig, kind, n):
+    assert _midline_crease(ict, rig, _pose(rig, kind, n)) < MAX_CREASE
