@@ -162,3 +162,25 @@ def _midline_crease(ict, rig, out):
 @pytest.mark.parametrize("kind,n", POSES)
 def test_no_midline_crease_at_full_intensity(ict, rig, kind, n):
     assert _midline_crease(ict, rig, _pose(rig, kind, n)) < MAX_CREASE
+
+
+def test_the_mouth_socket_follows_the_jaw_without_folding(ict, rig):
+    """open_jaw at its range end: the socket's floor behind the lower lip goes down with the jaw,
+    its roof stays with the skull, and no polygon of the skin folds."""
+    V, polys, points = ict
+    mns = _mns0(rig)
+    f = np.zeros(68)
+    f[2] = 1080  # open_jaw's range end, MNS
+    out = rig.evaluate(f)["skin"]
+    assert rig.last_report["folds_left"] == 0
+    assert len(inverted_polygons(V, out, polys)) == 0
+    lip, up, lo = V[points["2.2"]], V[points["2.2"], 2], V[points["2.3"], 2]
+    drop = V[points["2.3"], 2] - out[points["2.3"], 2]
+    mouth = 0.5 * (up + lo)
+    inside = ((V[:, 1] > lip[1] + 0.4 * mns) & (V[:, 1] < lip[1] + 1.5 * mns)
+              & (np.abs(V[:, 0] - lip[0]) < abs(V[points["8.3"], 0] - lip[0])))
+    floor = inside & (V[:, 2] < mouth - 0.2 * mns) & (V[:, 2] > mouth - 1.6 * mns)
+    roof = inside & (V[:, 2] > mouth + 0.2 * mns) & (V[:, 2] < mouth + 1.6 * mns)
+    assert floor.sum() > 100 and roof.sum() > 100  # the socket is there
+    assert np.median(V[floor, 2] - out[floor, 2]) > 0.7 * drop
+    assert np.linalg.norm(out[roof] - V[roof], axis=1).max() < 0.2 * drop
