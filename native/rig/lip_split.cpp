@@ -26,9 +26,10 @@ LipSplit::LipSplit(const MeshTopology& topology, const MatX3& rest, const FaceLa
   if (!marks.has_mouth() || !(mw > 0) || !(separation > 0) || upper.empty() || lower.empty())
     return;
   const double full = separation * mw;
-  // Beyond this the other lip is far enough either way; it bounds the two distance passes.
+  // The passes see a full separation out to twice it from a vertex's own lip; farther from
+  // both lips the surface's say fades out (the height decides there anyway).
   SurfaceDistanceOptions opt;
-  opt.max_distance = 2.0 * full;
+  opt.max_distance = 3.0 * full;
   const Eigen::VectorXd du = surface_distance(topology, rest, upper, opt);
   const Eigen::VectorXd dl = surface_distance(topology, rest, lower, opt);
   side_.assign(rest.rows(), 0.0);
