@@ -82,3 +82,11 @@ def test_makehuman_body_rigs_its_head(shared_data):
     assert pts["4.1"][2] > pts["3.11"][2] > pts["9.3"][2] > pts["2.2"][2] > pts["2.1"][2]
     assert pts["3.11"][0] > 0 > pts["3.8"][0]  # the face's left is +X
     assert pts["9.3"][1] < pts["7.1"][1]  # the nose is in front of the head's centre
+
+
+def test_sure_points_are_within_three_percent(ict):
+    V, polys, truth, width = ict
+    r = detect_feature_points(V, polys)
+    err = _errors(r["points"], truth, width)
+    sure = {k: round(e, 1) for k, e in err.items() if r["points"][k]["confidence"] >= 0.8}
+    assert all(e <= 3.0 for e in sure.values()), sure

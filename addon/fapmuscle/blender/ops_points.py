@@ -38,9 +38,41 @@ class FAPMUSCLE_OT_detect_points(bpy.types.Operator):
         if res is not None:
             for w in res.get("warnings", []):
                 self.report({"WARNING"}, str(w))
-            low = [k for k, p in res["points"].items() if p.get("confidence", 1) < 0.5]
-            self.report({"INFO"}, f"{len(res['points'])} feature points placed"
-                        + (f"; check {', '.join(low)} (low confidence)" if low else ""))
+            _report_placed(self, obj, res)
+        return status
+
+
+def _report_placed(op, obj, res):
+    low = workflow.low_confidence(obj)
+    op.report({"WARNING"} if low else {"INFO"}, f"{len(res['points'])} feature points placed"
+              + (f"; check {', '.join(low)} (low confidence: drag the wrong ones, then "
+                 "Re-fit)" if low else ""))
+
+
+class FAPMUSCLE_OT_refit_points(bpy.types.Operator):
+    """Fit the feature points again: the points you dragged or snapped stay, all the others move
+    to match them"""
+    bl_idname = "fapmuscle.refit_points"
+    bl_label = "Re-fit Feature Points"
+    bl_options = ops_common.OPTIONS
+
+    @classmethod
+    def poll(cls, context):
+        obj = ops_common.face_object(context)
+        if obj is None:
+            return refuse(cls, NO_FACE)
+        if context.mode != "OBJECT":
+            return refuse(cls, OBJECT_MODE)
+        if not workflow.placed_points(obj):
+            return refuse(cls, "Drag or snap the wrong feature points first (Drag, To Selected)")
+        return True
+
+    def execute(self, context):
+        obj = ops_common.face_object(context)
+        with ops_common.progress(context) as step:
+            status, res = ops_common.run(self, workflow.refit, obj, step)
+        if res is not None:
+            _report_placed(self, obj, res)
         return status
 
 
@@ -239,5 +271,5 @@ class FAPMUSCLE_OT_export_points(bpy.types.Operator, ExportHelper):
         return status
 
 
-CLASSES = (FAPMUSCLE_OT_detect_points, FAPMUSCLE_OT_set_point, FAPMUSCLE_OT_move_point,
-           FAPMUSCLE_OT_import_points, FAPMUSCLE_OT_export_points)
+CLASSES = (FAPMUSCLE_OT_detect_points, FAPMUSCLE_OT_refit_points, FAPMUSCLE_OT_set_point,
+           FAPMUSCLE_OT_move_point, FAPMUSCLE_OT_import_points, FAPMUSCLE_OT_export_points)

@@ -78,6 +78,11 @@ class FAPMUSCLE_OT_build_rig(bpy.types.Operator):
                         + (f"; {len(lines)} FAPs this face cannot show:" if lines else ""))
             for line in lines.values():
                 self.report({"INFO"}, line)
+            low = workflow.low_confidence(obj)
+            if low:
+                self.report({"WARNING"}, f"feature points {', '.join(low)} are doubtful (low "
+                            "confidence): check them in Feature Points, drag the wrong ones, "
+                            "then Re-fit")
         return status
 
 

@@ -171,6 +171,7 @@ class FAPMUSCLE_PT_points(_Panel, bpy.types.Panel):
         row = col.row(align=True)
         row.operator("fapmuscle.move_point", text="Drag", icon="VIEW_PAN")
         row.operator("fapmuscle.set_point", text="To Selected", icon="VERTEXSEL")
+        col.operator("fapmuscle.refit_points", text="Re-fit", icon="FILE_REFRESH")
         row = col.row(align=True)
         row.operator("fapmuscle.import_points", text="Import", icon="IMPORT")
         row.operator("fapmuscle.export_points", text="Export", icon="EXPORT")
@@ -328,8 +329,8 @@ class FAPMUSCLE_MT_rig(bpy.types.Menu):
 
     def draw(self, context):
         lay = self.layout
-        for op in ("check_mesh", "find_parts", "cut_mouth", "detect_points", "set_point",
-                   "import_points", "export_points", "build_rig", "update_preview",
+        for op in ("check_mesh", "find_parts", "cut_mouth", "detect_points", "refit_points",
+                   "set_point", "import_points", "export_points", "build_rig", "update_preview",
                    "reset_neutral", "save_preset", "remove_rig"):
             lay.operator(f"fapmuscle.{op}")
         lay.operator_menu_enum("fapmuscle.apply_preset", "preset")

@@ -288,6 +288,8 @@ def _rig_annotations():
         "rig_token": StringProperty(default="", description="Changes whenever the rig changes"),
         "vertex_count": IntProperty(default=0, description="Skin vertices when the rig was built"),
         "report": StringProperty(default="", description="The last check's findings (JSON)"),
+        "fit_report": StringProperty(default="", description="The last feature-point fit's "
+                                     "residual, iterations and fixed points (JSON)"),
     }
     for name in PART_NAMES:
         ann[name] = PointerProperty(type=bpy.types.Object, poll=_is_mesh, update=_touch,

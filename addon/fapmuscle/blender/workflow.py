@@ -11,6 +11,10 @@ from ..errors import FapmuscleError
 from . import mesh_check, parts_store, properties, rig_store
 from .properties import PIVOT_NAMES
 
+# A point at confidence 1 was given or placed by the user (properties.py); below
+# LOW_CONFIDENCE detection was unsure and says so.
+PLACED_CONFIDENCE = 1.0
+LOW_CONFIDENCE = 0.4  # measured: no point at or above it is off by more than 5%
 _NOOP = lambda f: None  # noqa: E731  progress callback taking 0..1
 
 
@@ -40,9 +44,10 @@ def skin_world(obj):
             layout.skin_polygons, parts)
 
 
-def detect(obj, forward="AUTO", progress=_NOOP):
+def detect(obj, forward="AUTO", progress=_NOOP, fixed=None):
     """Detect the feature points on `obj` and store them (local space) with the face frame.
-    Returns the detection result (frame, points, warnings; coordinates in world axes)."""
+    fixed: {fdp: world (x, y, z)} points to keep (the fit moves the others to match). Returns the
+    detection result (frame, points, warnings, fit; coordinates in world axes)."""
     from ..detect import detect_feature_points
 
     mesh_check.require_face(obj)
@@ -50,7 +55,7 @@ def detect(obj, forward="AUTO", progress=_NOOP):
     progress(0.1)
     try:
         res = detect_feature_points(verts, polys, forward=None if forward == "AUTO" else forward,
-                                    parts=parts or None)
+                                    parts=parts or None, fixed=fixed or None)
     except FapmuscleError as exc:
         raise FapmuscleError(f"'{obj.name}': {exc}") from exc
     progress(0.9)
@@ -62,9 +67,33 @@ def detect(obj, forward="AUTO", progress=_NOOP):
                  world=True)
     rig_store.set_face_rotation(obj, res["frame"]["R"])
     obj.fapmuscle.forward = forward
+    obj.fapmuscle.fit_report = json.dumps(res.get("fit") or {})
     rig_store.touch(obj)
     progress(1.0)
     return res
+
+
+def placed_points(obj):
+    """{fdp: world (x, y, z)} of the skin points the user gave or placed (confidence 1)."""
+    world = np.array(obj.matrix_world, dtype=np.float64)
+    return {fp.fdp: tuple(rig_store.transform([fp.co], world)[0])
+            for fp in obj.fapmuscle.feature_points
+            if fp.object == "skin" and fp.confidence >= PLACED_CONFIDENCE}
+
+
+def refit(obj, progress=_NOOP):
+    """Fit the feature points again around the ones the user placed, which stay."""
+    fixed = placed_points(obj)
+    if not fixed:
+        raise FapmuscleError(f"'{obj.name}' has no placed feature points: drag or snap the "
+                             "wrong ones first (Drag, To Selected), then Re-fit")
+    return detect(obj, obj.fapmuscle.forward, progress, fixed)
+
+
+def low_confidence(obj):
+    """The stored points detection was unsure of, by FDP id."""
+    return sorted((fp.fdp for fp in obj.fapmuscle.feature_points
+                   if fp.confidence < LOW_CONFIDENCE), key=_fdp_key)
 
 
 def store_points(obj, points, world=False):

@@ -12,6 +12,10 @@ import numpy as np
 from ..errors import FapmuscleError
 from . import mesh
 
+# Lips are apart when the upper lip's middle is farther than this fraction of the mouth's width
+# from the lower lip's along the skin.
+APART_FRACTION = 0.5
+
 
 def _co(points, fdp):
     p = points.get(fdp)
@@ -106,6 +110,36 @@ def _fan_sides(polys, v, a, b):
     return list(groups.values())
 
 
+def _corners_on_one_loop(polys, left, right):
+    return any(left in set(loop) and right in set(loop) for loop in mesh.boundary_loops(polys))
+
+
+def _lips_apart(V, polys, points, left, right):
+    """Lips that touch but are separate surfaces (they run on into a mouth socket, as on
+    ICT-FaceKit's head): the way along the skin from the upper lip's middle (2.2) to the lower
+    lip's (2.3) goes round a mouth corner, farther than APART_FRACTION of the mouth's width;
+    joined lips are a lip's thickness apart."""
+    top, bottom = _vertex(points, "2.2"), _vertex(points, "2.3")
+    if top < 0 or bottom < 0 or top == bottom:
+        return False
+    reach = APART_FRACTION * float(np.linalg.norm(V[left] - V[right]))
+    indptr, nbr = mesh.adjacency(len(V), polys)
+    dist = {top: 0.0}
+    heap = [(0.0, top)]
+    while heap:
+        d, v = heapq.heappop(heap)
+        if v == bottom:
+            return False
+        if d > dist.get(v, np.inf):
+            continue
+        for w in nbr[indptr[v]:indptr[v + 1]]:
+            nd = d + float(np.linalg.norm(V[w] - V[v]))
+            if nd <= reach and nd < dist.get(w, np.inf):
+                dist[w] = nd
+                heapq.heappush(heap, (nd, w))
+    return True
+
+
 def cut_mouth(vertices, polygons, points):
     """Split joined lips along the lip line between the inner lip corners.
 
@@ -125,11 +159,9 @@ def cut_mouth(vertices, polygons, points):
         up_ref = _co(points, "8.1")
     if up_ref is None:
         raise FapmuscleError("cut_mouth needs the nose tip 9.3 (or 8.1) to tell the upper lip")
-    for loop in mesh.boundary_loops(polys):
-        s = set(loop)
-        if left in s and right in s:
-            return V.copy(), [list(p) for p in polys], {"line": [], "copies": {},
-                                                         "lower_polygons": [], "already_open": True}
+    if _corners_on_one_loop(polys, left, right) or _lips_apart(V, polys, points, left, right):
+        return V.copy(), [list(p) for p in polys], {"line": [], "copies": {},
+                                                     "lower_polygons": [], "already_open": True}
     scale = float(np.ptp(V, axis=0).max())
     line = _guide(points)
     path = _path(V, polys, right, left, line, scale)

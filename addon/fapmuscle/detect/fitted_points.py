@@ -19,7 +19,9 @@ POINT_BASE = {"2.1": 0.75, "2.13": 0.6, "2.14": 0.6, "9.15": 0.9}
 # The fit around a point is judged over this radius and distance (fractions of the face's
 # width), within which the template should lie on the target.
 _QUALITY_RADIUS = 0.06
-_QUALITY_DISTANCE = 0.015
+_QUALITY_DISTANCE = 0.03
+# A given point this close to a vertex (fraction of the width) is that vertex.
+_ON_VERTEX = 1e-5
 _EYEBALLS = {"3.5": "eyeball_l", "3.6": "eyeball_r"}
 
 
@@ -90,10 +92,13 @@ def fitted_points(vertices, polygons, forward=None, parts=None, fixed=None, cues
         for fdp, (qf, k) in tongue.tongue_points(view, tv).items():
             out[fdp] = {"vertex": -1, "co": view.to_input(qf).tolist(), "confidence": 0.8,
                         "object": "tongue", "part_vertex": int(k)}
-    for fdp, co in (fixed or {}).items():
-        if fdp in out and out[fdp]["object"] == "skin":
-            k = int(np.argmin(np.linalg.norm(V - np.asarray(co, dtype=np.float64), axis=1)))
-            out[fdp].update(vertex=k, co=V[k].tolist(), confidence=1.0)
+    for fdp, co in (fixed or {}).items():  # kept where given; on a vertex only if one is there
+        co = np.asarray(co, dtype=np.float64)
+        d = np.linalg.norm(V - co, axis=1)
+        k = int(np.argmin(d))
+        on = d[k] <= _ON_VERTEX * width
+        out[fdp] = {"vertex": k if on else -1, "co": (V[k] if on else co).tolist(),
+                    "confidence": 1.0, "object": "skin"}
     fit = {"residual": float(res.report["residual"]), "relative_residual":
            float(res.report["residual"]) / width, "accepted": float(res.report["accepted"]),
            "iterations": int(res.report["iterations"]), "fixed": sorted(fixed or {})}

@@ -118,6 +118,8 @@ CROSS_CHECK = 0.05
 # A rule point this sure (an opening's own vertex) is taken even where the fit disagrees.
 RULE_TRUST = 0.8
 DISAGREE_FACTOR = 0.6
+# The rules alone (no fit to cross-check them) are this much less sure.
+UNCHECKED_FACTOR = 0.9
 # With MIN_CUES points agreed within CUE_AGREEMENT, the fit runs again guided by them.
 MIN_CUES = 4
 CUE_AGREEMENT = 0.03
@@ -154,6 +156,8 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
         if rules is not None or method == "rules":
             if rules is None:
                 raise FapmuscleError("the rules could not read this face: try the fit")
+            for p in rules["points"].values():  # nothing checked them: less sure
+                p["confidence"] = round(p["confidence"] * UNCHECKED_FACTOR, 3)
             return rules
     points, frame, warnings, fit, head = fitted_points(vertices, polygons, forward, parts, fixed)
     rules = rule_points(*head, forward, parts)

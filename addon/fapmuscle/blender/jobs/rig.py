@@ -1,6 +1,7 @@
 """`bin/fapmuscle rig` inside Blender: import the face, check it (cutting a joined mouth open),
 detect feature points (or read them), build the rig, save the .blend, write the report."""
 
+import json
 from pathlib import Path
 
 import bpy
@@ -37,6 +38,9 @@ def rig_face(face, fp_file=None, forward=None):
         fp_files.import_points(obj, fp_file)
         rig_store.set_face_rotation(obj, workflow.face_rotation_for(obj, forward))
         obj.fapmuscle.forward = forward
+        if _missing_points(obj):  # some points given: they stay, the fit places the rest
+            res = workflow.refit(obj)
+            warnings += [str(w) for w in res.get("warnings", [])]
     elif obj.fapmuscle.is_rig and len(obj.fapmuscle.feature_points):
         pass  # a rigged .blend: keep its (possibly hand-placed) points and rebuild
     else:
@@ -45,7 +49,20 @@ def rig_face(face, fp_file=None, forward=None):
     if not keep_parts:  # again, now that the feature points say where the eyes and mouth are
         workflow.find_and_set_parts(obj, others)
     face_rig = workflow.build(obj)
+    low = workflow.low_confidence(obj)
+    if low:
+        warnings.append(f"doubtful feature points (low confidence): {', '.join(low)}; check them "
+                        "and give the wrong ones with --fp-file (the rest are fitted around them)")
     return obj, report(obj, face_rig, warnings)
+
+
+def _missing_points(obj):
+    """The template's skin points the stored set lacks (the FAPs' points beyond a few given)."""
+    from ...detect.template import template
+
+    tpl = template()
+    have = {fp.fdp for fp in obj.fapmuscle.feature_points}
+    return sorted(k for k in tpl.points if tpl.vertex(k) >= 0 and k not in have)
 
 
 def report(obj, face_rig, warnings):
@@ -63,6 +80,8 @@ def report(obj, face_rig, warnings):
         "muscles": len(face_rig.muscles),
         "parts": parts,
         "unsupported_faps": {str(k): v for k, v in dict(face_rig.unsupported_faps).items()},
+        "low_confidence": workflow.low_confidence(obj),
+        "fit": json.loads(obj.fapmuscle.fit_report) if obj.fapmuscle.fit_report else None,
         "warnings": warnings,
     }
 
