@@ -7,7 +7,7 @@ from bpy.props import IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from . import fp_files, ops_common, rig_store, workflow
-from .ops_rig import NO_FACE, OBJECT_MODE, refuse
+from .ops_rig import NO_FACE, OBJECT_MODE, object_mode_face, refuse
 
 NO_POINTS = "Detect or import the feature points first"
 
@@ -58,11 +58,9 @@ class FAPMUSCLE_OT_refit_points(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = ops_common.face_object(context)
+        obj = object_mode_face(cls, context)
         if obj is None:
-            return refuse(cls, NO_FACE)
-        if context.mode != "OBJECT":
-            return refuse(cls, OBJECT_MODE)
+            return False
         if not workflow.placed_points(obj):
             return refuse(cls, "Drag or snap the wrong feature points first (Drag, To Selected)")
         return True

@@ -27,6 +27,16 @@ def refuse(cls, why):
     return False
 
 
+def object_mode_face(cls, context):
+    """The face object when in Object Mode, else None after saying why (poll_message_set)."""
+    obj = ops_common.face_object(context)
+    if obj is None:
+        return refuse(cls, NO_FACE) or None
+    if context.mode != "OBJECT":
+        return refuse(cls, OBJECT_MODE) or None
+    return obj
+
+
 def unsupported_reasons(face_rig):
     """{FAP number: why the rig cannot show it}, without the core's 'FAP n (name): ' prefix."""
     table = dict(getattr(face_rig, "unsupported_faps", {}) or {})
@@ -109,11 +119,9 @@ class FAPMUSCLE_OT_remove_rig(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = ops_common.face_object(context)
+        obj = object_mode_face(cls, context)
         if obj is None:
-            return refuse(cls, NO_FACE)
-        if context.mode != "OBJECT":
-            return refuse(cls, OBJECT_MODE)
+            return False
         if not (obj.fapmuscle.is_rig or len(obj.fapmuscle.feature_points)):
             return refuse(cls, f"'{obj.name}' has no face rig to remove")
         return True
