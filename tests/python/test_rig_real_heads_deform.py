@@ -1,6 +1,7 @@
 """Deformation on a production head whose lips touch in the neutral: ICT-FaceKit's skin part (its
 skin runs on past the lips into a mouth socket), rigged with the kit's 24 reference points and
-the other points fitted. The lips must be told apart along the skin, not by their height alone."""
+the other points fitted. The lips must be told apart along the skin, not by their height alone.
+Also the sample head rigged as a user's face is: a pucker must not squeeze its middle."""
 
 import json
 
@@ -184,3 +185,22 @@ def test_the_mouth_socket_follows_the_jaw_without_folding(ict, rig):
     assert floor.sum() > 100 and roof.sum() > 100  # the socket is there
     assert np.median(V[floor, 2] - out[floor, 2]) > 0.7 * drop
     assert np.linalg.norm(out[roof] - V[roof], axis=1).max() < 0.2 * drop
+
+
+def test_a_pucker_does_not_squeeze_the_middle_of_the_face(core):
+    """Viseme 14 draws both lip corners in. On the sample head rigged as a user's face is (its
+    regions derived from the points, so nothing fences the lips off the nose) the corners' wide
+    fields, spread past the midline, squeezed the skin between the upper lip and the nose to half
+    its width (median 0.52); paired, they stop at the midline."""
+    from rig_support import head
+
+    h = head(2500)
+    rig = core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, parts=h.parts)
+    out = rig.evaluate(np.zeros(68), viseme=(14, 14, 63))["skin"]
+    V, es = h.skin_vertices, 1024 * rig.fapu["ES"]
+    lip, nose = V[h.feature_points["2.2"]["vertex"], 2], h.feature_points["9.15"]["co"][2]
+    near = ((np.abs(V[:, 0]) > 0.03 * es) & (np.abs(V[:, 0]) < 0.15 * es)
+            & (V[:, 2] > lip + 0.3 * (nose - lip)) & (V[:, 2] < nose + 0.5 * (nose - lip)))
+    assert near.sum() > 10
+    squeeze = -(out[near, 0] - V[near, 0]) / V[near, 0]  # toward the midline, of the distance
+    assert np.median(squeeze) < 0.1, np.median(squeeze)
