@@ -40,7 +40,10 @@ int PointGrid::nearest(const Eigen::Vector3d& q, double max_distance) const {
   for (int a = 0; a < 3; ++a) c[a] = static_cast<long>(std::floor((q[a] - origin_[a]) / cell_));
   double best = max_distance * max_distance;
   int found = -1;
-  const long rings = static_cast<long>(std::ceil(max_distance / cell_));
+  long far = 0;  // shells from q's cell that cover the whole grid
+  for (int a = 0; a < 3; ++a) far = std::max({far, std::abs(c[a]), std::abs(dims_[a] - 1 - c[a])});
+  const double wanted = std::ceil(max_distance / cell_);
+  const long rings = wanted < static_cast<double>(far) ? static_cast<long>(wanted) : far;
   // Shell r holds the cells at Chebyshev distance r; nothing past it can beat a point closer
   // than r cells.
   for (long r = 0; r <= rings; ++r) {

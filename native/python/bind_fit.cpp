@@ -3,6 +3,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -117,6 +120,32 @@ class NonrigidFit {
 }  // namespace
 
 void bind_fit(py::module_& m) {
+  m.def(
+      "nearest_vertices",
+      [](CArray<double> points, CArray<double> queries, double max_distance) {
+        const RowPoints p = points_of(points, "points"), q = points_of(queries, "queries");
+        if (p.rows() == 0) throw py::value_error("nearest_vertices: no points");
+        py::array_t<long> index(q.rows());
+        py::array_t<double> dist(q.rows());
+        long* pi = index.mutable_data();
+        double* pd = dist.mutable_data();
+        {
+          py::gil_scoped_release release;
+          // a cell near the points' spacing: the bounding box shared among them
+          const double extent = (p.colwise().maxCoeff() - p.colwise().minCoeff()).norm();
+          const PointGrid grid(p, std::max(extent / std::cbrt(double(p.rows())), 1e-12));
+          for (Eigen::Index k = 0; k < q.rows(); ++k) {
+            const int v = grid.nearest(q.row(k).transpose(), max_distance);
+            pi[k] = v;
+            pd[k] = v < 0 ? std::numeric_limits<double>::infinity() : (p.row(v) - q.row(k)).norm();
+          }
+        }
+        return py::make_tuple(index, dist);
+      },
+      py::arg("points"), py::arg("queries"),
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+      "For each query (Q, 3): the index of the nearest of points (P, 3) within max_distance\n"
+      "(-1: none) and its distance (inf: none).");
   m.def(
       "fit_settings",
       [] {

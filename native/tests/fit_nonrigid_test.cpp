@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "fit/nonrigid_fit.h"
@@ -48,6 +49,8 @@ TEST(PointGrid, NearestMatchesBruteForce) {
     EXPECT_NEAR((p.row(found).transpose() - x).norm(), (p.row(best).transpose() - x).norm(), 1e-12);
   }
   EXPECT_EQ(grid.nearest(Eigen::Vector3d(5, 5, 5), 0.5), -1);  // nothing within reach
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_GE(grid.nearest(Eigen::Vector3d(50, -50, 50), inf), 0);  // far outside, unbounded
 }
 
 TEST(NonrigidFit, RegistersAScaledRotatedTemplateOntoAHigherDome) {

@@ -99,29 +99,40 @@ class FitResult:
         self.X, self.report, self.idx, self.scale = X, report, idx, scale
 
 
-def fit_template(vertices, polygons, forward=None, fixed=None, cues=None):
-    """Register the template on the target. fixed: {fdp: (x, y, z)} the user placed (input
-    coordinates), held; cues: {fdp: (x, y, z)} points found otherwise, easing off like the nose. Returns (FitResult, target sub-mesh (V, polys, idx), frame)."""
+class Head:
+    """The target prepared once for the fits and the rules: the head's skin (the largest part,
+    a body cropped to its head) as a Surface, its face frame and nose tip, and `idx`, its
+    vertices' indices in the input."""
+
+    def __init__(self, vertices, polygons, forward=None):
+        V = np.asarray(vertices, dtype=np.float64)
+        used = np.zeros(len(V), dtype=bool)
+        for p in polygons:
+            used[p] = True
+        keep = head_region(V, polygons) & used & _largest_part(len(V), polygons)
+        Vh, Ph, self.idx = _sub_mesh(V, polygons, keep)
+        if len(Ph) == 0:
+            raise FapmuscleError("the mesh has no polygons in its head region")
+        self.surf = Surface(Vh, Ph)
+        self.frame, tip = frame_of(self.surf, forward)
+        if tip is None:
+            from .points import _nose_tip_in
+
+            tip = _nose_tip_in(self.surf, self.frame["R"])
+        self.tip = np.asarray(tip, dtype=np.float64)
+        self.R = np.asarray(self.frame["R"], dtype=np.float64)
+
+
+def fit_template(head, fixed=None, cues=None):
+    """Register the template on the head (a Head). fixed: {fdp: (x, y, z)} the user placed
+    (input coordinates), held; cues: {fdp: (x, y, z)} points found otherwise, easing off like
+    the nose. Returns a FitResult."""
     from ..core import _core
 
-    V = np.asarray(vertices, dtype=np.float64)
-    keep = head_region(V, polygons)
-    used = np.zeros(len(V), dtype=bool)
-    for p in polygons:
-        used[p] = True
-    Vh, Ph, idx = _sub_mesh(V, polygons, keep & used & _largest_part(len(V), polygons))
-    if len(Ph) == 0:
-        raise FapmuscleError("the mesh has no polygons in its head region")
-    surf = Surface(Vh, Ph)
-    frame, tip = frame_of(surf, forward)
-    if tip is None:
-        from .points import _nose_tip_in
-
-        tip = _nose_tip_in(surf, frame["R"])
     tpl = template()
-    R = np.asarray(frame["R"], dtype=np.float64)
+    R, tip, surf = head.R, head.tip, head.surf
     tip_t = tpl.vertices[tpl.vertex("9.3")]
-    estimate = float(frame["scale"]) / float(np.ptp(tpl.vertices[:, 0]))
+    estimate = float(head.frame["scale"]) / float(np.ptp(tpl.vertices[:, 0]))
     landmarks = [(tpl.vertex("9.3"), tuple(map(float, tip)), NOSE_WEIGHT, False)]
     for fdp, co in (cues or {}).items():
         if tpl.vertex(fdp) >= 0 and fdp not in (fixed or {}):
@@ -143,7 +154,7 @@ def fit_template(vertices, polygons, forward=None, fixed=None, cues=None):
     _, k, start = best
     rep = fit.solve(landmarks, start)
     X = np.asarray(rep.pop("vertices"))
-    return FitResult(X, rep, idx, k * estimate * rep["similarity_scale"]), (surf.V, surf.polys, idx), frame
+    return FitResult(X, rep, head.idx, k * estimate * rep["similarity_scale"])
 
 
 def _template_spacing(tpl):
@@ -169,10 +180,13 @@ def dense_target(V, polys, normals, spacing):
 
 
 def snap(points_xyz, normals, Vt, Nt, size):
-    """Each fitted point onto the nearest target vertex facing its way (sub-mesh indices)."""
+    """Each fitted point onto the nearest target vertex facing its way within _SNAP_RADIUS of
+    the size, else the nearest one (sub-mesh indices)."""
+    from ..core import _core
+
+    nearest, _ = _core.nearest_vertices(Vt, points_xyz)
     out = []
-    near, _ = mesh.nearest(Vt, points_xyz)
-    for q, n, k0 in zip(points_xyz, normals, near):
+    for q, n, k0 in zip(points_xyz, normals, nearest):
         d = np.linalg.norm(Vt - q, axis=1)
         cand = np.flatnonzero((d < _SNAP_RADIUS * size) & (Nt @ n > _SNAP_COS))
         out.append(int(cand[np.argmin(d[cand])]) if len(cand) else int(k0))

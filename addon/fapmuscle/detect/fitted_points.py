@@ -41,17 +41,21 @@ def _base(fdp):
 
 def _quality(X, Vt, width):
     """Per template vertex: 1 where the fitted template lies on the target, 0 far from it."""
-    _, dist = mesh.nearest(Vt, X)
-    return np.clip(1.0 - dist / (_QUALITY_DISTANCE * width), 0.0, 1.0)
+    from ..core import _core
+
+    reach = _QUALITY_DISTANCE * width
+    _, dist = _core.nearest_vertices(Vt, X, reach)
+    return np.clip(1.0 - dist / reach, 0.0, 1.0)
 
 
-def fitted_points(vertices, polygons, forward=None, parts=None, fixed=None, cues=None):
-    """{fdp: {"vertex", "co", "confidence", "object", "part_vertex"?}}, the frame, warnings, the
-    fit's report and the head's skin (vertices, polygons, input indices) it was fitted to.
-    fixed: {fdp: (x, y, z)} points the user placed: kept, the rest follow; cues: points found
-    otherwise that guide the fit."""
+def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
+    """{fdp: {"vertex", "co", "confidence", "object", "part_vertex"?}}, warnings and the fit's
+    report, on the input `vertices` prepared as `head` (fit.Head). fixed: {fdp: (x, y, z)}
+    points the user placed: kept, the rest follow; cues: points found otherwise that guide the
+    fit."""
     V = np.asarray(vertices, dtype=np.float64)
-    res, (Vt, Pt, idx), frame = fit_template(V, polygons, forward, fixed, cues)
+    res = fit_template(head, fixed, cues)
+    Vt, Pt, idx, frame = head.surf.V, head.surf.polys, head.idx, head.frame
     tpl = template()
     width = float(res.scale * np.ptp(tpl.vertices[:, 0]))  # the face's width, target units
     R = np.asarray(frame["R"], dtype=np.float64)
@@ -102,7 +106,7 @@ def fitted_points(vertices, polygons, forward=None, parts=None, fixed=None, cues
     fit = {"residual": float(res.report["residual"]), "relative_residual":
            float(res.report["residual"]) / width, "accepted": float(res.report["accepted"]),
            "iterations": int(res.report["iterations"]), "fixed": sorted(fixed or {})}
-    return out, frame, warnings, fit, (Vt, Pt, idx)
+    return out, warnings, fit
 
 
 def _carried(tpl, res, R, co):

@@ -176,20 +176,13 @@ def adjacency(n, polys):
     return np.cumsum(indptr), b
 
 
-def nearest(points, queries, chunk=2048):
-    """Index of the nearest point for each query (brute force in chunks; fine up to ~1e4 x 1e5)."""
-    P = np.asarray(points, dtype=np.float64)
-    Q = np.asarray(queries, dtype=np.float64)
-    out = np.empty(len(Q), dtype=np.int64)
-    dist = np.empty(len(Q))
-    pp = np.einsum("ij,ij->i", P, P)
-    for s in range(0, len(Q), chunk):
-        q = Q[s : s + chunk]
-        d = pp[None, :] - 2.0 * q @ P.T + np.einsum("ij,ij->i", q, q)[:, None]
-        k = np.argmin(d, axis=1)
-        out[s : s + chunk] = k
-        dist[s : s + chunk] = np.sqrt(np.maximum(d[np.arange(len(q)), k], 0.0))
-    return out, dist
+def nearest(points, queries):
+    """Index of the nearest point for each query, and its distance (the core's grid search)."""
+    from ..core import _core
+
+    index, dist = _core.nearest_vertices(np.asarray(points, dtype=np.float64),
+                                         np.asarray(queries, dtype=np.float64))
+    return index.astype(np.int64), dist
 
 
 def winding_flips(polys):

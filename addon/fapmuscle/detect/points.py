@@ -146,27 +146,29 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
     coordinates, "confidence": 0..1, "object": "skin" or the part it lies on (then also
     "part_vertex")}}, "warnings": [plain-word strings], "fit": {"residual", "relative_residual",
     "accepted", "iterations", "fixed"}}; JSON-ready (lists, not arrays)."""
+    from .fit import Head
     from .fitted_points import fitted_points
 
     if method not in METHODS:
         raise FapmuscleError(f"detection method {method!r}: use one of {', '.join(METHODS)}")
     low_poly = len(polygons) < LOW_POLY
     if method == "rules" or (method == "auto" and not fixed and low_poly):
-        rules = rule_points(vertices, polygons, np.arange(len(vertices)), forward, parts)
+        rules = _rules_alone(vertices, polygons, forward, parts)
         if rules is not None or method == "rules":
             if rules is None:
                 raise FapmuscleError("the rules could not read this face: try the fit")
             for p in rules["points"].values():  # nothing checked them: less sure
                 p["confidence"] = round(p["confidence"] * UNCHECKED_FACTOR, 3)
             return rules
-    points, frame, warnings, fit, head = fitted_points(vertices, polygons, forward, parts, fixed)
-    rules = rule_points(*head, forward, parts)
+    head = Head(vertices, polygons, forward)
+    frame = head.frame
+    points, warnings, fit = fitted_points(vertices, head, parts, fixed)
+    rules = rule_points(head.surf, frame, head.tip, head.idx, parts)
     if rules is not None:
         agreed = {fdp: rules["points"][fdp]["co"]
                   for fdp in _agreeing(points, rules, fit, fixed, CUE_AGREEMENT)}
         if len(agreed) >= MIN_CUES:  # fit again, guided by the points both found
-            points, frame, warnings, fit, head = fitted_points(vertices, polygons, forward, parts,
-                                                               fixed, agreed)
+            points, warnings, fit = fitted_points(vertices, head, parts, fixed, agreed)
     conf = frame_conf(frame)
     for p in points.values():
         if p["confidence"] < 1.0:
@@ -197,14 +199,22 @@ def _agreeing(points, rules, fit, fixed, within):
     return out
 
 
-def rule_points(vertices, polygons, index, forward=None, parts=None):
-    """The rule-based points on the head's skin (vertices, polygons; `index` maps its vertices to
-    the input's): {"points", "warnings"}, or None where the rules lose their way on this face."""
+def _rules_alone(vertices, polygons, forward, parts):
     try:
         surf = Surface(vertices, polygons)
         frame, tip = frame_of(surf, forward)
-        if tip is None:
-            tip = _nose_tip_in(surf, frame["R"])
+    except (ValueError, IndexError, TypeError, KeyError):
+        return None
+    if tip is None:
+        tip = _nose_tip_in(surf, frame["R"])
+    return rule_points(surf, frame, tip, np.arange(len(surf.V)), parts)
+
+
+def rule_points(surf, frame, tip, index, parts=None):
+    """The rule-based points on a prepared skin (surf, its frame and nose tip; `index` maps its
+    vertices to the input's): {"frame", "points", "warnings"}, or None where the rules lose
+    their way on this face."""
+    try:
         view = FaceView(surf, frame, tip)
         pts, warnings, extra = detect_in_view(view, parts)
         symmetrize(view, pts)
