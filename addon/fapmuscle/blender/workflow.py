@@ -14,7 +14,7 @@ from .properties import PIVOT_NAMES
 # A point at confidence 1 was given or placed by the user (properties.py); below
 # LOW_CONFIDENCE detection was unsure and says so.
 PLACED_CONFIDENCE = 1.0
-LOW_CONFIDENCE = 0.4  # measured: no point at or above it is off by more than 5%
+LOW_CONFIDENCE = 0.4  # measured on the test faces: none at or above it is off by 6% or more
 _NOOP = lambda f: None  # noqa: E731  progress callback taking 0..1
 
 

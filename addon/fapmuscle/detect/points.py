@@ -115,6 +115,8 @@ def detect_in_view(view, parts=None):
 # feature where they find it, the fit decides where they are lost. Where they disagree by more,
 # the fit's point is kept and its confidence scaled by DISAGREE_FACTOR (one of the two is wrong).
 CROSS_CHECK = 0.05
+# Within NEAR_CHECK the surer of the two is taken.
+NEAR_CHECK = 0.1
 # A rule point this sure (an opening's own vertex) is taken even where the fit disagrees.
 RULE_TRUST = 0.8
 DISAGREE_FACTOR = 0.6
@@ -176,11 +178,13 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
     if rules is not None:
         warnings = rules["warnings"] + [w for w in warnings if w not in rules["warnings"]]
         agree = _agreeing(points, rules, fit, fixed, CROSS_CHECK)
+        near = _agreeing(points, rules, fit, fixed, NEAR_CHECK)
         for fdp, r in rules["points"].items():
             p = points.get(fdp)
             if p is None or fdp in (fixed or {}) or p["object"] != "skin":
                 continue
-            if fdp in agree or r["confidence"] >= RULE_TRUST:
+            surer = fdp in near and r["confidence"] > p["confidence"]
+            if fdp in agree or surer or r["confidence"] >= RULE_TRUST:
                 points[fdp] = dict(r, confidence=max(r["confidence"], p["confidence"]))
             else:
                 p["confidence"] = round(p["confidence"] * DISAGREE_FACTOR, 3)
