@@ -26,9 +26,10 @@ def bounds(obj):
     return lo, hi
 
 
-def frame_camera(scene, face, lens=85.0, margin=0.95):
-    """A camera in front of the face (which looks along -Y), framing its bounding box."""
-    lo, hi = bounds(face)
+def frame_camera(scene, face, lens=85.0, margin=0.95, box=None):
+    """A camera in front of the face (which looks along -Y), framing its bounding box, or `box`
+    (lo, hi world Vectors: the head of a full body, say)."""
+    lo, hi = box or bounds(face)
     center = (lo + hi) / 2
     height = max(hi.z - lo.z, hi.x - lo.x) * margin
     cam_data = bpy.data.cameras.get("fm_camera") or bpy.data.cameras.new("fm_camera")
