@@ -47,6 +47,7 @@ bench: build
 	$(BUILD)/skin_bench
 	$(BUILD)/bake_bench
 	$(PY) native/bench/frame_vs_numpy.py 10000
+	bin/fapmuscle realism
 
 demo: build
 	bin/fapmuscle demo --out out

@@ -17,6 +17,7 @@ VERBS = {
     "demo": "demo",
     "say": "say",
     "align": "align",
+    "realism": "realism",
 }
 
 

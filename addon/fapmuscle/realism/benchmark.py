@@ -1,0 +1,81 @@
+"""The benchmark's run: rig ICT's head with its true feature points, pose it with the FAP values
+coded from each captured shape, and score it and the thin-plate baseline over the face area."""
+
+import statistics
+
+import numpy as np
+
+from ..errors import FapmuscleError
+from .baseline import back_anchors, thin_plate_warp
+from .capture import FACE_VERTICES, load_capture
+from .coding import coded_faps, fap_values, point_displacements
+
+
+def relative_error(model, capture):
+    """||model - capture|| / ||capture|| over all the given vertices' displacements."""
+    model, capture = np.asarray(model, float), np.asarray(capture, float)
+    if model.shape != capture.shape:
+        raise FapmuscleError(f"displacements of shape {model.shape} and {capture.shape} differ")
+    norm = np.linalg.norm(capture)
+    if not norm > 0:
+        raise FapmuscleError("the captured displacement is zero: no relative error to measure")
+    return float(np.linalg.norm(model - capture) / norm)
+
+
+def rig_points(capture):
+    """FDP id -> skin vertex or (x, y, z): the kit's points kept, the others fitted around them."""
+    from ..detect import detect_feature_points
+
+    given = capture.point_positions(capture.vertices)
+    found = detect_feature_points(capture.vertices, capture.polygons, fixed=given)
+    points = {}
+    for fdp, p in found["points"].items():
+        if len(capture.points.get(fdp, ())) == 1:
+            points[fdp] = capture.points[fdp][0]  # the kit's own vertex
+        elif p["object"] == "skin":
+            points[fdp] = int(p["vertex"]) if p["vertex"] >= 0 else tuple(p["co"])
+    return points
+
+
+def _score_shape(rig, capture, faps, fapu, anchors, displacement):
+    V = capture.vertices
+    captured = displacement[:FACE_VERTICES]
+    values = fap_values(faps, capture.point_positions(displacement), fapu)
+    rig.evaluate(np.zeros(len(values)))  # every shape is solved from the neutral face
+    model = rig.evaluate(values)["skin"][:FACE_VERTICES] - V[:FACE_VERTICES]
+    moved = point_displacements(faps, values, fapu)
+    sources = capture.point_positions(V)
+    warp = thin_plate_warp(np.array([sources[p] for p in moved]), np.array(list(moved.values())),
+                           V[anchors], V[:FACE_VERTICES])
+    return {"model": relative_error(model, captured), "baseline": relative_error(warp, captured),
+            "faps": {int(i + 1): round(float(v), 1) for i, v in enumerate(values) if v}}
+
+
+def run_benchmark(data_dir):
+    """The report: per-shape and median relative errors of the model and the baseline."""
+    from ..core import _core
+    from ..rigging import build_rig
+
+    capture = load_capture(data_dir)
+    points = rig_points(capture)
+    positions = {k: capture.vertices[v] if isinstance(v, int) else v for k, v in points.items()}
+    fapu = dict(_core.fapu_from_points(positions))
+    faps = coded_faps(_core.fap_table(), capture.points)
+    rig = build_rig(capture.vertices, capture.polygons, points)
+    anchors = back_anchors(capture.vertices)
+    shapes = []
+    for name, disp in zip(capture.names, capture.displacements):
+        shapes.append({"name": name, **_score_shape(rig, capture, faps, fapu, anchors, disp)})
+    model = [s["model"] for s in shapes]
+    baseline = [s["baseline"] for s in shapes]
+    return {
+        "data": str(data_dir),
+        "face_vertices": FACE_VERTICES,
+        "feature_points": sorted(capture.points),
+        "coded_faps": [f[0] for f in faps],
+        "anchors": int(len(anchors)),
+        "fapu": fapu,
+        "shapes": shapes,
+        "median": {"model": statistics.median(model), "baseline": statistics.median(baseline)},
+        "model_better": sum(m < b for m, b in zip(model, baseline)),
+    }
