@@ -18,6 +18,7 @@ class Recorder:
     def __init__(self, log):
         self.log = log
         self.alert = self.enabled = self.active = False
+        self.operator_context = "INVOKE_DEFAULT"  # read by the draw of panels others append to
 
     def _sub(self, *a, **k):
         return Recorder(self.log)
