@@ -16,6 +16,7 @@ import numpy as np
 from ...core import _core
 from ...errors import FapmuscleError
 from .. import render_setup, rig_store
+from .render_sizes import ANIM_SAMPLES, ANIM_SIZE, STILL_SAMPLES, STILL_SIZE
 
 # One telling FAP per group 2..10, with the value shown (FAPU units): strong but within what real
 # tracks send (the shared Xface/Greta files reach about 100-150 for brows, cheeks and nose).
@@ -23,10 +24,6 @@ GROUP_SHOTS = [("open_jaw", 500), ("close_t_l_eyelid", 900), ("raise_l_m_eyebrow
                ("lift_l_cheek", 250), ("raise_tongue_tip", 400), ("head_yaw", 20000),
                ("stretch_l_cornerlip_o", 200), ("stretch_l_nose", 200), ("raise_l_ear", 300)]
 FAP_NUMBER = {f["name"]: f["number"] for f in _core.fap_table()}
-# Stills: small tiles, enough samples for the sheet; the animation: 512 px at every frame of the
-# track (its own rate), few samples, both cleaned by render_setup.clean_noise.
-STILL_SIZE, STILL_SAMPLES = 256, 16
-ANIM_SIZE, ANIM_SAMPLES = 512, 4
 
 
 def out(msg):
