@@ -5,7 +5,7 @@ import textwrap
 
 import bpy
 
-from . import bake_source, bake_write, ops_common
+from . import bake_source, bake_write, ops_arkit, ops_common
 from .panels import CATEGORY
 
 REGISTER_ORDER = 80  # below the rig helper's panels in the tab
@@ -29,6 +29,7 @@ class FAPMUSCLE_PT_animation(bpy.types.Panel):
         row = col.row(align=True)
         row.operator("fapmuscle.import_fap", text="Import .fap", icon="IMPORT")
         row.operator("fapmuscle.export_fap", text="Export .fap", icon="EXPORT")
+        ops_arkit.draw_row(col)
         col.separator()
         col.prop(s, "mode", expand=True)
         sub = col.column(align=True)

@@ -17,6 +17,7 @@ VERBS = {
     "demo": "demo",
     "say": "say",
     "align": "align",
+    "arkit-shapes": "arkit_shapes",
     "realism": "realism",
 }
 
