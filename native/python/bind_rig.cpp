@@ -157,7 +157,8 @@ const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
   X(brow_radius)            \
   X(cheek_radius)           \
   X(nose_radius)            \
-  X(ear_radius) X(midline_band) X(paired_band) X(region_fade) X(wide_scale) X(lip_split)
+  X(ear_radius)             \
+  X(midline_band) X(paired_band) X(region_fade) X(wide_scale) X(lip_split) X(paired_reach)
 #define FM_DPA_FIELDS(X) X(jaw_cheek_falloff) X(jaw_neck_falloff) X(eyelid_reach) X(neck_falloff)
 
 py::dict settings_to_dict(const RigSettings& s) {

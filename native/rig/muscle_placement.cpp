@@ -356,10 +356,12 @@ void compute_fap_field(const PlacementInput& in, FapField& f) {
     // A sideways FAP and its mirror (lip corners drawn in, brows squeezed) pull toward each
     // other: spread past the midline, each would push the skin there into the other's pull and
     // squeeze the middle of the face into a ridge (viseme 14 on ICT's head, from the chin up
-    // the nose). Paired, the wide field reaches no farther than the midline.
+    // the nose). Paired, the wide field reaches no farther than the midline (paired_reach).
+    const double reach = in.settings->muscles.paired_reach;
     const double to_midline = std::abs(p0.x() - in.marks->midline_x());
-    const double paired_scale =
-        fap_info(f.fap).axis == 0 ? std::clamp(to_midline / f.radius, 1.0, scale) : scale;
+    const double paired_scale = fap_info(f.fap).axis == 0 && reach > 0
+                                    ? std::clamp(reach * to_midline / f.radius, 1.0, scale)
+                                    : scale;
     // The same fade, not scaled: the wide field reaches farther, but still stays in its regions.
     const bool apart = one_sided && paired_scale < scale;
     muscle_field(in, f, scaled(scale), fade, f.wide,

@@ -55,6 +55,8 @@ void RigSettings::validate() const {
   check(std::isfinite(m.wide_scale), "muscles.wide_scale must be finite");
   check(m.lip_split >= 0 && std::isfinite(m.lip_split),
         "muscles.lip_split must be finite and >= 0");
+  check(m.paired_reach >= 0 && std::isfinite(m.paired_reach),
+        "muscles.paired_reach must be finite and >= 0");
   check(dpa.jaw_cheek_falloff > 0 && dpa.jaw_neck_falloff > 0 && dpa.neck_falloff > 0,
         "dpa falloffs must be > 0");
   check(dpa.eyelid_reach > 1, "dpa.eyelid_reach must be > 1");

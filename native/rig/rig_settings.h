@@ -46,6 +46,10 @@ struct MuscleSettings {
   /// nearer corner on the lip's edge); nearer the corners the mouth line's height decides.
   /// 0: by height alone.
   double lip_split = 0.3;
+  /// A sideways FAP acting with its mirror (lip corners drawn in, brows squeezed): its wide
+  /// field reaches at most this many times its point's distance to the midline, so the two do
+  /// not squeeze the middle of the face into a ridge. 0: no limit.
+  double paired_reach = 1.0;
 };
 
 /// Direct parameterized approach: jaw, eyelids, head.

@@ -35,6 +35,7 @@ def comparison_settings(**overrides):
     # Fields are probed one FAP at a time; with mirrored FAPs active together the core would
     # switch to their paired fields, so those are made the same as the one-sided ones.
     s.muscles.paired_band = s.muscles.midline_band
+    s.muscles.paired_reach = 0.0  # nor does a paired wide field stop at the midline
     s.dpa.eyelid_reach = EYELID_REACH
     for key, value in overrides.items():
         setattr(s, key, value)
