@@ -113,11 +113,13 @@ void similarity_stage(const NonrigidFitData& d, const std::vector<FitLandmark>& 
     std::vector<double> w;
     for (const Match& k : m)
       src.push_back(x.row(k.vertex)), dst.push_back(k.point), w.push_back(k.weight);
-    // Landmarks weigh as much as the whole surface at first: they place it, the surface refines.
+    // Landmarks together weigh as much as the whole surface: they place it, the surface
+    // refines. Each the same here, whatever its weight in the bending stage: one point the
+    // user fixed must not swing the whole template about itself.
     const double lw =
         m.empty() ? 1.0 : static_cast<double>(m.size()) / std::max<size_t>(1, lms.size());
     for (const FitLandmark& l : lms)
-      src.push_back(x.row(l.vertex)), dst.push_back(l.target), w.push_back(lw * l.weight);
+      src.push_back(x.row(l.vertex)), dst.push_back(l.target), w.push_back(lw);
     if (src.size() < 3) break;
     double s;
     Eigen::Matrix3d r;

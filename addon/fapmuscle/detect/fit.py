@@ -18,7 +18,7 @@ from .template import template
 _SCALE_TRIES = (0.55, 0.7, 0.85, 1.0, 1.2, 1.45)
 # Landmark weights: the nose tip and other cues ease off over the fit; a user's point holds.
 NOSE_WEIGHT = 20.0
-FIXED_WEIGHT = 200.0
+FIXED_WEIGHT = 20.0
 CUE_WEIGHT = 10.0
 # A point snaps to the nearest target vertex facing its way within this fraction of the head's
 # size (so an upper-lip point stays on the upper lip where the lips touch).
