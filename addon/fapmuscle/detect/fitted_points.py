@@ -20,6 +20,12 @@ POINT_BASE = {"2.1": 0.75, "2.13": 0.6, "2.14": 0.6, "9.15": 0.9}
 # width), within which the template should lie on the target.
 _QUALITY_RADIUS = 0.06
 _QUALITY_DISTANCE = 0.03
+# Points not read off the skin: carried with the fitted skin (the head centre, the hairline's
+# top), the cornea's apex of a given eyeball, a pupil guessed behind the lids, the tongue's.
+CARRIED_FACTOR = 0.8
+ON_PART = 0.9
+PUPIL_GUESSED = 0.5
+TONGUE_ON_PART = 0.8
 # A given point this close to a vertex (fraction of the width) is that vertex.
 _ON_VERTEX = 1e-5
 _EYEBALLS = {"3.5": "eyeball_l", "3.6": "eyeball_r"}
@@ -75,18 +81,18 @@ def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
     for fdp in ("7.1", "11.5"):
         if fdp in tpl.points:
             out[fdp] = {"vertex": -1, "co": _carried(tpl, res, R, tpl.points[fdp]["co"]).tolist(),
-                        "confidence": round(_base(fdp) * 0.8, 3), "object": "skin"}
+                        "confidence": round(_base(fdp) * CARRIED_FACTOR, 3), "object": "skin"}
     forward_dir = -R[1]
     for fdp, name in _EYEBALLS.items():
         if parts and name in parts:
             pv = np.asarray(parts[name][0] if isinstance(parts[name], (tuple, list)) else parts[name],
                             dtype=np.float64)
             k = int(np.argmax(pv @ forward_dir))  # the cornea's apex looks forward
-            out[fdp] = {"vertex": -1, "co": pv[k].tolist(), "confidence": 0.9,
+            out[fdp] = {"vertex": -1, "co": pv[k].tolist(), "confidence": ON_PART,
                         "object": name, "part_vertex": k}
         else:
             out[fdp] = {"vertex": -1, "co": _carried(tpl, res, R, tpl.points[fdp]["co"]).tolist(),
-                        "confidence": 0.5, "object": "skin"}
+                        "confidence": PUPIL_GUESSED, "object": "skin"}
     if not parts or "eyeball_l" not in parts:
         warnings.append("no eyeball parts given: pupils (3.5, 3.6) are estimated behind the eye "
                         "openings")
@@ -94,7 +100,7 @@ def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
         tv = parts["tongue"][0] if isinstance(parts["tongue"], (tuple, list)) else parts["tongue"]
         view = _PartView(R, out["9.3"]["co"], width)
         for fdp, (qf, k) in tongue.tongue_points(view, tv).items():
-            out[fdp] = {"vertex": -1, "co": view.to_input(qf).tolist(), "confidence": 0.8,
+            out[fdp] = {"vertex": -1, "co": view.to_input(qf).tolist(), "confidence": TONGUE_ON_PART,
                         "object": "tongue", "part_vertex": int(k)}
     for fdp, co in (fixed or {}).items():  # kept where given; on a vertex only if one is there
         co = np.asarray(co, dtype=np.float64)
@@ -104,7 +110,8 @@ def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
         out[fdp] = {"vertex": k if on else -1, "co": (V[k] if on else co).tolist(),
                     "confidence": 1.0, "object": "skin"}
     fit = {"residual": float(res.report["residual"]), "relative_residual":
-           float(res.report["residual"]) / width, "accepted": float(res.report["accepted"]),
+           float(res.report["residual"]) / width, "face_width": width,
+           "accepted": float(res.report["accepted"]),
            "iterations": int(res.report["iterations"]), "fixed": sorted(fixed or {})}
     return out, warnings, fit
 

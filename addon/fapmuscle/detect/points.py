@@ -147,7 +147,7 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
     "points": {fdp: {"vertex": skin vertex or -1 (off the skin), "co": [x, y, z] in the input's
     coordinates, "confidence": 0..1, "object": "skin" or the part it lies on (then also
     "part_vertex")}}, "warnings": [plain-word strings], "fit": {"residual", "relative_residual",
-    "accepted", "iterations", "fixed"}}; JSON-ready (lists, not arrays)."""
+    "face_width", "accepted", "iterations", "fixed"}}; JSON-ready (lists, not arrays)."""
     from .fit import Head
     from .fitted_points import fitted_points
 
@@ -193,11 +193,11 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
 
 def _agreeing(points, rules, fit, fixed, within):
     """The skin points the rules and the fit put within `within` (of the width) of each other."""
-    width = fit["residual"] / fit["relative_residual"] if fit["relative_residual"] else None
+    width = fit["face_width"]
     out = set()
     for fdp, r in rules["points"].items():
         p = points.get(fdp)
-        if width and p is not None and p["object"] == "skin" and fdp not in (fixed or {}):
+        if p is not None and p["object"] == "skin" and fdp not in (fixed or {}):
             if np.linalg.norm(np.asarray(r["co"]) - np.asarray(p["co"])) <= within * width:
                 out.add(fdp)
     return out
