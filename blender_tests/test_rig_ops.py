@@ -86,6 +86,24 @@ def test_set_point_moves_it_onto_a_vertex():
         assert obj.fapmuscle.feature_points["9.3"].vertex == 10
 
 
+def test_refit_keeps_the_placed_point_and_moves_the_others():
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, _, _ = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.detect_points(), "detect_points")
+        assert not bpy.ops.fapmuscle.refit_points.poll()  # nothing placed yet
+        before = rig_store.feature_points_world(obj)
+        corner = obj.fapmuscle.feature_points["8.3"].vertex
+        ring = {v for e in obj.data.edges if corner in e.vertices for v in e.vertices}
+        moved_to = max(ring - {corner})  # a neighbour: the user nudges the lip corner
+        ok(bpy.ops.fapmuscle.set_point(fdp="8.3", vertex=moved_to), "set_point")
+        ok(bpy.ops.fapmuscle.refit_points(), "refit_points")
+        after = rig_store.feature_points_world(obj)
+        p = obj.fapmuscle.feature_points["8.3"]
+        assert p.vertex == moved_to and p.confidence == 1.0
+        assert json.loads(obj.fapmuscle.fit_report)["fixed"] == ["8.3"]
+        assert set(after) == set(before)  # every point still there, the rest fitted again
+
+
 def test_presets_and_region_settings():
     with tempfile.TemporaryDirectory() as tmp:
         obj, _, fp = _sample_with_points(tmp)
