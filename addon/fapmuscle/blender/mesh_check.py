@@ -54,6 +54,10 @@ def check(obj, forward="AUTO"):
     for item in check_mesh(verts, polys, skin=np.sort(np.concatenate(skin)) if skin else None):
         if item["code"] == "orientation" and forward != "AUTO":
             continue  # the user named the axis
+        if item["code"] == "no_mouth_opening" and _lips_apart(obj, verts, polys):
+            out.append(finding("lips_touch", "the lips touch but are apart (they run on into a "
+                               "mouth socket): they can part as they are", "", "info"))
+            continue
         out.append(_as_finding(item))
     frame = None
     if forward != "AUTO":  # check_mesh found the frame by itself; validate the user's axis
@@ -63,6 +67,16 @@ def check(obj, forward="AUTO"):
             out.append(finding("no_face", f"no face found looking along {forward}: {exc}",
                                "set 'Face looks along' to Auto or to another axis", "error"))
     return out, frame
+
+
+def _lips_apart(obj, verts, polys):
+    """With the lip points stored: do the lips touch without being joined (ICT's head)?"""
+    from ..detect.cut import LIP_POINTS, lips_apart
+
+    fps = obj.fapmuscle.feature_points
+    points = {k: {"vertex": fps[k].vertex} for k in LIP_POINTS
+              if fps.get(k) is not None and fps[k].object == "skin" and fps[k].vertex >= 0}
+    return len(points) == len(LIP_POINTS) and lips_apart(verts, polys, points)
 
 
 def _loose_parts(kinds):

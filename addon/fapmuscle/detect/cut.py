@@ -15,6 +15,7 @@ from . import mesh
 # Lips are apart when the upper lip's middle is farther than this fraction of the mouth's width
 # from the lower lip's along the skin.
 APART_FRACTION = 0.5
+LIP_POINTS = ("2.2", "2.3", "2.4", "2.5")
 
 
 def _co(points, fdp):
@@ -114,13 +115,14 @@ def _corners_on_one_loop(polys, left, right):
     return any(left in set(loop) and right in set(loop) for loop in mesh.boundary_loops(polys))
 
 
-def _lips_apart(V, polys, points, left, right):
+def lips_apart(V, polys, points):
     """Lips that touch but are separate surfaces (they run on into a mouth socket, as on
     ICT-FaceKit's head): the way along the skin from the upper lip's middle (2.2) to the lower
-    lip's (2.3) goes round a mouth corner, farther than APART_FRACTION of the mouth's width;
-    joined lips are a lip's thickness apart."""
-    top, bottom = _vertex(points, "2.2"), _vertex(points, "2.3")
-    if top < 0 or bottom < 0 or top == bottom:
+    lip's (2.3) goes round a mouth corner, farther than APART_FRACTION of the mouth's width
+    (2.4 to 2.5); joined lips are a lip's thickness apart. points: fdp -> {"vertex"} or index."""
+    V = np.asarray(V, dtype=np.float64)
+    top, bottom, left, right = (_vertex(points, k) for k in LIP_POINTS)
+    if min(top, bottom, left, right) < 0 or top == bottom:
         return False
     reach = APART_FRACTION * float(np.linalg.norm(V[left] - V[right]))
     indptr, nbr = mesh.adjacency(len(V), polys)
@@ -159,7 +161,7 @@ def cut_mouth(vertices, polygons, points):
         up_ref = _co(points, "8.1")
     if up_ref is None:
         raise FapmuscleError("cut_mouth needs the nose tip 9.3 (or 8.1) to tell the upper lip")
-    if _corners_on_one_loop(polys, left, right) or _lips_apart(V, polys, points, left, right):
+    if _corners_on_one_loop(polys, left, right) or lips_apart(V, polys, points):
         return V.copy(), [list(p) for p in polys], {"line": [], "copies": {},
                                                      "lower_polygons": [], "already_open": True}
     scale = float(np.ptp(V, axis=0).max())
