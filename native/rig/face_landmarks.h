@@ -49,9 +49,6 @@ class FaceLandmarks {
   /// Near its corners the lips join, so a split along the mouth line must blur there: the blur's
   /// half-width at x, growing from 0 at 0.15 MW0 inside the nearer corner by the distance past it.
   double corner_blur(double x) const;
-  /// +1 above the mouth line (upper lip side), -1 below.
-  int mouth_side(const Vec3& p) const { return p.z() > mouth_z(p.x()) ? 1 : -1; }
-
   /// Feature points of the upper (+1) or lower (-1) lip, or 0 for corners / other points.
   static int lip_side(const std::string& fdp);
 

@@ -89,7 +89,6 @@ class FaceRig {
   /// of its range (at most the range end), infinity if it never does (it moves no skin, that
   /// side has no range, or saturation is off); found on first use (the FAP alone, bisection).
   double fold_limit(int fap, bool positive);
-  const FaceLandmarks& landmarks() const { return marks_; }
   const Eigen::VectorXi& regions() const { return region_; }
 
   /// All muscle vectors, FAP by FAP.

@@ -125,12 +125,6 @@ const std::vector<FapAmount>& viseme_composition(int viseme) {
   return visemes()[viseme];
 }
 
-const std::vector<FapAmount>& expression_composition(int expression) {
-  if (expression < 0 || expression >= kNumExpressions)
-    throw std::out_of_range("expression " + std::to_string(expression) + " is not in 0..6");
-  return expressions()[expression];
-}
-
 void add_high_level(const double* viseme, const double* expression, double* faps) {
   if (viseme) {
     const int s1 = select(viseme[0], kNumVisemes, "viseme_select1");

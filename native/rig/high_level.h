@@ -16,8 +16,6 @@ using FapAmount = std::pair<int, double>;
 
 /// Low-level composition of viseme 0..14 (0 = none: empty).
 const std::vector<FapAmount>& viseme_composition(int viseme);
-/// Low-level composition of expression 0..6 (0 = neutral: empty) at intensity 63.
-const std::vector<FapAmount>& expression_composition(int expression);
 
 /// Adds the high-level FAPs of one frame to the 68 low-level values (index i = FAP i+1).
 /// viseme: select1, select2, blend in 0..63 — weights blend/63 for select1 and 1 - blend/63 for

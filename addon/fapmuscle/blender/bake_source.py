@@ -6,7 +6,6 @@ import zlib
 
 import numpy as np
 
-from ..core import _core
 from ..errors import FapmuscleError
 from . import bake_fcurves
 from .properties import LOW_LEVEL_FAPS
@@ -96,10 +95,3 @@ def sample_faps(obj, frames):
         expression[:, j], used = _field(curves, props, name, frames)
         mask[:, 1] |= used
     return dict(values=values, mask=mask, viseme=viseme, expression=expression)
-
-
-def track_from_curves(obj, frames, fps, name=None):
-    """A _core.FapTrack of the keyed FAP values at `frames`, played at `fps`."""
-    s = sample_faps(obj, frames)
-    return _core.FapTrack(float(fps), s["values"], mask=s["mask"], viseme=s["viseme"],
-                          expression=s["expression"], name=name or obj.name)

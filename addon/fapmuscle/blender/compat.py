@@ -33,12 +33,6 @@ def import_obj(filepath, **kwargs):
     return bpy.ops.import_scene.obj(filepath=filepath, **kwargs)
 
 
-def export_obj(filepath, **kwargs):
-    if hasattr(bpy.ops.wm, "obj_export"):
-        return bpy.ops.wm.obj_export(filepath=filepath, **kwargs)
-    return bpy.ops.export_scene.obj(filepath=filepath, **kwargs)
-
-
 def import_ply(filepath):
     if VERSION >= (4, 0, 0) and hasattr(bpy.ops.wm, "ply_import"):
         return bpy.ops.wm.ply_import(filepath=filepath)

@@ -5,8 +5,6 @@ import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import numpy as np
-
 from ..errors import FapmuscleError
 from ..io.fp_files import read_points
 from . import rig_store, workflow
@@ -70,10 +68,3 @@ def fdp_xml(obj):
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8" standalone="no" ?>\n' + \
         ET.tostring(root, encoding="unicode") + "\n"
-
-
-def nearest_vertex(obj, world_co):
-    """Index of the neutral vertex nearest to a world position."""
-    local = rig_store.transform([world_co], np.linalg.inv(np.array(obj.matrix_world)))[0]
-    d = np.linalg.norm(rig_store.neutral_positions(obj) - local, axis=1)
-    return int(np.argmin(d))

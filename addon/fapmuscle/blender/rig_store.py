@@ -249,12 +249,6 @@ def store_settings(obj, settings):
                 setattr(r, k, vals[k])
 
 
-def pivots_face(obj):
-    """{pivot name: (x, y, z) face axes} of the pivot empties."""
-    return {n: tuple(world_to_face(obj, [tuple(e.matrix_world.translation)])[0])
-            for n, e in rig_pivots(obj).items()}
-
-
 def build_inputs(obj):
     """(FaceRig's arguments, the face's parts.layout.Layout) from the stored rig and the neutral
     meshes: the skin pieces (cropped to the head) are the core's skin."""
