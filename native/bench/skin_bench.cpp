@@ -69,12 +69,10 @@ void BM_SkinBuild(benchmark::State& state) {
   state.counters["factor_nnz"] = static_cast<double>(nnz);
 }
 
-// One animation frame: the targets move a little from the previous frame (warm start). Third
-// argument: SkinSettings::anderson_window.
+// One animation frame: the targets move a little from the previous frame (warm start).
 void BM_SkinSolveFrame(benchmark::State& state) {
   Problem p = make_problem(static_cast<int>(state.range(0)), 0.5);
-  SkinSettings settings = settings_for(state.range(1) / 100.0);
-  settings.anderson_window = static_cast<int>(state.range(2));
+  const SkinSettings settings = settings_for(state.range(1) / 100.0);
   const SkinSolver solver(p.mesh, p.region, p.weight, p.pinned, p.threads, settings);
   SkinSolver::Workspace ws;
   MatX3 x = p.mesh.rest;
@@ -132,12 +130,10 @@ BENCHMARK(BM_SkinBuild)
     ->Args({316, 5})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SkinSolveFrame)
-    ->Args({100, 0, 0})
-    ->Args({100, 0, 2})
-    ->Args({100, 5, 0})
-    ->Args({316, 0, 0})
-    ->Args({316, 0, 2})
-    ->Args({316, 5, 0})
+    ->Args({100, 0})
+    ->Args({100, 5})
+    ->Args({316, 0})
+    ->Args({316, 5})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SkinSolvePose)->Args({100, 0})->Args({316, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SkinIteration)->Args({100, 0})->Args({316, 0})->Unit(benchmark::kMillisecond);

@@ -5,9 +5,7 @@
 // global step, minimise sum w/2 |A p - q|^2 + data terms over the solved vertices, a linear system
 // whose matrix K = sum w A^T A + M does not depend on p: it is factored once in the constructor.
 // Every iteration cannot increase the energy, and warm-starting from the previous frame means few
-// iterations are needed when the face moves a little between frames. Optionally, Anderson
-// acceleration (skin_anderson.h) extrapolates the iterates; a proposal that does not lower the
-// energy is replaced by the plain step, so the energy still never rises.
+// iterations are needed when the face moves a little between frames.
 #include "rig/skin_solver.h"
 
 #include <Eigen/SparseCore>
@@ -101,8 +99,6 @@ void check_inputs(const SkinMesh& mesh, const Eigen::VectorXi& region,
   if (settings.max_iterations < 1) fail("skin settings: max_iterations must be >= 1");
   if (!(settings.tolerance >= 0)) fail("skin settings: tolerance must be >= 0");
   if (!(settings.free_radius >= 0)) fail("skin settings: free_radius must be >= 0");
-  if (settings.anderson_window < 0 || settings.anderson_window > skin::Anderson::kMaxWindow)
-    fail("skin settings: anderson_window must be 0.." + std::to_string(skin::Anderson::kMaxWindow));
 }
 
 int find_root(std::vector<int>& parent, int v) {
@@ -139,7 +135,6 @@ struct SkinSolver::Impl {
   std::vector<double> free_mass;           // m_i in system order
   int max_iterations = 10;
   double tolerance = 1e-4;
-  int anderson_window = 0;
   mutable std::mutex workspace_mutex;  // guards workspace, the solver's own scratch
   mutable Workspace workspace;
 
@@ -165,7 +160,6 @@ void SkinSolver::Impl::build(const SkinMesh& mesh, const Eigen::VectorXi& region
   n = static_cast<int>(mesh.rest.rows());
   max_iterations = settings.max_iterations;
   tolerance = settings.tolerance;
-  anderson_window = settings.anderson_window;
   if (n > 0) {
     diagonal = (mesh.rest.colwise().maxCoeff() - mesh.rest.colwise().minCoeff()).norm();
     if (!(diagonal > 0)) diagonal = 1.0;
@@ -526,7 +520,6 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   ws.t.resize(3 * nf);
   ws.scratch.resize(3 * nf);
   ws.y.resize(3 * nc);
-  ws.g.resize(3 * nf);
   double* y = ws.y.data();
   for (int c = 0; c < nc; ++c) {
     const int v = m.compact_vertex[c];
@@ -545,46 +538,26 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   }
 
   double* rhs = ws.rhs.data();
-  double* g = ws.g.data();
   const double limit2 = std::pow(m.tolerance * m.diagonal, 2);
-  if (m.anderson_window > 0) ws.anderson.reset(3 * nf, m.anderson_window);
-  // accelerated: y is Anderson's proposal, kept only if it lowers the energy below that of the
-  // last accepted point (the plain step G(y) never raises it); otherwise y falls back to G(y).
-  bool last = false, accelerated = false;
-  double accepted = 0;
+  bool last = false;
   for (;;) {
     double jacobi2 = 0;
-    const double energy =
+    report.energy =
         last ? m.local_step<false>(y, ws, &jacobi2) : m.local_step<true>(y, ws, &jacobi2);
-    if (accelerated && !(energy < accepted)) {
-      std::copy(g, g + 3 * nf, y);
-      accelerated = false;
-      continue;
-    }
-    accepted = report.energy = energy;
     // Converged already? The Jacobi step implied by the gradient is a cheap stand-in for the step
     // a global solve would take (it saves the confirming solve).
     if (last || jacobi2 <= limit2 || report.iterations >= m.max_iterations) break;
 
-    // Global step: g = G(y).
+    // Global step: y = G(y).
     m.factor.solve_in_place(rhs, ws.scratch.data());
     double step2 = 0;
     for (int i = 0; i < 3 * nf; i += 3) {
       const double d0 = rhs[i] - y[i], d1 = rhs[i + 1] - y[i + 1], d2 = rhs[i + 2] - y[i + 2];
       step2 = std::max(step2, d0 * d0 + d1 * d1 + d2 * d2);
     }
-    std::copy(rhs, rhs + 3 * nf, g);
+    std::copy(rhs, rhs + 3 * nf, y);
     ++report.iterations;
-    if (step2 <= limit2) {  // one more local step, for the final energy
-      std::copy(g, g + 3 * nf, y);
-      last = true;
-      accelerated = false;
-    } else {
-      if (m.anderson_window > 0)
-        accelerated = ws.anderson.step(y, g, y);
-      else
-        std::copy(g, g + 3 * nf, y);
-    }
+    if (step2 <= limit2) last = true;  // one more local step, for the final energy
   }
   for (int fi = 0; fi < nf; ++fi)
     x.row(m.free_vertices[fi]) << y[3 * fi], y[3 * fi + 1], y[3 * fi + 2];

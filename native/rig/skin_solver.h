@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "rig/regions.h"
-#include "rig/skin_anderson.h"
 
 namespace fapmuscle {
 
@@ -34,11 +33,6 @@ struct SkinSettings {
   /// diagonal) of a vertex with weight > 0 are solved; the others are held at their target, like
   /// pinned ones (so pass a target for every vertex, e.g. rest + jaw/head motion).
   double free_radius = 0.0;
-  /// > 0: Anderson acceleration of the local/global iteration with this many secant pairs (at
-  /// most skin::Anderson::kMaxWindow; 2 works well): fewer global solves to the same tolerance. A
-  /// solve cut short by max_iterations then ends nearer the minimum than the plain iteration, so
-  /// not where a plain reference implementation would. 0: the plain iteration.
-  int anderson_window = 0;
 };
 
 /// The skin of a face: neutral positions and polygons (quads kept as quads).
@@ -85,8 +79,7 @@ class SkinSolver {
   /// Scratch buffers for solve(): keep one per thread to make repeated solves allocation-free.
   /// (The overload without one reuses the solver's own while no other thread holds it.)
   struct Workspace {
-    std::vector<double> rhs, grad, base, t, scratch, y, g;
-    skin::Anderson anderson;
+    std::vector<double> rhs, grad, base, t, scratch, y;
   };
   SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x,
                     Workspace& workspace) const;

@@ -152,24 +152,6 @@ TEST(SkinSolver, WarmStartNeedsFewerIterations) {
   EXPECT_LT((warm - fresh).cwiseAbs().maxCoeff(), 1e-3);
 }
 
-TEST(SkinSolver, AndersonReachesTheSameMinimumInFewerSolves) {
-  Rig s = sphere_setup();
-  s.settings.max_iterations = 2000;
-  s.settings.tolerance = 1e-7;
-  const MatX3 target = perturbed(s.mesh.rest, 0.3, 11);
-  const SkinSolver plain = s.make();
-  s.settings.anderson_window = 2;
-  const SkinSolver accelerated = s.make();
-  MatX3 xp = s.mesh.rest, xa = s.mesh.rest;
-  const SolveReport rp = plain.solve(target, xp);
-  const SolveReport ra = accelerated.solve(target, xa);
-  EXPECT_LT(rp.iterations, 2000);
-  EXPECT_LT(ra.iterations, rp.iterations * 3 / 4);
-  EXPECT_NEAR(ra.energy, rp.energy, 1e-6 * rp.energy);
-  EXPECT_NEAR(ra.energy, accelerated.energy(target, xa), 1e-12 * (1 + ra.energy));
-  EXPECT_LT((xa - xp).cwiseAbs().maxCoeff(), 1e-4);
-}
-
 TEST(SkinSolver, DataTermIsScaleFree) {
   // The same shape at two scales, driven the same way, deforms the same way (scaled).
   Rig a = sphere_setup(), b = sphere_setup();
@@ -320,9 +302,6 @@ TEST(SkinSolver, RejectsBadInputNamingTheElement) {
   bad = s;
   bad.weight.resize(n - 1);
   throws_with(bad, "weights for");
-  bad = s;
-  bad.settings.anderson_window = -1;
-  throws_with(bad, "anderson_window");
 
   const SkinSolver solver = s.make();
   MatX3 small(3, 3), x = s.mesh.rest;
