@@ -1,18 +1,53 @@
 #include "rig/skin_factor.h"
 
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace fapmuscle::skin {
 
 namespace {
 
-// Eigen's LDL^T, with the factor's column counts (known after analyzePattern) exposed.
 template <typename Ordering>
-struct Ldlt : Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Ordering> {
-  long factor_nonzeros() const { return this->m_nonZerosPerCol.template cast<long>().sum(); }
-};
+using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Ordering>;
+
+// Nonzeros below the diagonal of the LDL^T factor of k's lower triangle with its rows and columns
+// renumbered by perm (row i goes to perm[i]; empty: as given), from the elimination tree: the
+// symbolic count Eigen's analyzePattern makes, without factoring.
+template <typename Perm>
+long symbolic_nonzeros(const Eigen::SparseMatrix<double>& k, const Perm& perm) {
+  const int n = static_cast<int>(k.rows());
+  auto at = [&](int i) { return perm.size() == n ? static_cast<int>(perm[i]) : i; };
+  // The permuted upper triangle, column by column: for column j, the rows i < j.
+  std::vector<int> start(n + 1, 0), upper;
+  for (int c = 0; c < k.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(k, c); it; ++it)
+      if (it.row() > c) ++start[std::max(at(it.row()), at(c)) + 1];
+  for (int j = 0; j < n; ++j) start[j + 1] += start[j];
+  upper.resize(start[n]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int c = 0; c < k.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(k, c); it; ++it)
+      if (it.row() > c) {
+        const int a = at(it.row()), b = at(c);
+        upper[fill[std::max(a, b)]++] = std::min(a, b);
+      }
+  // Row j of L: the etree paths from each i up to j.
+  std::vector<int> parent(n, -1), flag(n, -1);
+  long count = 0;
+  for (int j = 0; j < n; ++j) {
+    flag[j] = j;
+    for (int p = start[j]; p < start[j + 1]; ++p)
+      for (int i = upper[p]; flag[i] != j; i = parent[i]) {
+        if (parent[i] == -1) parent[i] = j;
+        ++count;
+        flag[i] = j;
+      }
+  }
+  return count;
+}
 
 }  // namespace
 
@@ -22,7 +57,10 @@ Ldlt3::Ldlt3(const Eigen::SparseMatrix<double>& k, Order order) {
   if (order != Order::kAsGiven) amd.analyzePattern(k);
   if (order != Order::kAmd) given.analyzePattern(k);
   if (order == Order::kSparser)
-    order = amd.factor_nonzeros() < given.factor_nonzeros() ? Order::kAmd : Order::kAsGiven;
+    order = symbolic_nonzeros(k, amd.permutationP().indices()) <
+                    symbolic_nonzeros(k, given.permutationP().indices())
+                ? Order::kAmd
+                : Order::kAsGiven;
   if (order == Order::kAmd) {
     amd.factorize(k);
     init(amd);
