@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "fap_names.h"
+
 namespace fapmuscle {
 namespace {
 
@@ -89,6 +91,26 @@ constexpr std::array<FapInfo, kNumFaps> kTable{{
     {67, "pull_l_ear", F::ENS, true, "10.1", K::Translation, X, +1, "left", 10, 68, 0, -900, 900},
     {68, "pull_r_ear", F::ENS, true, "10.2", K::Translation, X, -1, "right", 10, 67, 0, -900, 900},
 }};
+
+constexpr bool same_text(const char* a, const char* b) {
+  while (*a && *a == *b) ++a, ++b;
+  return *a == *b;
+}
+
+// The names of fap_names.h are the table's, row by row.
+constexpr bool names_match_table() {
+#define FAPMUSCLE_FAP_ROW(camel, name) {k##camel, #name},
+  constexpr struct {
+    Fap fap;
+    const char* name;
+  } kNamed[] = {FAPMUSCLE_FAPS(FAPMUSCLE_FAP_ROW)};
+#undef FAPMUSCLE_FAP_ROW
+  for (const auto& n : kNamed)
+    if (kTable[n.fap - 1].number != n.fap || !same_text(kTable[n.fap - 1].name, n.name))
+      return false;
+  return sizeof(kNamed) / sizeof(kNamed[0]) == kNumFaps;
+}
+static_assert(names_match_table(), "fap_names.h: a name does not match the table");
 
 constexpr const char* kVisemes[kNumVisemes] = {
     "none", "p_b_m", "f_v", "th_dh", "t_d", "k_g", "ch_jh_sh_zh", "s_z",

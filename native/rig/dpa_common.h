@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "fap/fap_names.h"
 #include "rig/skin_solver.h"
 
 namespace fapmuscle {

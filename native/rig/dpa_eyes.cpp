@@ -96,7 +96,7 @@ EyeDpa::EyeDpa(int side, const MatX3& rest, const MeshTopology& topology,
   }
 }
 
-void EyeDpa::apply_lid(const WeightedSet& lid, int fp, double close, int fap, const MatX3& rest,
+void EyeDpa::apply_lid(const WeightedSet& lid, int fp, double close, Fap fap, const MatX3& rest,
                        MatX3& out) const {
   if (close == 0.0) return;
   const FapInfo& info = fap_info(fap);
@@ -113,16 +113,16 @@ void EyeDpa::apply_lid(const WeightedSet& lid, int fp, double close, int fap, co
 void EyeDpa::apply_lids(double close_top, double close_bottom, const MatX3& rest,
                         MatX3& out) const {
   if (!lids_ok()) return;
-  const bool left = side_ > 0;
-  apply_lid(upper_, top_fp_, close_top, left ? 19 : 20, rest, out);
-  apply_lid(lower_, bottom_fp_, close_bottom, left ? 21 : 22, rest, out);
+  const int s = side_ > 0 ? 0 : 1;
+  apply_lid(upper_, top_fp_, close_top, sided(kCloseTLEyelid, s), rest, out);
+  apply_lid(lower_, bottom_fp_, close_bottom, sided(kCloseBLEyelid, s), rest, out);
 }
 
 RigidMotion EyeDpa::ball_motion(double yaw, double pitch, double thrust) const {
-  const bool left = side_ > 0;
-  const FapInfo& y = fap_info(left ? 23 : 24);
-  const FapInfo& p = fap_info(left ? 25 : 26);
-  const FapInfo& t = fap_info(left ? 27 : 28);
+  const int s = side_ > 0 ? 0 : 1;
+  const FapInfo& y = fap_info(sided(kYawLEyeball, s));
+  const FapInfo& p = fap_info(sided(kPitchLEyeball, s));
+  const FapInfo& t = fap_info(sided(kThrustLEyeball, s));
   RigidMotion m;
   m.pivot = centre_;
   m.R = axis_rotation(y.axis, y.sign * yaw * kAngleUnit) *

@@ -57,7 +57,7 @@ class EyeDpa {
   RigidMotion ball_motion(double yaw, double pitch, double thrust) const;
 
  private:
-  void apply_lid(const WeightedSet& lid, int fp, double close, int fap, const MatX3& rest,
+  void apply_lid(const WeightedSet& lid, int fp, double close, Fap fap, const MatX3& rest,
                  MatX3& out) const;
   int side_ = 1;
   std::string lid_problem_;

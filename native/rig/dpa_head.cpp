@@ -37,9 +37,9 @@ HeadDpa::HeadDpa(const MatX3& rest, const FaceLandmarks& marks, const DpaSetting
 }
 
 Mat3 HeadDpa::rotation(double pitch, double yaw, double roll) const {
-  const FapInfo& p = fap_info(48);
-  const FapInfo& y = fap_info(49);
-  const FapInfo& r = fap_info(50);
+  const FapInfo& p = fap_info(kHeadPitch);
+  const FapInfo& y = fap_info(kHeadYaw);
+  const FapInfo& r = fap_info(kHeadRoll);
   return axis_rotation(y.axis, y.sign * yaw * kAngleUnit) *
          axis_rotation(p.axis, p.sign * pitch * kAngleUnit) *
          axis_rotation(r.axis, r.sign * roll * kAngleUnit);

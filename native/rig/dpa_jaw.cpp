@@ -83,8 +83,8 @@ RigidMotion JawDpa::motion(double open, double thrust, double shift) const {
   m.R = axis_rotation(0, a);
   const Vec3 moved = m.apply(chin_);
   m.t = Vec3(0, chin_.y() - moved.y(), chin_.z() - drop - moved.z());  // condyle glide
-  const FapInfo& th = fap_info(14);
-  const FapInfo& sh = fap_info(15);
+  const FapInfo& th = fap_info(kThrustJaw);
+  const FapInfo& sh = fap_info(kShiftJaw);
   m.t[th.axis] += th.sign * thrust * marks_->unit(Fapu::MNS);
   m.t[sh.axis] += sh.sign * shift * marks_->unit(Fapu::MW);
   return m;

@@ -57,13 +57,13 @@ TongueDpa::TongueDpa(const MatX3& verts, const FaceLandmarks& marks) {
 void TongueDpa::apply(const double* faps, const MatX3& rest, MatX3& out) const {
   if (tip_ < 0) return;
   Vec3 tip_move = Vec3::Zero();
-  for (int fap : {43, 44, 45}) {
+  for (Fap fap : {kShiftTongueTip, kRaiseTongueTip, kThrustTongueTip}) {
     const FapInfo& f = fap_info(fap);
-    tip_move[f.axis] += f.sign * faps[fap - 1] * (f.unit == Fapu::MW ? mw_ : mns_);
+    tip_move[f.axis] += f.sign * fap_value(faps, fap) * (f.unit == Fapu::MW ? mw_ : mns_);
   }
-  const FapInfo& raise = fap_info(46);
-  const double lift = raise.sign * faps[45] * mns_;
-  const double roll = faps[46] * kAngleUnit;
+  const FapInfo& raise = fap_info(kRaiseTongue);
+  const double lift = raise.sign * fap_value(faps, kRaiseTongue) * mns_;
+  const double roll = fap_value(faps, kTongueRoll) * kAngleUnit;
   if (tip_move.isZero(0) && lift == 0 && roll == 0) return;
   for (int i = 0; i < rest.rows(); ++i) {
     Vec3 p = out.row(i).transpose();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fap/fap_names.h"
 #include "rig/high_level.h"
 #include "rig/orient_polygons.h"
 #include "rig/region_labels.h"
@@ -22,6 +23,24 @@ constexpr double kFreeReach = 2.0;
 // A FAP whose limit without folds is under fold_locality eases down to it over this fraction of
 // its range past fold_locality.
 constexpr double kSaturationRamp = 0.1;
+
+// The DPA's FAPs that move skin: the jaw's and the eyelids'.
+constexpr Fap kJawFaps[] = {kOpenJaw, kThrustJaw, kShiftJaw};
+constexpr Fap kLidFaps[] = {kCloseTLEyelid, kCloseTREyelid, kCloseBLEyelid, kCloseBREyelid};
+
+template <size_t N>
+bool any_set(const double* f, const Fap (&faps)[N]) {
+  return std::any_of(faps, faps + N, [&](Fap fap) { return fap_value(f, fap) != 0; });
+}
+
+template <size_t N>
+bool is_one_of(int fap, const Fap (&faps)[N]) {
+  return std::find(faps, faps + N, fap) != faps + N;
+}
+
+RigidMotion jaw_motion(const JawDpa& jaw, const double* f) {
+  return jaw.motion(fap_value(f, kOpenJaw), fap_value(f, kThrustJaw), fap_value(f, kShiftJaw));
+}
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("FaceRig: " + what); }
 
@@ -154,7 +173,7 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
   // Muscles.
   lips_ = LipSplit(*topology_, rest_, marks_, settings_.muscles.lip_split);
   PlacementInput in{topology_.get(), &rest_, &normals_, &region_, &marks_, &settings_, &lips_};
-  for (int fap = 3; fap <= kNumFaps; ++fap) {
+  for (int fap = kFirstLowLevel; fap <= kNumFaps; ++fap) {
     if (!is_muscle_fap(fap)) continue;
     try {
       fields_.push_back(place_fap_muscles(in, fap));
@@ -180,30 +199,35 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
     if (!unsupported_.count(fap))
       unsupported_[fap] = "FAP " + std::to_string(fap) + " (" + fap_info(fap).name + "): " + why;
   };
-  for (int fap : {3, 14, 15})
+  for (Fap fap : kJawFaps)
     if (!jaw_.ok()) unsupported(fap, jaw_.problem());
-  if (!(marks_.unit(Fapu::MW) > 0)) unsupported(15, marks_.unit_problem(Fapu::MW));
+  if (!(marks_.unit(Fapu::MW) > 0)) unsupported(kShiftJaw, marks_.unit_problem(Fapu::MW));
   for (int s = 0; s < 2; ++s) {
     const char* part = s == 0 ? "eyeball_l" : "eyeball_r";
     if (!eye_[s].lids_ok()) {
-      unsupported(19 + s, eye_[s].lid_problem());
-      unsupported(21 + s, eye_[s].lid_problem());
+      unsupported(sided(kCloseTLEyelid, s), eye_[s].lid_problem());
+      unsupported(sided(kCloseBLEyelid, s), eye_[s].lid_problem());
     }
     if (ball_part_[s] < 0) {
-      for (int fap : {23, 25, 27, 29}) unsupported(fap + s, std::string("no ") + part + " part");
+      for (Fap fap : {kYawLEyeball, kPitchLEyeball, kThrustLEyeball, kDilateLPupil})
+        unsupported(sided(fap, s), std::string("no ") + part + " part");
     } else {
-      if (!(marks_.unit(Fapu::ES) > 0)) unsupported(27 + s, marks_.unit_problem(Fapu::ES));
+      if (!(marks_.unit(Fapu::ES) > 0))
+        unsupported(sided(kThrustLEyeball, s), marks_.unit_problem(Fapu::ES));
       if (!ball_[s].has_iris)
-        unsupported(29 + s, std::string("no iris/pupil found on the ") + part + " part");
-      if (!(marks_.unit(Fapu::IRISD) > 0)) unsupported(29 + s, marks_.unit_problem(Fapu::IRISD));
+        unsupported(sided(kDilateLPupil, s),
+                    std::string("no iris/pupil found on the ") + part + " part");
+      if (!(marks_.unit(Fapu::IRISD) > 0))
+        unsupported(sided(kDilateLPupil, s), marks_.unit_problem(Fapu::IRISD));
     }
   }
-  for (int fap = 43; fap <= 47; ++fap) {
+  for (int fap = kShiftTongueTip; fap <= kTongueRoll; ++fap) {
     if (tongue < 0) unsupported(fap, "no tongue part");
     const Fapu u = fap_info(fap).unit;
     if (u != Fapu::AU && !(marks_.unit(u) > 0)) unsupported(fap, marks_.unit_problem(u));
   }
-  for (int fap = 3; fap <= kNumFaps; ++fap) active_[fap - 1] = !unsupported_.count(fap);
+  for (int fap = kFirstLowLevel; fap <= kNumFaps; ++fap)
+    active_[fap - 1] = !unsupported_.count(fap);
 
   // Pinned: every feature point on the skin (FAP points land exactly; the others anchor).
   for (const auto& [id, p] : marks_.points())
@@ -274,7 +298,7 @@ void FaceRig::build_solver() {
 }
 
 void FaceRig::check_faps(const double* faps) const {
-  for (int i = 2; i < kNumFaps; ++i)
+  for (int i = kFirstLowLevel - 1; i < kNumFaps; ++i)
     if (!std::isfinite(faps[i]))
       throw std::invalid_argument("FAP " + std::to_string(i + 1) + " (" + fap_info(i + 1).name +
                                   ") value is not finite");
@@ -290,7 +314,7 @@ void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
   check_faps(faps_in);
   double f[kNumFaps];
   std::copy(faps_in, faps_in + kNumFaps, f);
-  f[0] = f[1] = 0.0;
+  fap_value(f, kViseme) = fap_value(f, kExpression) = 0.0;
   add_high_level(viseme, expression, f);
   bool any = false;
   for (int i = 0; i < kNumFaps; ++i) {
@@ -316,10 +340,11 @@ void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
   // it folds does not depend on the frames before it.
   pose_skin(f, unlocked, unlocked);
   fold_report_.saturation = saturation;
-  const Mat3 head = head_.rotation(f[47], f[48], f[49]);
+  const Mat3 head =
+      head_.rotation(fap_value(f, kHeadPitch), fap_value(f, kHeadYaw), fap_value(f, kHeadRoll));
   head_.apply_skin(head, skin_out_);
 
-  const RigidMotion jaw = jaw_.motion(f[2], f[13], f[14]);
+  const RigidMotion jaw = jaw_motion(jaw_, f);
   for (size_t i = 0; i < parts_.size(); ++i) {
     MatX3& out = part_out_[i];
     const RigPart& part = parts_[i];
@@ -327,11 +352,13 @@ void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
     const std::string& name = part.name;
     if (name == "eyeball_l" || name == "eyeball_r") {
       const int s = name == "eyeball_l" ? 0 : 1;
-      const double dilate = f[28 + s];
+      const double dilate = fap_value(f, sided(kDilateLPupil, s));
       if (dilate != 0.0)
         dilate_pupil(ball_[s], ball_[s].pupil_radius + 0.5 * dilate * marks_.unit(Fapu::IRISD),
                      part.rest, out);
-      const RigidMotion m = eye_[s].ball_motion(f[22 + s], f[24 + s], f[26 + s]);
+      const RigidMotion m = eye_[s].ball_motion(fap_value(f, sided(kYawLEyeball, s)),
+                                                fap_value(f, sided(kPitchLEyeball, s)),
+                                                fap_value(f, sided(kThrustLEyeball, s)));
       if (!m.identity())
         for (int r = 0; r < out.rows(); ++r)
           out.row(r) = m.apply(out.row(r).transpose()).transpose();
@@ -347,10 +374,11 @@ void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
 
 void FaceRig::pose_skin(const double* f, bool unlocked, bool cold) {
   base_ = rest_;
-  const RigidMotion jaw = jaw_.motion(f[2], f[13], f[14]);
+  const RigidMotion jaw = jaw_motion(jaw_, f);
   jaw_.apply(rest_, jaw, base_);
-  eye_[0].apply_lids(f[18], f[20], rest_, base_);
-  eye_[1].apply_lids(f[19], f[21], rest_, base_);
+  for (int s = 0; s < 2; ++s)
+    eye_[s].apply_lids(fap_value(f, sided(kCloseTLEyelid, s)),
+                       fap_value(f, sided(kCloseBLEyelid, s)), rest_, base_);
 
   target_ = base_;
   double* t = target_.data();
@@ -377,8 +405,7 @@ void FaceRig::pose_skin(const double* f, bool unlocked, bool cold) {
     accumulate(fields_[k].wide_paired, wide * pair, t);
   }
 
-  bool skin_moves = jaw_.ok() && (f[2] != 0 || f[13] != 0 || f[14] != 0);
-  for (int fap : {19, 20, 21, 22}) skin_moves = skin_moves || f[fap - 1] != 0;
+  bool skin_moves = (jaw_.ok() && any_set(f, kJawFaps)) || any_set(f, kLidFaps);
   for (const FapField& field : fields_) skin_moves = skin_moves || f[field.fap - 1] != 0;
   if (!skin_moves) {  // only eyes, tongue or head: the skin stays exactly neutral
     x_ = rest_;
@@ -454,7 +481,9 @@ double FaceRig::limit_fraction(int fap, int side) {
 
 double FaceRig::fold_limit(int fap, bool positive) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (fap < 3 || fap > kNumFaps) fail("fold_limit: FAP " + std::to_string(fap) + " is not 3..68");
+  if (fap < kFirstLowLevel || fap > kNumFaps)
+    fail("fold_limit: FAP " + std::to_string(fap) + " is not " + std::to_string(kFirstLowLevel) +
+         ".." + std::to_string(kNumFaps));
   if (solver_dirty_) build_solver();
   const FapInfo& info = fap_info(fap);
   const double end = positive ? info.range_max : info.range_min;
@@ -527,7 +556,7 @@ bool FaceRig::moves_skin(int fap) const {
   // Only FAPs that move skin by a field of their own: muscles, the jaw, the eyelids. (Head,
   // eyeballs and tongue do not fold it.)
   if (!active_[fap - 1]) return false;
-  if (fap == 3 || fap == 14 || fap == 15 || (fap >= 19 && fap <= 22)) return true;
+  if (is_one_of(fap, kJawFaps) || is_one_of(fap, kLidFaps)) return true;
   return is_muscle_fap(fap);
 }
 

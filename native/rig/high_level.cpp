@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fap/fap_names.h"
+
 namespace fapmuscle {
 
 namespace {
@@ -24,7 +26,7 @@ std::vector<FapAmount> sym(std::initializer_list<FapAmount> base) {
     push(fap, v);
     const FapInfo& info = fap_info(fap);
     if (info.mirror) push(info.mirror, v);
-    if (info.counterpart && fap < 51) {
+    if (info.counterpart && fap < kLowerTMidlipO) {
       push(info.counterpart, v);
       const FapInfo& outer = fap_info(info.counterpart);
       if (outer.mirror) push(outer.mirror, v);
@@ -33,67 +35,135 @@ std::vector<FapAmount> sym(std::initializer_list<FapAmount> base) {
   return out;
 }
 
-// Visemes. Values in FAPU at full weight. open_jaw (3) in MNS; lip heights (4, 5, 8-11) in MNS,
-// positive = toward the mouth's middle line; corner stretch (6) in MW, negative = rounding;
-// push (16, 17) in MNS, positive = forward; tongue (43-46) in MW/MNS.
+// Visemes. Values in FAPU at full weight. open_jaw in MNS; lip heights in MNS, positive = toward
+// the mouth's middle line; corner stretch in MW, negative = rounding; push in MNS, positive =
+// forward; tongue in MW/MNS.
 const std::array<std::vector<FapAmount>, kNumVisemes>& visemes() {
   static const std::array<std::vector<FapAmount>, kNumVisemes> t = {{
-      {},                                                                   // 0 none
-      sym({{3, 20}, {4, 90}, {5, 110}, {8, 70}, {10, 90}}),                 // 1 p b m
-      sym({{3, 90}, {5, 260}, {10, 220}, {16, -120}, {4, -40}, {8, -30}}),  // 2 f v
-      sym({{3, 160}, {45, 300}, {44, 120}, {6, 40}}),                       // 3 th dh
-      sym({{3, 150}, {44, 260}, {6, 60}, {4, -30}}),                        // 4 t d
-      sym({{3, 220}, {46, 220}, {6, 40}}),                                  // 5 k g
-      sym({{3, 110}, {16, 160}, {17, 160}, {6, -90}, {4, -40}, {5, -40}}),  // 6 ch jh sh zh
-      sym({{3, 60}, {6, 80}, {4, -20}, {12, 20}}),                          // 7 s z
-      sym({{3, 160}, {44, 260}, {6, 40}}),                                  // 8 n l
-      sym({{3, 130}, {16, 110}, {17, 110}, {6, -70}}),                      // 9 r
-      sym({{3, 520}, {4, -60}, {6, 40}, {8, -40}}),                         // 10 a
-      sym({{3, 260}, {6, 130}, {12, 40}, {4, -40}}),                        // 11 e
-      sym({{3, 120}, {6, 190}, {12, 60}, {4, -30}}),                        // 12 i
-      sym({{3, 360}, {6, -180}, {16, 160}, {17, 160}}),                     // 13 o
-      sym({{3, 150}, {6, -250}, {16, 260}, {17, 260}, {4, 30}, {5, 30}}),   // 14 u
+      {},  // 0 none
+      // 1 p b m
+      sym({{kOpenJaw, 20},
+           {kLowerTMidlip, 90},
+           {kRaiseBMidlip, 110},
+           {kLowerTLipLm, 70},
+           {kRaiseBLipLm, 90}}),
+      // 2 f v
+      sym({{kOpenJaw, 90},
+           {kRaiseBMidlip, 260},
+           {kRaiseBLipLm, 220},
+           {kPushBLip, -120},
+           {kLowerTMidlip, -40},
+           {kLowerTLipLm, -30}}),
+      // 3 th dh
+      sym({{kOpenJaw, 160},
+           {kThrustTongueTip, 300},
+           {kRaiseTongueTip, 120},
+           {kStretchLCornerlip, 40}}),
+      // 4 t d
+      sym({{kOpenJaw, 150},
+           {kRaiseTongueTip, 260},
+           {kStretchLCornerlip, 60},
+           {kLowerTMidlip, -30}}),
+      // 5 k g
+      sym({{kOpenJaw, 220}, {kRaiseTongue, 220}, {kStretchLCornerlip, 40}}),
+      // 6 ch jh sh zh
+      sym({{kOpenJaw, 110},
+           {kPushBLip, 160},
+           {kPushTLip, 160},
+           {kStretchLCornerlip, -90},
+           {kLowerTMidlip, -40},
+           {kRaiseBMidlip, -40}}),
+      // 7 s z
+      sym({{kOpenJaw, 60}, {kStretchLCornerlip, 80}, {kLowerTMidlip, -20}, {kRaiseLCornerlip, 20}}),
+      // 8 n l
+      sym({{kOpenJaw, 160}, {kRaiseTongueTip, 260}, {kStretchLCornerlip, 40}}),
+      // 9 r
+      sym({{kOpenJaw, 130}, {kPushBLip, 110}, {kPushTLip, 110}, {kStretchLCornerlip, -70}}),
+      // 10 a
+      sym({{kOpenJaw, 520}, {kLowerTMidlip, -60}, {kStretchLCornerlip, 40}, {kLowerTLipLm, -40}}),
+      // 11 e
+      sym({{kOpenJaw, 260},
+           {kStretchLCornerlip, 130},
+           {kRaiseLCornerlip, 40},
+           {kLowerTMidlip, -40}}),
+      // 12 i
+      sym({{kOpenJaw, 120},
+           {kStretchLCornerlip, 190},
+           {kRaiseLCornerlip, 60},
+           {kLowerTMidlip, -30}}),
+      // 13 o
+      sym({{kOpenJaw, 360}, {kStretchLCornerlip, -180}, {kPushBLip, 160}, {kPushTLip, 160}}),
+      // 14 u
+      sym({{kOpenJaw, 150},
+           {kStretchLCornerlip, -250},
+           {kPushBLip, 260},
+           {kPushTLip, 260},
+           {kLowerTMidlip, 30},
+           {kRaiseBMidlip, 30}}),
   }};
   return t;
 }
 
 // Expressions at intensity 63. Brow travel stays within about twice what real tracks send (the
 // Xface and Greta files reach 70-100 ENS): larger values drag the lids off the eyeballs.
-// Brows (31-36) in ENS, + up; squeeze (37, 38) in ES, + toward the
-// midline; eyelids (19-22) in IRISD, + closing; cheeks (39-42) in ES/ENS; corners raise (12) in
-// MNS, + up; nose (61-63) in ENS.
+// Brows in ENS, + up; squeeze in ES, + toward the midline; eyelids in IRISD, + closing; cheeks
+// in ES/ENS; corners raise in MNS, + up; nose in ENS.
 const std::array<std::vector<FapAmount>, kNumExpressions>& expressions() {
   static const std::array<std::vector<FapAmount>, kNumExpressions> t = {{
       {},  // 0 neutral
       // 1 joy: corners up and out, cheeks lifted, lower lids pushed up, lips parted a little
-      sym({{12, 260}, {6, 180}, {41, 180}, {21, 140}, {3, 60}, {4, -50}}),
       // 2 sadness: corners down, inner brows up and together, upper lids lowered
-      sym({{12, -200}, {31, 150}, {33, 40}, {35, -40}, {37, 50}, {19, 160}, {5, 60}}),
+      sym({{kRaiseLCornerlip, 260},
+           {kStretchLCornerlip, 180},
+           {kLiftLCheek, 180},
+           {kCloseBLEyelid, 140},
+           {kOpenJaw, 60},
+           {kLowerTMidlip, -50}}),
       // 3 anger: brows down and together, lids narrowed, lips pressed, nostrils flared
-      sym({{31, -150},
-           {33, -120},
-           {35, -60},
-           {37, 90},
-           {19, -80},
-           {21, 160},
-           {4, 60},
-           {5, 80},
-           {6, -60},
-           {61, 90}}),
+      sym({{kRaiseLCornerlip, -200},
+           {kRaiseLIEyebrow, 150},
+           {kRaiseLMEyebrow, 40},
+           {kRaiseLOEyebrow, -40},
+           {kSqueezeLEyebrow, 50},
+           {kCloseTLEyelid, 160},
+           {kRaiseBMidlip, 60}}),
+      sym({{kRaiseLIEyebrow, -150},
+           {kRaiseLMEyebrow, -120},
+           {kRaiseLOEyebrow, -60},
+           {kSqueezeLEyebrow, 90},
+           {kCloseTLEyelid, -80},
+           {kCloseBLEyelid, 160},
+           {kLowerTMidlip, 60},
+           {kRaiseBMidlip, 80},
+           {kStretchLCornerlip, -60},
+           {kStretchLNose, 90}}),
       // 4 fear: brows up and together, eyes wide, jaw dropped, lips stretched
-      sym({{31, 180}, {33, 130}, {35, 70}, {37, 60}, {19, -150}, {3, 200}, {6, 150}, {12, -90}}),
       // 5 disgust: upper lip raised, nose wrinkled, brows lowered, lower lids up
-      sym({{4, -200},
-           {8, -150},
-           {63, 140},
-           {61, 90},
-           {31, -90},
-           {33, -60},
-           {21, 200},
-           {12, -100},
-           {41, 100}}),
+      sym({{kRaiseLIEyebrow, 180},
+           {kRaiseLMEyebrow, 130},
+           {kRaiseLOEyebrow, 70},
+           {kSqueezeLEyebrow, 60},
+           {kCloseTLEyelid, -150},
+           {kOpenJaw, 200},
+           {kStretchLCornerlip, 150},
+           {kRaiseLCornerlip, -90}}),
+      sym({{kLowerTMidlip, -200},
+           {kLowerTLipLm, -150},
+           {kRaiseNose, 140},
+           {kStretchLNose, 90},
+           {kRaiseLIEyebrow, -90},
+           {kRaiseLMEyebrow, -60},
+           {kCloseBLEyelid, 200},
+           {kRaiseLCornerlip, -100},
+           {kLiftLCheek, 100}}),
       // 6 surprise: brows high, eyes wide, jaw dropped
-      sym({{31, 220}, {33, 210}, {35, 170}, {19, -150}, {21, -60}, {3, 420}, {6, -50}}),
+      sym({{kRaiseLIEyebrow, 220},
+           {kRaiseLMEyebrow, 210},
+           {kRaiseLOEyebrow, 170},
+           {kCloseTLEyelid, -150},
+           {kCloseBLEyelid, -60},
+           {kOpenJaw, 420},
+           {kStretchLCornerlip, -50}}),
   }};
   return t;
 }

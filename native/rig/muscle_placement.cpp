@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fap/fap_names.h"
 #include "rig/surface_distance.h"
 
 namespace fapmuscle {
@@ -20,14 +21,17 @@ const unsigned kAll = (1u << kNumRegions) - 1;
 
 enum class Group { None, Lips, Chin, Brows, Cheeks, Nose, Ears };
 
+bool in(int fap, Fap first, Fap last) { return fap >= first && fap <= last; }
+
 Group group_of(int fap) {
-  if ((fap >= 4 && fap <= 13) || fap == 16 || fap == 17 || (fap >= 51 && fap <= 60))
+  if (in(fap, kLowerTMidlip, kRaiseRCornerlip) || in(fap, kPushBLip, kPushTLip) ||
+      in(fap, kLowerTMidlipO, kRaiseRCornerlipO))
     return Group::Lips;
-  if (fap == 18) return Group::Chin;
-  if (fap >= 31 && fap <= 38) return Group::Brows;
-  if (fap >= 39 && fap <= 42) return Group::Cheeks;
-  if (fap >= 61 && fap <= 64) return Group::Nose;
-  if (fap >= 65 && fap <= 68) return Group::Ears;
+  if (fap == kDepressChin) return Group::Chin;
+  if (in(fap, kRaiseLIEyebrow, kSqueezeREyebrow)) return Group::Brows;
+  if (in(fap, kPuffLCheek, kLiftRCheek)) return Group::Cheeks;
+  if (in(fap, kStretchLNose, kBendNose)) return Group::Nose;
+  if (in(fap, kRaiseLEar, kPullREar)) return Group::Ears;
   return Group::None;
 }
 

@@ -10,6 +10,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
+from .. import fap_names
 from ..core import _core
 from ..errors import FapmuscleError
 from . import bake_fcurves, bake_source, compat, ops_common, ops_bake, rig_store
@@ -42,9 +43,9 @@ def set_scene_rate(scene, fps):
 
 
 def used_columns(track):
-    """Low-level FAP columns (2..67) the track transmits or sets."""
+    """Low-level FAP columns the track transmits or sets."""
     mask, values = track.mask, track.values
-    return [i for i in range(2, 68) if mask[:, i].any() or (values[:, i] != 0).any()]
+    return [i for i in range(fap_names.FIRST_LOW_LEVEL - 1, fap_names.NUM_FAPS) if mask[:, i].any() or (values[:, i] != 0).any()]
 
 
 def import_track(obj, track, scene, start_frame=1, fps_policy="SET_SCENE", fit_range=True,
@@ -67,7 +68,7 @@ def import_track(obj, track, scene, start_frame=1, fps_policy="SET_SCENE", fit_r
     frames = [start_frame + i for i in range(n)]
     values, mask = track.values, track.mask
     cols = used_columns(track)
-    names = {f["number"] - 1: f["name"] for f in _core.fap_table()}
+    names = {n - 1: name for n, name in fap_names.NAME.items()}
 
     act = bake_fcurves.new_action(f"{obj.name} FAP track", obj,
                                   drop=lambda p: p.startswith(bake_source.PREFIX))

@@ -12,12 +12,12 @@ import secrets
 import numpy as np
 
 from ..core import _core
+from .. import fap_names
 from ..errors import FapmuscleError
 from ..parts.object_rig import ObjectRig, core_inputs
 from . import compat
 from .properties import LOW_LEVEL_FAPS, PIVOT_NAMES
 
-JAW_FAP = 3  # open_jaw
 PREVIEW_KEY = "FAP Preview"
 BASIS_KEY = "Basis"
 REGION_GROUP_PREFIX = "FAP "
@@ -281,7 +281,7 @@ def make_rig(obj, **overrides):
 
 def has_jaw(face):
     """Whether the rig moves a jaw (open_jaw, FAP 3, needs the jaw's feature points)."""
-    return JAW_FAP not in dict(face.unsupported_faps)
+    return fap_names.NUMBER["open_jaw"] not in dict(face.unsupported_faps)
 
 
 def apply_muscle_overrides(face, overrides):
@@ -337,7 +337,7 @@ def face_rig(obj):
 def frame_values(obj):
     """(faps (68,), viseme (3,), expression (4,)) float64 from obj.fapmuscle.faps."""
     p = obj.fapmuscle.faps
-    faps = np.zeros(68, dtype=np.float64)
+    faps = fap_names.zeros()
     for i, name in _FAP_INDEX:
         faps[i] = getattr(p, name)
     viseme = np.array([p.viseme_select1, p.viseme_select2, p.viseme_blend], dtype=np.float64)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import fap_names
 from ..errors import FapmuscleError
 from ..io.axes import to_blender
 from ..io.fp_files import read_points
@@ -40,14 +41,15 @@ def add_arguments(p):
 
 def parse_faps(items, table):
     names = {f["name"]: f["number"] for f in table}
-    faps = np.zeros(68)
+    faps = fap_names.zeros()
     for item in items:
         key, sep, value = item.partition("=")
         if not sep:
             raise FapmuscleError(f"--fap {item}: write N=VALUE, e.g. --fap 3=400 or open_jaw=400")
         number = int(key) if key.isdigit() else names.get(key)
-        if number is None or not 3 <= number <= 68:
-            raise FapmuscleError(f"--fap {item}: {key} is not a low-level FAP (3..68 or a name "
+        low = f"{fap_names.FIRST_LOW_LEVEL}..{fap_names.NUM_FAPS}"
+        if number is None or not fap_names.FIRST_LOW_LEVEL <= number <= fap_names.NUM_FAPS:
+            raise FapmuscleError(f"--fap {item}: {key} is not a low-level FAP ({low} or a name "
                                  "from docs/fap_table.md); use --viseme/--expression for 1 and 2")
         try:
             faps[number - 1] += float(value)
@@ -139,7 +141,7 @@ def run(args):
     expr = None if expression is None else (expression[0], expression[1], 0, 0)
     times = []
     for _ in range(args.repeat):
-        rig.evaluate(np.zeros(68))  # untimed: every timed solve starts from the neutral face
+        rig.evaluate(fap_names.zeros())  # untimed: every timed solve starts from the neutral face
         t0 = time.perf_counter()
         out = rig.evaluate(faps, viseme=vis, expression=expr)
         times.append((time.perf_counter() - t0) * 1000)

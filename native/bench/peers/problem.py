@@ -18,6 +18,7 @@ one-sided ones, eyelid data weights at their smallest reach; muscle FAPs only (n
 
 import numpy as np
 
+from fapmuscle import fap_names
 from fapmuscle.core import _core
 
 EYELID_REACH = 1.0001  # just above the core's lower bound (1): the lids' data weights vanish
@@ -187,12 +188,13 @@ class FrameProblem:
     def _add_jaw_weights(self):
         """The jaw's blend weights are data weights too (FaceRig::build_solver): thrust_jaw alone
         is a translation T blended by weight w, so w = disp . T / |T|^2."""
-        if 14 in self.probe.unsupported_faps:
+        thrust = fap_names.NUMBER["thrust_jaw"]
+        if thrust in self.probe.unsupported_faps:
             return
-        row = _core.fap_table()[13]
+        row = fap_names.TABLE[thrust - 1]
         value = 10.0
-        faps = np.zeros(68)
-        faps[13] = value
+        faps = fap_names.zeros()
+        faps[thrust - 1] = value
         disp = np.asarray(self.probe.evaluate(faps)["skin"]) - self.rest
         T = np.zeros(3)
         T[row["axis"]] = row["sign"] * value * self.probe.fapu[row["unit"]]

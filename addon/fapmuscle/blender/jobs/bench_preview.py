@@ -8,6 +8,7 @@ import time
 import bpy
 import numpy as np
 
+from ... import fap_names
 from .. import preview, rig_store, workflow
 from ..properties import LOW_LEVEL_FAPS
 
@@ -50,8 +51,8 @@ def main(vertices=20000, seconds=5.0):
         setattr(faps, "open_jaw", 200.0 + 300.0 * np.sin(0.1 * n))
 
     def evaluate_only(n):
-        f = np.zeros(68)
-        f[2] = 200.0 + 300.0 * np.sin(0.1 * n)
+        f = fap_names.zeros()
+        f[fap_names.index("open_jaw")] = 200.0 + 300.0 * np.sin(0.1 * n)
         face.evaluate(f, None, None)
 
     def all_faps(n):

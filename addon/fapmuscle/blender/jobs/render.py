@@ -14,6 +14,7 @@ import bpy
 import numpy as np
 
 from ...core import _core
+from ... import fap_names
 from ...errors import FapmuscleError
 from .. import render_setup, rig_store
 from .render_sizes import ANIM_SAMPLES, ANIM_SIZE, STILL_SAMPLES, STILL_SIZE
@@ -23,7 +24,6 @@ from .render_sizes import ANIM_SAMPLES, ANIM_SIZE, STILL_SAMPLES, STILL_SIZE
 GROUP_SHOTS = [("open_jaw", 500), ("close_t_l_eyelid", 900), ("raise_l_m_eyebrow", 250),
                ("lift_l_cheek", 250), ("raise_tongue_tip", 400), ("head_yaw", 20000),
                ("stretch_l_cornerlip_o", 200), ("stretch_l_nose", 200), ("raise_l_ear", 300)]
-FAP_NUMBER = {f["name"]: f["number"] for f in _core.fap_table()}
 
 
 def out(msg):
@@ -82,7 +82,7 @@ def mute_bake(face):
 
 def pose(face, faps=None, viseme=None, expression=None):
     rig = rig_store.face_rig(face)
-    values = np.zeros(68) if faps is None else faps
+    values = fap_names.zeros() if faps is None else faps
     rig_store.apply_positions(face, rig.evaluate(values, viseme=viseme, expression=expression))
 
 
@@ -130,8 +130,8 @@ def before_after(scene, face, label, tmp, path):
     render_to(scene, neutral)
     tiles = []
     for name, value in GROUP_SHOTS:
-        faps = np.zeros(68)
-        faps[FAP_NUMBER[name] - 1] = value
+        faps = fap_names.zeros()
+        faps[fap_names.index(name)] = value
         pose(face, faps=faps)
         label.data.body = f"{name} {value}"
         tile = tmp / f"ba_{name}.png"
