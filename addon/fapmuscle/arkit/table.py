@@ -39,8 +39,10 @@ NAMES = (
 # Shapes named "...Left" here get their "...Right" twin by mirroring; the others are symmetric
 # and are given for the face's left half and the midline (the right half is mirrored in).
 # ARKit's Left is the face's own left (+X in the face axes), as the FAPs' "l".
+# The shapes ICT-FaceKit captures (arkit/check.py: jawOpen, mouthSmile, mouthPucker, mouthFunnel,
+# eyeBlink, browInnerUp) are tuned against those dev captures; docs/arkit.md gives the figures.
 SHAPES = {
-    "eyeBlinkLeft": {"close_t_l_eyelid": 820, "close_b_l_eyelid": 204},
+    "eyeBlinkLeft": {"close_t_l_eyelid": 960, "close_b_l_eyelid": 64},  # 1024: the lids meet
     "eyeLookDownLeft": {"pitch_l_eyeball": EYE_LOOK_AU, "close_t_l_eyelid": 120},
     "eyeLookInLeft": {"yaw_l_eyeball": -EYE_LOOK_AU},
     "eyeLookOutLeft": {"yaw_l_eyeball": EYE_LOOK_AU},
@@ -49,15 +51,19 @@ SHAPES = {
     "eyeWideLeft": {"close_t_l_eyelid": -300, "close_b_l_eyelid": -60},
     "jawForward": {"thrust_jaw": 300},
     "jawLeft": {"shift_jaw": -200},
-    "jawOpen": {"open_jaw": 700},
+    "jawOpen": {"open_jaw": 700, "raise_b_midlip": -1360, "push_b_lip": -820,
+                "lower_t_midlip": 400, "raise_l_cornerlip": -180, "stretch_l_cornerlip": -60},
     "mouthClose": {"lower_t_midlip": 160, "raise_b_midlip": 160, "lower_t_lip_lm": 130,
                    "raise_b_lip_lm": 130},
-    "mouthFunnel": {"stretch_l_cornerlip": -200, "push_t_lip": 220, "push_b_lip": 220,
-                    "lower_t_midlip": -90, "raise_b_midlip": -90, "open_jaw": 100},
-    "mouthPucker": {"stretch_l_cornerlip": -260, "push_t_lip": 240, "push_b_lip": 240,
-                    "lower_t_midlip": 30, "raise_b_midlip": 30},
+    "mouthFunnel": {"stretch_l_cornerlip": -80, "push_t_lip": 480, "push_b_lip": 700,
+                    "lower_t_midlip": -340, "raise_b_midlip": -300, "open_jaw": 110,
+                    "thrust_jaw": 40},
+    "mouthPucker": {"stretch_l_cornerlip": -120, "push_t_lip": 610, "push_b_lip": 1030,
+                    "raise_l_cornerlip": 40, "thrust_jaw": 110},
     "mouthLeft": {"stretch_l_cornerlip": 160, "stretch_r_cornerlip": -160},
-    "mouthSmileLeft": {"raise_l_cornerlip": 260, "stretch_l_cornerlip": 160, "lift_l_cheek": 120},
+    "mouthSmileLeft": {"raise_l_cornerlip": 510, "stretch_l_cornerlip": 140, "lift_l_cheek": 50,
+                       "push_t_lip": -340, "lower_t_midlip": -90, "raise_b_midlip": 90,
+                       "close_b_l_eyelid": 90},
     "mouthFrownLeft": {"raise_l_cornerlip": -220, "stretch_l_cornerlip": 40},
     "mouthDimpleLeft": {"stretch_l_cornerlip": 180, "raise_l_cornerlip": 30},
     "mouthStretchLeft": {"stretch_l_cornerlip": 200, "raise_l_cornerlip": -120,
@@ -72,7 +78,7 @@ SHAPES = {
     "mouthUpperUpLeft": {"lower_t_lip_lm": -260},
     "browDownLeft": {"raise_l_i_eyebrow": -150, "raise_l_m_eyebrow": -120,
                      "raise_l_o_eyebrow": -80, "squeeze_l_eyebrow": 80},
-    "browInnerUp": {"raise_l_i_eyebrow": 200, "raise_l_m_eyebrow": 60, "squeeze_l_eyebrow": 30},
+    "browInnerUp": {"raise_l_i_eyebrow": 130, "raise_l_m_eyebrow": 50},
     "browOuterUpLeft": {"raise_l_o_eyebrow": 200, "raise_l_m_eyebrow": 90},
     "cheekPuff": {"puff_l_cheek": 150},
     "cheekSquintLeft": {"lift_l_cheek": 200, "close_b_l_eyelid": 100},

@@ -18,6 +18,7 @@ VERBS = {
     "say": "say",
     "align": "align",
     "arkit-shapes": "arkit_shapes",
+    "arkit-check": "arkit_check",
     "realism": "realism",
 }
 
