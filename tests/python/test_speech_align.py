@@ -7,11 +7,12 @@ import pytest
 
 from speech_support import SENTENCES, run, say
 
-# Measured on these sentences (espeak-ng's voice against pocketsphinx's en-us model): median
-# 12-15 ms, 77-88% within 40 ms, worst 51-59 ms (docs/speech.md: more voices and rates).
-MEDIAN_ERROR = 0.025
-WITHIN_40MS = 0.65
-WORST_ERROR = 0.15
+# Measured on these sentences (espeak-ng's voice against pocketsphinx's en-us model, onsets
+# refined to the sound): median 5-7 ms, 94-96% within 40 ms, worst 59-76 ms (docs/speech.md:
+# eight sentences, more voices and rates).
+MEDIAN_ERROR = 0.012
+WITHIN_40MS = 0.92
+WORST_ERROR = 0.10
 SAME_VISEME_FRAMES = 0.8
 
 

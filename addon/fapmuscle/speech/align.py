@@ -11,7 +11,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import FapmuscleError
-from . import aligner, phonemes, say, segments as segs, verify, wav
+from . import aligner, onsets, phonemes, say, segments as segs, verify, wav
 
 MIN_SECONDS = 0.2
 SILENT_PEAK = 10 ** (-40 / 20)  # -40 dBFS: nothing louder means no speech to align
@@ -28,6 +28,11 @@ def _check_audio(audio, path):
         raise FapmuscleError(f"{path}: {audio.duration:.2f} s of audio is too short to align")
     if np.max(np.abs(audio.samples)) < SILENT_PEAK:
         raise FapmuscleError(f"{path}: the recording is silent (peak below -40 dBFS)")
+
+
+def _pronunciation(segment):
+    """The recogniser's phones for a segment: its own, then those merged into it."""
+    return " ".join(phonemes.lookup(s)[0].arpabet for s in (segment.symbol,) + segment.merged)
 
 
 def _timed_starts(spoken, phones, failed):
@@ -50,7 +55,7 @@ def align(path, transcript, voice="en"):
     audio = wav.read(path)
     _check_audio(audio, path)
     spoken = say.speak(transcript, voice)
-    arpabet = [phonemes.lookup(s.symbol)[0].arpabet for s in spoken.segments.items]
+    arpabet = [_pronunciation(s) for s in spoken.segments.items]
     audio16 = aligner.resample(audio.samples, audio.rate)
     phones = aligner.align_phones(audio16, arpabet)
     if not phones:
@@ -63,6 +68,7 @@ def align(path, transcript, voice="en"):
             f"{verdict.median_deficit:.0f} against a free phone loop, refused below "
             f"{verify.REFUSE_MEDIAN_DEFICIT:.0f}; {verdict.squeezed:.0%} of phones squeezed to "
             f"the minimum length, refused above {verify.REFUSE_SQUEEZED:.0%})")
+    phones = onsets.refine(phones, arpabet, audio16, aligner.RATE)
     starts = _timed_starts(spoken, phones, verdict.failed)
     segments = segs.from_starts(starts, audio.duration)
     return Aligned(segs.Segments(segments.items, spoken.segments.unknown), audio.duration,

@@ -12,6 +12,9 @@ class Segment(NamedTuple):
     end: float
     viseme: int
     rounded: bool
+    # Phonemes espeak-ng gave no time of their own (an event at the next one's sample, as the
+    # `l` of "shells" at its `z`): spoken inside this segment, so the aligner asks for them too.
+    merged: tuple = ()
 
 
 class Segments(NamedTuple):
@@ -21,20 +24,28 @@ class Segments(NamedTuple):
 
 def from_starts(starts, duration):
     """`starts` [(symbol, start seconds)] in time order; each phoneme lasts until the next one
-    starts, the last until `duration`. Zero-length events (espeak's clause ends) vanish and
+    starts, the last until `duration`. A zero-length phoneme is merged into the segment before
+    it (the one after it, after a pause); zero-length pauses (espeak's clause ends) vanish, and
     consecutive pauses merge into one."""
-    items, unknown = [], {}
+    items, unknown, pending = [], {}, []
     for i, (symbol, start) in enumerate(starts):
         end = starts[i + 1][1] if i + 1 < len(starts) else duration
-        if end <= start:
-            continue
         entry, exact = phonemes.lookup(symbol)
         if not exact:
             unknown[symbol] = entry.viseme
+        if end <= start:
+            if entry.viseme and items and items[-1].viseme:
+                items[-1] = items[-1]._replace(merged=items[-1].merged + (symbol,))
+            elif entry.viseme:
+                pending.append(symbol)
+            continue
         if items and entry.viseme == 0 and items[-1].viseme == 0:
             items[-1] = items[-1]._replace(end=end)
             continue
-        items.append(Segment(symbol, start, end, entry.viseme, entry.rounded))
+        merged = ()
+        if entry.viseme:
+            merged, pending = tuple(pending), []
+        items.append(Segment(symbol, start, end, entry.viseme, entry.rounded, merged))
     return Segments(items, unknown)
 
 
