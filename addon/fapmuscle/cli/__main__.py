@@ -19,6 +19,8 @@ VERBS = {
     "align": "align",
     "arkit-shapes": "arkit_shapes",
     "arkit-check": "arkit_check",
+    "arkit2fap": "arkit2fap",
+    "fap2arkit": "fap2arkit",
     "realism": "realism",
 }
 
