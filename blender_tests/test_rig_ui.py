@@ -118,3 +118,14 @@ def test_addon_disables_and_enables_cleanly():
     assert preview._frame_changed not in bpy.app.handlers.frame_change_post
     assert addon_utils.enable("fapmuscle", default_set=True, handle_error=None) is not None
     assert hasattr(bpy.types.Object, "fapmuscle") and hasattr(bpy.ops.fapmuscle, "build_rig")
+
+
+def test_region_sliders_default_to_the_cores_values():
+    from fapmuscle.blender import properties
+    from fapmuscle.core import _core
+
+    rna = properties.FAPMUSCLE_PG_region.bl_rna.properties
+    core = _core.RegionSettings().to_dict()
+    assert list(properties.REGION_KEYS) == list(core)
+    for k, v in core.items():  # Blender keeps a FloatProperty's default in float32
+        assert abs(rna[k].default - v) < 1e-6, (k, rna[k].default, v)

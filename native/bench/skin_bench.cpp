@@ -52,6 +52,7 @@ Problem make_problem(int side, double driven_fraction) {
 
 SkinSettings settings_for(double free_radius) {
   SkinSettings s;
+  s.data_weight = 1.0;  // as docs/model.md's figures were measured
   s.free_radius = free_radius;
   return s;
 }

@@ -10,6 +10,7 @@
 #include "rig/fap_coupling.h"
 #include "rig/high_level.h"
 #include "rig/muscle_placement.h"
+#include "rig/polygon_check.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -324,6 +325,18 @@ void bind_rig(py::module_& m) {
   py::list regions;
   for (const char* n : kRegionNames) regions.append(n);
   m.attr("REGIONS") = regions;
+  m.attr("PARTS") = py::tuple(py::cast(part_names()));
+  m.def(
+      "check_polygons",
+      [](const py::object& polygons, int n, const std::string& what, bool repeats) {
+        auto polys = to_polys(polygons, what);
+        check_polygons(polys, n, what.empty() ? what : what + " ", repeats);
+        return polys;
+      },
+      "polygons"_a, "n"_a, "what"_a = "", "repeats"_a = false,
+      "The polygons as lists of ints, checked as the rig checks them: ValueError naming the\n"
+      "first with fewer than 3 corners, a vertex outside 0..n-1 or (unless repeats) a vertex used\n"
+      "twice. what: what they are, for the message (e.g. 'skin').");
 
   py::class_<RegionSettings>(m, "RegionSettings",
                              "Skin springs and muscle gain of one face region.")
@@ -393,8 +406,11 @@ void bind_rig(py::module_& m) {
       .def_readwrite("dpa", &RigSettings::dpa)
       .def_readwrite("data_weight", &RigSettings::data_weight,
                      "pull of muscle-driven skin toward the muscles' target")
-      .def_readwrite("max_iterations", &RigSettings::max_iterations)
-      .def_readwrite("tolerance", &RigSettings::tolerance)
+      .def_readwrite("max_iterations", &RigSettings::max_iterations,
+                     "local/global iterations per frame at most")
+      .def_readwrite("tolerance", &RigSettings::tolerance,
+                     "a frame stops when the largest vertex step falls below this x the\n"
+                     "rest bounding-box diagonal")
       .def_readwrite("free_radius", &RigSettings::free_radius,
                      "solve skin within this surface distance (x bbox diagonal) of driven skin")
       .def_readwrite("skin_solve", &RigSettings::skin_solve,
@@ -418,8 +434,8 @@ void bind_rig(py::module_& m) {
            "regions"_a = py::none(), "parts"_a = py::none(), "settings"_a = py::none(),
            "vertices (N,3) float64 Blender axes; polygons: lists of vertex indices;\n"
            "feature_points: FDP id -> skin vertex index or (x, y, z); regions (N,) int ids or\n"
-           "None (derived); parts: name -> (verts (M,3), polygons) for eyeball_l, eyeball_r,\n"
-           "teeth_upper, teeth_lower, tongue; settings: RigSettings or None.")
+           "None (derived); parts: name -> (verts (M,3), polygons), names from PARTS;\n"
+           "settings: RigSettings or None.")
       .def(
           "evaluate",
           [](py::object self, const py::object& faps, const py::object& viseme,

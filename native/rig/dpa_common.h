@@ -27,12 +27,6 @@ inline Mat3 axis_rotation(int axis, double angle) {
   return Eigen::AngleAxisd(angle, Vec3::Unit(axis)).toRotationMatrix();
 }
 
-inline double smoothstep(double e0, double e1, double x) {
-  if (e1 == e0) return x < e0 ? 0.0 : 1.0;
-  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-  return t * t * (3 - 2 * t);
-}
-
 /// Vertices a DPA moves, each with a weight in (0, 1].
 struct WeightedSet {
   std::vector<int> vertex;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "rig/smoothstep.h"
 #include "rig/surface_distance.h"
 
 namespace fapmuscle {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "rig/smoothstep.h"
+
 namespace fapmuscle {
 
 JawDpa::JawDpa(const MatX3& rest, const FaceLandmarks& marks, const LipSplit* lips,

@@ -7,7 +7,9 @@
 #include "fap/fap_names.h"
 #include "rig/high_level.h"
 #include "rig/orient_polygons.h"
+#include "rig/polygon_check.h"
 #include "rig/region_labels.h"
+#include "rig/smoothstep.h"
 #include "rig/virtual_threads.h"
 
 namespace fapmuscle {
@@ -20,6 +22,12 @@ constexpr int kUnlockedRounds = 30;
 // There, still skin within this many times the frame's largest displacement of the folds may
 // move: what a point driven that far pushes along. Farther skin holds the head in place.
 constexpr double kFreeReach = 2.0;
+// A feature point given by position snaps to the nearest skin vertex within this fraction of the
+// skin's bounding-box diagonal (farther: it stays off the skin, an anchor of its own).
+constexpr double kSnapDistance = 0.005;
+// A frame warm-starts from the previous solution when its targets moved by at most this fraction
+// of the previous frame's own motion (frames of a track); a larger jump starts from the targets.
+constexpr double kWarmStartStep = 0.25;
 // A FAP whose limit without folds is under fold_locality eases down to it over this fraction of
 // its range past fold_locality.
 constexpr double kSaturationRamp = 0.1;
@@ -45,14 +53,10 @@ RigidMotion jaw_motion(const JawDpa& jaw, const double* f) {
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("FaceRig: " + what); }
 
 void check_polys(const std::vector<std::vector<int>>& polys, int n, const std::string& who) {
-  for (size_t p = 0; p < polys.size(); ++p) {
-    if (polys[p].size() < 3)
-      fail(who + " polygon " + std::to_string(p) + " has " + std::to_string(polys[p].size()) +
-           " corners, expected 3 or more");
-    for (int v : polys[p])
-      if (v < 0 || v >= n)
-        fail(who + " polygon " + std::to_string(p) + " uses vertex " + std::to_string(v) +
-             ", expected 0.." + std::to_string(n - 1));
+  try {
+    check_polygons(polys, n, who + " ");
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
   }
 }
 
@@ -120,9 +124,11 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
   // Parts.
   for (size_t i = 0; i < parts_.size(); ++i) {
     const RigPart& p = parts_[i];
-    if (std::find(part_names().begin(), part_names().end(), p.name) == part_names().end())
-      fail("unknown part '" + p.name + "' (parts: eyeball_l, eyeball_r, teeth_upper, " +
-           "teeth_lower, tongue)");
+    if (std::find(part_names().begin(), part_names().end(), p.name) == part_names().end()) {
+      std::string known;
+      for (const std::string& n : part_names()) known += (known.empty() ? "" : ", ") + n;
+      fail("unknown part '" + p.name + "' (parts: " + known + ")");
+    }
     for (size_t j = 0; j < i; ++j)
       if (parts_[j].name == p.name) fail("part '" + p.name + "' is given twice");
     if (p.rest.rows() == 0) fail("part '" + p.name + "' has no vertices");
@@ -148,7 +154,7 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
         Eigen::Index best;
         const double d2 =
             (rest_.rowwise() - fp.co.transpose()).rowwise().squaredNorm().minCoeff(&best);
-        if (std::sqrt(d2) <= 0.005 * diag) fp.vertex = static_cast<int>(best);
+        if (std::sqrt(d2) <= kSnapDistance * diag) fp.vertex = static_cast<int>(best);
       }
     } else {
       fail("feature point " + id + " has neither a vertex nor a position");
@@ -412,10 +418,10 @@ void FaceRig::pose_skin(const double* f, bool unlocked, bool cold) {
     prev_target_ = rest_;
     report_ = SolveReport{};
   } else if (solver_) {
-    // Warm start: when this frame is near the previous one (its targets moved by less than a
-    // quarter of the previous frame's own motion, as between frames of a track), start from the
-    // previous solution moved by how the targets moved; after a jump, start from the targets, so
-    // that a pose does not carry the previous pose's skin correction.
+    // Warm start: when this frame is near the previous one (its targets moved by less than
+    // kWarmStartStep of the previous frame's own motion, as between frames of a track), start from
+    // the previous solution moved by how the targets moved; after a jump, start from the targets,
+    // so that a pose does not carry the previous pose's skin correction.
     double step = 0, motion = 0;
     const double* tp = prev_target_.data();
     const double* r0 = rest_.data();
@@ -423,7 +429,7 @@ void FaceRig::pose_skin(const double* f, bool unlocked, bool cold) {
       step = std::max(step, std::abs(t[i] - tp[i]));
       motion = std::max(motion, std::abs(tp[i] - r0[i]));
     }
-    if (!cold && step <= 0.25 * motion)
+    if (!cold && step <= kWarmStartStep * motion)
       x_ += target_ - prev_target_;
     else
       x_ = target_;

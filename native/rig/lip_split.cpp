@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "rig/dpa_common.h"
+#include "rig/smoothstep.h"
 #include "rig/surface_distance.h"
 
 namespace fapmuscle {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rig/polygon_check.h"
+
 namespace fapmuscle {
 namespace {
 
@@ -23,26 +25,12 @@ struct Side {
   bool forward;  // a < b along the polygon's winding
 };
 
-void check_polygons(const SkinMesh& mesh) {
+void check_mesh(const SkinMesh& mesh) {
   const int n = static_cast<int>(mesh.rest.rows());
   for (int v = 0; v < n; ++v)
     if (!mesh.rest.row(v).allFinite())
       fail("skin vertex " + std::to_string(v) + " has a non-finite coordinate");
-  for (size_t p = 0; p < mesh.polys.size(); ++p) {
-    const auto& poly = mesh.polys[p];
-    if (poly.size() < 3)
-      fail("polygon " + std::to_string(p) + " has " + std::to_string(poly.size()) +
-           " vertices (at least 3 needed)");
-    for (size_t c = 0; c < poly.size(); ++c) {
-      if (poly[c] < 0 || poly[c] >= n)
-        fail("polygon " + std::to_string(p) + " corner " + std::to_string(c) + ": vertex index " +
-             std::to_string(poly[c]) + " out of range [0, " + std::to_string(n) + ")");
-      for (size_t d = 0; d < c; ++d)
-        if (poly[d] == poly[c])
-          fail("polygon " + std::to_string(p) + " uses vertex " + std::to_string(poly[c]) +
-               " twice");
-    }
-  }
+  check_polygons(mesh.polys, n);
 }
 
 // Unique undirected edges, after checking manifoldness, orientation and lengths.
@@ -106,7 +94,7 @@ int find_root(std::vector<int>& parent, int v) {
 
 MeshTopology::MeshTopology(const SkinMesh& mesh) {
   const int n = static_cast<int>(mesh.rest.rows());
-  check_polygons(mesh);
+  check_mesh(mesh);
   edges_ = unique_edges(mesh);
   polygon_count_ = static_cast<int>(mesh.polys.size());
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "fap/fap_names.h"
+#include "rig/smoothstep.h"
 #include "rig/surface_distance.h"
 
 namespace fapmuscle {
@@ -33,12 +34,6 @@ Group group_of(int fap) {
   if (in(fap, kStretchLNose, kBendNose)) return Group::Nose;
   if (in(fap, kRaiseLEar, kPullREar)) return Group::Ears;
   return Group::None;
-}
-
-double smoothstep(double e0, double e1, double x) {
-  if (e1 == e0) return x < e0 ? 0.0 : 1.0;
-  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-  return t * t * (3 - 2 * t);
 }
 
 double fapu_length(const FaceLandmarks& m, Fapu u) { return 1024.0 * m.unit(u); }

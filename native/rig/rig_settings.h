@@ -68,15 +68,18 @@ struct RigSettings {
   std::array<RegionSettings, kNumRegions> regions{};
   MuscleSettings muscles;
   DpaSettings dpa;
-  /// Skin solve (eq. 4-6). data_weight: pull of skin a muscle or the DPA drives toward that
-  /// target (x its reach, 0..1), relative to one stretch spring of its edges. High values follow
-  /// the muscles closely and converge in a few iterations; low values let the skin energy smooth.
-  double data_weight = 100.0;
-  int max_iterations = 10;
-  double tolerance = 1e-4;
+  /// Skin solve (eq. 4-6), defaults from SkinSettings. data_weight: pull of skin a muscle or the
+  /// DPA drives toward that target (x its reach, 0..1), relative to one stretch spring of its
+  /// edges. High values follow the muscles closely and converge in a few iterations; low values
+  /// let the skin energy smooth.
+  double data_weight = SkinSettings{}.data_weight;
+  /// Local/global iterations per frame at most.
+  int max_iterations = SkinSettings{}.max_iterations;
+  /// A frame stops when the largest vertex step falls below this x the rest bounding-box diagonal.
+  double tolerance = SkinSettings{}.tolerance;
   /// Solve only skin within this surface distance (x the mesh's bounding-box diagonal) of skin a
   /// muscle or DPA drives; farther skin is held at its DPA position. 0: solve every vertex.
-  double free_radius = 0.01;
+  double free_radius = SkinSettings{}.free_radius;
   bool skin_solve = true;  ///< false: muscle + DPA targets as they are, no energy minimisation
   /// Fold relaxation (fold_relax.h): rounds per frame (0: only count folded polygons, neither
   /// relax nor saturate) and the rings smoothed around folded polygons in the first round.

@@ -20,10 +20,13 @@ struct RegionSkin {
   double rest_scale = 1.0;  ///< rest length = neutral length * rest_scale
 };
 
+/// The solver's settings; their defaults are the rig's (RigSettings reads them from here).
 struct SkinSettings {
   std::array<RegionSkin, kNumRegions> regions{};
-  double data_weight = 1.0;  ///< pull of a muscle-driven vertex toward its muscle target
-  int max_iterations = 10;   ///< local/global iterations per frame
+  /// Pull of a muscle-driven vertex toward its muscle target (x its weight), relative to one
+  /// stretch spring of its edges.
+  double data_weight = 100.0;
+  int max_iterations = 10;  ///< local/global iterations per frame
   /// Stop when the largest vertex step / mesh scale (rest bounding-box diagonal) falls below
   /// this: the step of the last global solve, or, checked before each solve, the step a Jacobi
   /// sweep would take from the current gradient (a frame that is already converged costs no solve).
@@ -32,7 +35,7 @@ struct SkinSettings {
   /// is solved. > 0: only vertices within this surface distance (x the rest bounding-box
   /// diagonal) of a vertex with weight > 0 are solved; the others are held at their target, like
   /// pinned ones (so pass a target for every vertex, e.g. rest + jaw/head motion).
-  double free_radius = 0.0;
+  double free_radius = 0.01;
 };
 
 /// The skin of a face: neutral positions and polygons (quads kept as quads).

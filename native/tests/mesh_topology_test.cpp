@@ -104,9 +104,9 @@ TEST(MeshTopology, RejectsDegenerateInputNamingTheElement) {
 
   m = grid(4, 4);
   m.polys[2][3] = 16;
-  EXPECT_EQ(error_of(m), "polygon 2 corner 3: vertex index 16 out of range [0, 16)");
+  EXPECT_EQ(error_of(m), "polygon 2 uses vertex 16, expected 0..15");
   m.polys[2][3] = -1;
-  EXPECT_EQ(error_of(m), "polygon 2 corner 3: vertex index -1 out of range [0, 16)");
+  EXPECT_EQ(error_of(m), "polygon 2 uses vertex -1, expected 0..15");
 
   m = grid(4, 4);
   m.rest.conservativeResize(18, 3);
@@ -121,7 +121,7 @@ TEST(MeshTopology, RejectsDegenerateInputNamingTheElement) {
 
   m = grid(4, 4);
   m.polys[0] = {0, 1};
-  EXPECT_EQ(error_of(m), "polygon 0 has 2 vertices (at least 3 needed)");
+  EXPECT_EQ(error_of(m), "polygon 0 has 2 corners, expected 3 or more");
   m.polys[0] = {0, 1, 1, 4};
   EXPECT_EQ(error_of(m), "polygon 0 uses vertex 1 twice");
 

@@ -15,6 +15,15 @@ namespace {
 using testing::grid;
 using testing::uv_sphere;
 
+// The settings these tests are written for: a unit data weight and every vertex solved (the
+// rig's defaults weigh the data 100 times and hold skin far from driven skin).
+SkinSettings bare_settings() {
+  SkinSettings s;
+  s.data_weight = 1.0;
+  s.free_radius = 0.0;
+  return s;
+}
+
 MatX3 perturbed(const MatX3& rest, double amount, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-amount, amount);
@@ -38,7 +47,7 @@ struct Rig {
   Eigen::VectorXd weight;
   std::vector<int> pinned;
   std::vector<Thread> threads;
-  SkinSettings settings;
+  SkinSettings settings = bare_settings();
   SkinSolver make() const { return SkinSolver(mesh, region, weight, pinned, threads, settings); }
 };
 
@@ -224,7 +233,7 @@ TEST(SkinSolver, FreeZoneDoesNotCrossTheSlit) {
   const int n = static_cast<int>(g.mesh.rest.rows());
   Eigen::VectorXd weight = Eigen::VectorXd::Zero(n);
   weight[g.below(20)] = 1.0;
-  SkinSettings settings;
+  SkinSettings settings = bare_settings();
   settings.free_radius = 8.0 / 44.7;  // 8 edges (the rest diagonal is 44.7 edges)
   const SkinSolver solver(g.mesh, Eigen::VectorXi::Zero(n), weight, {}, {}, settings);
   EXPECT_TRUE(solver.is_free(g.below(20)));
@@ -234,14 +243,14 @@ TEST(SkinSolver, FreeZoneDoesNotCrossTheSlit) {
 }
 
 TEST(SkinSolver, EmptyAndFullyPinnedMeshes) {
-  const SkinSolver empty(SkinMesh{}, Eigen::VectorXi(), Eigen::VectorXd(), {}, {}, SkinSettings{});
+  const SkinSolver empty(SkinMesh{}, Eigen::VectorXi(), Eigen::VectorXd(), {}, {}, bare_settings());
   MatX3 none(0, 3);
   EXPECT_EQ(empty.solve(none, none).iterations, 0);
   const SkinMesh g = grid(3, 3);
   std::vector<int> all(9);
   for (int v = 0; v < 9; ++v) all[v] = v;
   const SkinSolver pinned(g, Eigen::VectorXi::Zero(9), Eigen::VectorXd::Zero(9), all, {},
-                          SkinSettings{});
+                          bare_settings());
   EXPECT_EQ(pinned.free_count(), 0);
   MatX3 target = g.rest * 2.0, x = g.rest;
   pinned.solve(target, x);
@@ -261,7 +270,7 @@ TEST(SkinSolver, UndrivenComponentIsHeldAtTarget) {
   const int n = static_cast<int>(two.rest.rows());
   Eigen::VectorXd weight = Eigen::VectorXd::Zero(n);
   weight[5] = 1.0;
-  const SkinSolver solver(two, Eigen::VectorXi::Zero(n), weight, {}, {}, SkinSettings{});
+  const SkinSolver solver(two, Eigen::VectorXi::Zero(n), weight, {}, {}, bare_settings());
   EXPECT_EQ(solver.free_count(), n0);
   MatX3 target = two.rest;
   target.row(n - 1) += Eigen::RowVector3d(0, 0, 1);
@@ -295,7 +304,7 @@ TEST(SkinSolver, RejectsBadInputNamingTheElement) {
   throws_with(bad, "vertex 6 has weight");
   bad = s;
   bad.mesh.polys[3][1] = n + 1;
-  throws_with(bad, "polygon 3 corner 1: vertex index " + std::to_string(n + 1));
+  throws_with(bad, "polygon 3 uses vertex " + std::to_string(n + 1));
   bad = s;
   bad.mesh.rest.row(bad.mesh.polys[20][1]) = bad.mesh.rest.row(bad.mesh.polys[20][0]);
   throws_with(bad, "zero-length edge");
@@ -318,7 +327,7 @@ TEST(SkinSolver, ThreadsStiffenBending) {
   std::vector<int> pinned = {0, 31, 30, 61};
   MatX3 target = strip.rest;
   target(15, 2) = target(15 + 31, 2) = 0.5;
-  SkinSettings settings;
+  SkinSettings settings = bare_settings();
   settings.max_iterations = 3000;
   settings.tolerance = 1e-12;
   for (auto& r : settings.regions) r.k_b = 0;
@@ -342,7 +351,7 @@ TEST(SkinSolver, CanonicalFaceModelSolves) {
   const int n = static_cast<int>(face.rest.rows());
   Eigen::VectorXd weight = Eigen::VectorXd::Zero(n);
   for (int v = 0; v < n; v += 17) weight[v] = 1.0;
-  SkinSettings settings;
+  SkinSettings settings = bare_settings();
   settings.max_iterations = 200;
   settings.tolerance = 1e-8;
   const SkinSolver solver(face, Eigen::VectorXi::Zero(n), weight, {}, {}, settings);

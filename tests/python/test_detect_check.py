@@ -79,7 +79,7 @@ def test_orientation_is_reported(head):
 
 
 def test_bad_polygons_raise():
-    with pytest.raises(FapmuscleError, match="polygon 0 has 2 vertices"):
+    with pytest.raises(FapmuscleError, match="polygon 0 has 2 corners"):
         check_mesh(np.zeros((3, 3)), [[0, 1]])
     assert codes(check_mesh(np.zeros((3, 3)), []))["no_polygons"]
 

@@ -9,7 +9,7 @@ import bpy
 
 from . import preview, workflow
 from .properties import (FAP_GROUP, FAP_TABLE, INTENSITY_MAX, LOW_LEVEL_FAPS, PART_NAMES,
-                         PIVOT_NAMES, fap_label)
+                         PIVOT_NAMES, REGION_KEYS, fap_label)
 
 REGISTER_ORDER = 70
 CATEGORY = "FAP Muscle"
@@ -262,7 +262,7 @@ class FAPMUSCLE_PT_tune(_Panel, bpy.types.Panel):
         col.template_list("FAPMUSCLE_UL_regions", "", rig, "regions", rig, "active_region", rows=4)
         if 0 <= rig.active_region < len(rig.regions):
             r = rig.regions[rig.active_region]
-            for p in ("k_s", "k_d", "k_b", "rest_scale", "muscle_gain"):
+            for p in REGION_KEYS:
                 col.prop(r, p)
             wrapped(col, context, f"Paint vertex group 'FAP {r.name}', then Rebuild Face Rig")
 

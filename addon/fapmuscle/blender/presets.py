@@ -11,8 +11,8 @@ from bpy.props import EnumProperty, StringProperty
 from ..core import _core
 from ..errors import FapmuscleError
 from . import ops_common, rig_store
+from .properties import REGION_KEYS
 
-KEYS = ("k_s", "k_d", "k_b", "rest_scale", "muscle_gain")
 ALL = "*"
 # name -> (description, {region or ALL: {key: factor on the core's default}})
 BUILT_IN = {
@@ -58,7 +58,7 @@ def preset_values(name):
     for region, vals in data.items():
         if region not in _core.REGIONS:
             raise FapmuscleError(f"preset {path}: unknown region {region!r}")
-        bad = [k for k in vals if k not in KEYS]
+        bad = [k for k in vals if k not in REGION_KEYS]
         if bad:
             raise FapmuscleError(f"preset {path}: region {region}: unknown settings {bad}")
     return data
@@ -71,7 +71,7 @@ def apply_preset(obj, name):
         rig_store.store_settings(obj, _core.RigSettings())
     for r in rig.regions:
         for k, v in values.get(r.name, {}).items():
-            if k in KEYS:
+            if k in REGION_KEYS:
                 setattr(r, k, float(v))
     rig_store.touch(obj)
 
@@ -80,7 +80,8 @@ def save_preset(obj, name):
     name = name.strip()
     if not name or any(c in name for c in "/\\:") or name in BUILT_IN:
         raise FapmuscleError(f"preset name {name!r}: use a plain name that is not built in")
-    data = {r.name: {k: round(getattr(r, k), 6) for k in KEYS} for r in obj.fapmuscle.regions}
+    data = {r.name: {k: round(getattr(r, k), 6) for k in REGION_KEYS}
+            for r in obj.fapmuscle.regions}
     if not data:
         raise FapmuscleError(f"'{obj.name}' has no region settings yet: build the rig first")
     path = user_dir() / f"{name}.json"

@@ -37,6 +37,9 @@ FORWARD_ITEMS = [
 FAP_TABLE = _core.fap_table()
 LOW_LEVEL_FAPS = [f for f in FAP_TABLE if f["kind"] != "high_level"]
 FAP_GROUP = {f["number"]: f["group"] for f in FAP_TABLE}
+# The core's per-region defaults (RegionSettings), one per setting: the sliders' defaults.
+REGION_DEFAULTS = _core.RegionSettings().to_dict()
+REGION_KEYS = tuple(REGION_DEFAULTS)
 MUSCLE_GROUP_ITEMS = [(str(g), f"{g}: {name}", f"FAP group {g}: {name}") for g, name in
                       sorted({(f["group"], f["group_name"]) for f in LOW_LEVEL_FAPS})]
 
@@ -124,15 +127,19 @@ class FAPMUSCLE_PG_part(bpy.types.PropertyGroup):
 
 class FAPMUSCLE_PG_region(bpy.types.PropertyGroup):
     # `name` is the region name from _core.REGIONS
-    k_s: FloatProperty(name="Stretch k_s", min=0.0, soft_max=10.0, default=1.0, update=_touch,
-                       description="Spring constant of the edge stretch term E_s")
-    k_d: FloatProperty(name="Distortion k_d", min=0.0, soft_max=10.0, default=1.0, update=_touch,
+    k_s: FloatProperty(name="Stretch k_s", min=0.0, soft_max=10.0, default=REGION_DEFAULTS["k_s"],
+                       update=_touch, description="Spring constant of the edge stretch term E_s")
+    k_d: FloatProperty(name="Distortion k_d", min=0.0, soft_max=10.0,
+                       default=REGION_DEFAULTS["k_d"], update=_touch,
                        description="Spring constant of the anti-distortion term E_d (quad diagonals)")
-    k_b: FloatProperty(name="Bending k_b", min=0.0, soft_max=10.0, default=1.0, update=_touch,
+    k_b: FloatProperty(name="Bending k_b", min=0.0, soft_max=10.0, default=REGION_DEFAULTS["k_b"],
+                       update=_touch,
                        description="Spring constant of the anti-bending term E_b (virtual threads)")
-    rest_scale: FloatProperty(name="Rest scale", min=0.01, soft_min=0.5, soft_max=1.5, default=1.0,
-                              update=_touch, description="Scale of the springs' rest lengths")
-    muscle_gain: FloatProperty(name="Muscle gain", min=0.0, soft_max=4.0, default=1.0, update=_touch,
+    rest_scale: FloatProperty(name="Rest scale", min=0.01, soft_min=0.5, soft_max=1.5,
+                              default=REGION_DEFAULTS["rest_scale"], update=_touch,
+                              description="Scale of the springs' rest lengths")
+    muscle_gain: FloatProperty(name="Muscle gain", min=0.0, soft_max=4.0,
+                               default=REGION_DEFAULTS["muscle_gain"], update=_touch,
                                description="Multiplies the pull of the muscles inserted in this region")
 
 

@@ -16,7 +16,7 @@ from .. import fap_names
 from ..errors import FapmuscleError
 from ..parts.object_rig import ObjectRig, core_inputs
 from . import compat
-from .properties import LOW_LEVEL_FAPS, PIVOT_NAMES
+from .properties import LOW_LEVEL_FAPS, PIVOT_NAMES, REGION_KEYS
 
 PREVIEW_KEY = "FAP Preview"
 BASIS_KEY = "Basis"
@@ -216,8 +216,7 @@ def rig_settings(obj):
         settings = _core.RigSettings.from_dict(d)
     for r in rig.regions:
         if r.name in _core.REGIONS:
-            settings.set_region(r.name, k_s=r.k_s, k_d=r.k_d, k_b=r.k_b, rest_scale=r.rest_scale,
-                                muscle_gain=r.muscle_gain)
+            settings.set_region(r.name, **{k: getattr(r, k) for k in REGION_KEYS})
     return settings
 
 
@@ -244,7 +243,7 @@ def store_settings(obj, settings):
         r = rig.regions.add()
         r.name = name
         vals = regions.get(name) or {}
-        for k in ("k_s", "k_d", "k_b", "rest_scale", "muscle_gain"):
+        for k in REGION_KEYS:
             if k in vals:
                 setattr(r, k, vals[k])
 

@@ -1,4 +1,4 @@
-"""Mesh topology for detection (numpy only): edges, boundary loops, components, areas, normals.
+"""Mesh topology for detection (numpy, and the core's polygon check): edges, boundary loops, components, areas, normals.
 
 `polygons` everywhere is a list of vertex-index lists (triangles, quads, n-gons mixed)."""
 
@@ -6,6 +6,7 @@ import itertools
 
 import numpy as np
 
+from ..core import _core
 from ..errors import FapmuscleError
 
 
@@ -17,16 +18,11 @@ def as_arrays(vertices, polygons):
     if not np.all(np.isfinite(V)):
         bad = int(np.argwhere(~np.isfinite(V))[0][0])
         raise FapmuscleError(f"vertex {bad} has a non-finite coordinate")
-    n = len(V)
-    polys = []
-    for i, p in enumerate(polygons):
-        q = [int(x) for x in p]
-        if len(q) < 3:
-            raise FapmuscleError(f"polygon {i} has {len(q)} vertices (needs at least 3)")
-        for x in q:
-            if x < 0 or x >= n:
-                raise FapmuscleError(f"polygon {i} uses vertex {x}, but the mesh has {n} vertices")
-        polys.append(q)
+    polys = [[int(x) for x in p] for p in polygons]
+    try:  # a repeated vertex is allowed: Check Face Mesh reports degenerate polygons itself
+        polys = _core.check_polygons(polys, len(V), repeats=True)
+    except ValueError as exc:
+        raise FapmuscleError(str(exc)) from None
     return V, polys
 
 

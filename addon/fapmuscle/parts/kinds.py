@@ -1,10 +1,12 @@
-"""The one table of part names and kinds.
+"""The one table of part kinds.
 
-PART_NAMES are the parts the core moves itself (FaceRig's `parts`); every other kind says how a
-piece of the face moves: it is the skin, it follows the skin it sits on (bound to the surface), or
-it stays still."""
+PART_NAMES are the parts the core moves itself (FaceRig's `parts`), as the core names them; every
+other kind says how a piece of the face moves: it is the skin, it follows the skin it sits on
+(bound to the surface), or it stays still."""
 
-PART_NAMES = ("eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue")
+from ..core import _core
+
+PART_NAMES = _core.PARTS
 
 SKIN, CORE, BIND, STILL = "skin", "core", "bind", "still"  # how a kind moves
 

@@ -23,17 +23,13 @@ def _vertices(v, what):
 
 
 def _polygons(polys, n, what):
-    out = []
-    for i, p in enumerate(polys):
-        p = [int(x) for x in p]
-        if len(p) < 3:
-            raise FapmuscleError(f"{what}: polygon {i} has {len(p)} corners, expected 3 or more")
-        for x in p:
-            if not 0 <= x < n:
-                raise FapmuscleError(f"{what}: polygon {i} uses vertex {x}, the mesh has {n}")
-        if len(set(p)) != len(p):
-            raise FapmuscleError(f"{what}: polygon {i} repeats a vertex ({p})")
-        out.append(p)
+    """The polygons as int lists, checked by the core's one polygon check."""
+    from ..core import _core
+
+    try:
+        out = _core.check_polygons([[int(x) for x in p] for p in polys], n, what)
+    except ValueError as exc:
+        raise FapmuscleError(str(exc)) from None
     if not out:
         raise FapmuscleError(f"{what}: no polygons")
     return out

@@ -7,7 +7,7 @@ piece with the cavity."""
 
 import numpy as np
 
-from .interp import pchip
+from .interp import pchip, smoothstep
 
 DEPTH = 0.062
 TAU = [0.0, 0.06, 0.12, 0.35, 0.8, 1.0]
@@ -45,16 +45,12 @@ def cavity_rings(front, sign, taus, half_width):
         # The floor leaves the lower lip's edge at the lip's own height (not at the corners',
         # which would hang a wall behind a lip that dips in the middle) and reaches the
         # cavity's shape by FLOOR_BLEND.
-        b = smoothstep(min(1.0, t / FLOOR_BLEND))
+        b = smoothstep(0.0, FLOOR_BLEND, t)
         p[:, 2] = np.where(sign < 0, (1 - b) * front[:, 2] + b * p[:, 2], p[:, 2])
         rings.append(p)
     rings = np.array(rings)
     centre = np.array([0.0, y0.mean() + DEPTH * 1.03, zm - 0.006])
     return rings, centre
-
-
-def smoothstep(t):
-    return t * t * (3 - 2 * t)
 
 
 def roof_edge(upper_lip_edge):

@@ -5,9 +5,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..parts.kinds import PART_NAMES
 from .materials import COLORS
-
-PART_ORDER = ["eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue"]
 
 
 def to_obj_axes(v):
@@ -45,7 +44,7 @@ def write_obj(head, path):
     """One OBJ object per piece: `o skin`, then the parts; vertex order as in the Head. The
     materials go to a .mtl beside it (same name)."""
     objects = [("skin", head.skin_vertices, head.skin_polygons)]
-    objects += [(n, *head.parts[n]) for n in PART_ORDER if n in head.parts]
+    objects += [(n, *head.parts[n]) for n in PART_NAMES if n in head.parts]
     path = Path(path)
     mtl = path.with_suffix(".mtl")
     write_mtl(mtl)
