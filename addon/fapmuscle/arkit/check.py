@@ -8,28 +8,37 @@ import statistics
 
 import numpy as np
 
+from ..errors import FapmuscleError
 from ..realism.benchmark import relative_error, rig_points
 from ..realism.capture import FACE_VERTICES, load_capture
 from ..realism.coding import coded_faps, fap_values
 from . import table
 
-# ARKit shape -> the kit's shapes whose displacements sum to it. The kit splits browInnerUp into
-# its two halves; its shapes are linear, so the whole is their sum. Its _L is the face's left.
-CAPTURED = {
-    "jawOpen": ("jawOpen",),
-    "mouthSmileLeft": ("mouthSmile_L",),
-    "mouthSmileRight": ("mouthSmile_R",),
-    "mouthPucker": ("mouthPucker",),
-    "mouthFunnel": ("mouthFunnel",),
-    "eyeBlinkLeft": ("eyeBlink_L",),
-    "eyeBlinkRight": ("eyeBlink_R",),
-    "browInnerUp": ("browInnerUp_L", "browInnerUp_R"),
-}
+KIT_SIDES = {"Left": "_L", "Right": "_R"}  # the kit's suffixes; its _L is the face's left
+
+
+def captured(kit_names):
+    """{ARKit shape: the kit's shapes whose displacements sum to it}: the same name, or the
+    name's side as the kit's suffix (mouthSmileLeft <- mouthSmile_L). A shape ARKit gives whole
+    that the kit splits in halves (browInnerUp <- browInnerUp_L + browInnerUp_R) is their sum:
+    the kit's shapes are linear."""
+    kit = set(kit_names)
+    out = {}
+    for name in table.NAMES:
+        side = next((s for s in KIT_SIDES if name.endswith(s)), None)
+        base = name[:-len(side)] if side else name
+        if name in kit:
+            out[name] = (name,)
+        elif side and base + KIT_SIDES[side] in kit:
+            out[name] = (base + KIT_SIDES[side],)
+        elif not side and all(base + s in kit for s in KIT_SIDES.values()):
+            out[name] = tuple(base + s for s in KIT_SIDES.values())
+    return out
 
 
 class Checker:
     """ICT's head rigged once; `error(shape, faps)` scores a (68,) FAP vector against the
-    capture of `shape` (an ARKit name in CAPTURED)."""
+    capture of `shape` (an ARKit name in `sources`)."""
 
     def __init__(self, data_dir):
         from ..core import _core
@@ -42,8 +51,12 @@ class Checker:
         self.rig = build_rig(cap.vertices, cap.polygons, points)
         self.coded = coded_faps(_core.fap_table(), cap.points)
         index = {n: i for i, n in enumerate(cap.names)}
+        self.sources = captured(cap.names)
+        if not self.sources:
+            raise FapmuscleError(f"{data_dir}: none of the captured shapes ({', '.join(cap.names)})"
+                                 " is an ARKit shape (ARKit's names, or with the kit's _L/_R)")
         self.target = {a: sum(cap.displacements[index[k]] for k in kit)
-                       for a, kit in CAPTURED.items() if all(k in index for k in kit)}
+                       for a, kit in self.sources.items()}
 
     def error(self, shape, faps):
         V = self.capture.vertices[:FACE_VERTICES]
@@ -60,10 +73,8 @@ def check_table(data_dir):
     """The report: per shape the table's error and the coded reference's, and their medians."""
     checker = Checker(data_dir)
     shapes = []
-    for name in CAPTURED:
-        if name not in checker.target:
-            continue
-        shapes.append({"name": name, "captured": list(CAPTURED[name]),
+    for name, kit in checker.sources.items():
+        shapes.append({"name": name, "captured": list(kit),
                        "table": checker.error(name, table.fap_vector(name)),
                        "coded": checker.error(name, checker.coded_values(name))})
     return {

@@ -11,10 +11,10 @@ import numpy as np
 
 from ..core import _core
 from ..errors import FapmuscleError
-from . import capture as csv, convert, timeline
+from . import capture, convert, timeline
 from .table import NAMES
 
-CSV_ROTATIONS = csv.ROTATIONS  # the columns after the shapes, in Live Link Face's order
+CSV_ROTATIONS = capture.ROTATIONS  # the columns after the shapes, in Live Link Face's order
 CSV_COUNT = len(NAMES) + len(CSV_ROTATIONS)  # Live Link Face's BlendShapeCount: 61
 FALLBACK_TIMECODE_RATE = 60  # timecodes of a track at another rate count frames at this rate
 MILLI = 1000  # the timecode's fraction of a frame has three digits
@@ -50,9 +50,10 @@ def track_to_csv(track):
     values = np.asarray(track.values, dtype=np.float64)
     weights, residual = convert.faps_to_weights(values)
     fps = float(track.fps)
-    rate = int(fps) if fps in csv.TIMECODE_RATES else FALLBACK_TIMECODE_RATE
+    rate = int(fps) if fps in capture.TIMECODE_RATES else FALLBACK_TIMECODE_RATE
     rotation = {c: values[:, n - 1] * timeline.AU for c, n in _FAP_OF_COLUMN.items()}
-    header = [csv.TIMECODE, csv.COUNT, *(csv.COLUMN_OF_SHAPE[n] for n in NAMES), *CSV_ROTATIONS]
+    header = [capture.TIMECODE, capture.COUNT, *(capture.COLUMN_OF_SHAPE[n] for n in NAMES),
+              *CSV_ROTATIONS]
     lines = [",".join(header)]
     for i in range(track.frames):
         cells = [_timecode(i / fps, rate), str(CSV_COUNT), *(f"{w:.6f}" for w in weights[i]),
