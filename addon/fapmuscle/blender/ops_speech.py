@@ -41,12 +41,14 @@ def _key_speech(obj, scene, track, wav_path, segments, duration, start_frame):
                                       source="speech")
     strip = _replace_sound_strip(scene, wav_path, start_frame)
     summary.update(phonemes=len(segments.items), unknown=segments.unknown, duration=duration,
-                   strip=strip.name)
+                   strip=strip.name, segments=segments)
     return summary
 
 
-def speak_onto(obj, scene, text, voice="en", rate=None, start_frame=1, progress=None):
-    """Say `text`, key its track on obj from start_frame and add the speech's sound."""
+def speak_onto(obj, scene, text, voice="en", rate=None, start_frame=1, progress=None,
+               wav_path=None):
+    """Say `text`, key its track on obj from start_frame and add the speech's sound; the WAV is
+    kept at `wav_path` when given (the demo muxes it into its video)."""
     from ..core import _core
     from ..speech import espeak, say, wav
 
@@ -54,12 +56,15 @@ def speak_onto(obj, scene, text, voice="en", rate=None, start_frame=1, progress=
     spoken = say.speak(text, voice, rate or espeak.RATE_DEFAULT)
     step(0.4)
     track = say.track(_core, spoken, bake_source.scene_fps(scene), name="speech")
-    wav_path = os.path.join(bpy.app.tempdir or "/tmp", f"fapmuscle_speech_{obj.name}.wav")
+    keep = wav_path is not None
+    if not keep:
+        wav_path = os.path.join(bpy.app.tempdir or "/tmp", f"fapmuscle_speech_{obj.name}.wav")
     wav.write(wav_path, spoken.utterance.samples, spoken.utterance.rate)
     step(0.6)
     summary = _key_speech(obj, scene, track, wav_path, spoken.segments, spoken.duration,
                           start_frame)
-    os.remove(wav_path)  # packed: the .blend holds the sound now
+    if not keep:
+        os.remove(wav_path)  # packed: the .blend holds the sound now
     step(1.0)
     return summary
 

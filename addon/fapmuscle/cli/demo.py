@@ -2,7 +2,8 @@
 
 `fapmuscle demo --out out` generates the sample head, rigs it in headless Blender with detected
 feature points, imports a sample FAP track, bakes it, saves out/sample.blend and renders
-out/contact_sheet.png, out/before_after.png and out/animation.mp4."""
+out/contact_sheet.png, out/before_after.png and out/animation.mp4; then the head says a line
+(espeak-ng, baked the same way): out/speech.mp4 with its sound, at 25 fps."""
 
 import os
 import time
@@ -11,6 +12,8 @@ from pathlib import Path
 from .blender_run import run_job, run_script
 
 ROOT = Path(os.environ.get("FAPMUSCLE_ROOT", Path(__file__).resolve().parents[3]))
+# Short (1.8 s, 46 frames: the demo stays fast), with closures and open and rounded vowels.
+LINE = "Maybe the baby bumped the moped."
 
 
 def add_arguments(p):
@@ -20,6 +23,7 @@ def add_arguments(p):
     p.add_argument("--mode", choices=("basis", "exact"), default="exact",
                    help="bake mode (default exact: playback matches the solve)")
     p.add_argument("--step", type=int, default=1, help="render every STEP-th frame (default: all, at the track's rate)")
+    p.add_argument("--line", default=LINE, help="what the head says in speech.mp4")
     p.add_argument("--no-render", action="store_true")
 
 
@@ -39,8 +43,13 @@ def run(args):
                out_path=str(blend), mode=args.mode)
     if not args.no_render:
         run_job("render", scene_path=str(blend), out_dir=str(out), step=args.step)
+        t1 = time.perf_counter()
+        run_script(ROOT / "sample_scenes" / "speak_scene.py", scene_path=str(blend),
+                   out_dir=str(out), text=args.line, mode=args.mode)
+        print(f"spoken line in {time.perf_counter() - t1:.0f} s")
     print(f"demo done in {time.perf_counter() - t0:.0f} s:")
-    for name in ("sample.blend", "contact_sheet.png", "before_after.png", "animation.mp4"):
+    for name in ("sample.blend", "contact_sheet.png", "before_after.png", "animation.mp4",
+                 "speech.mp4"):
         if (out / name).exists():
             print(f"  {out / name}")
     return 0

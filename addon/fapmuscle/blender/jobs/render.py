@@ -141,12 +141,14 @@ def before_after(scene, face, label, tmp, path):
     stitch(tiles, 6, path)
 
 
-def animation(scene, face, out_dir, step):
+def animation(scene, face, out_dir, step, name="animation", sound=None):
+    """NAME.mp4 from the baked frames (NAME_frames/ PNGs kept beside it; the main animation's are
+    frames/), with `sound` (a WAV starting at the first frame) as its audio when given."""
     keys = face.data.shape_keys
     if keys is None or keys.animation_data is None or keys.animation_data.action is None:
         out("no baked animation in the scene: animation skipped")
         return None
-    frames_dir = out_dir / "frames"
+    frames_dir = out_dir / ("frames" if name == "animation" else f"{name}_frames")
     if frames_dir.exists():
         shutil.rmtree(frames_dir)
     frames_dir.mkdir(parents=True)
@@ -160,15 +162,16 @@ def animation(scene, face, out_dir, step):
         render_to(scene, frames_dir / f"{n:05d}.png")
         n += 1
     fps = scene.render.fps / scene.render.fps_base / step
-    mp4 = out_dir / "animation.mp4"
+    mp4 = out_dir / f"{name}.mp4"
     ffmpeg = shutil.which("ffmpeg")
     if ffmpeg is None:
-        raise FapmuscleError("ffmpeg is not installed (apt-get install ffmpeg) to make animation.mp4")
+        raise FapmuscleError(f"ffmpeg is not installed (apt-get install ffmpeg) to make {mp4.name}")
+    audio = ["-i", str(sound), "-c:a", "aac"] if sound else []
     cmd = [ffmpeg, "-y", "-loglevel", "error", "-framerate", f"{fps:.4f}", "-i",
-           str(frames_dir / "%05d.png"), "-c:v", "libx264", "-pix_fmt", "yuv420p",
+           str(frames_dir / "%05d.png"), *audio, "-c:v", "libx264", "-pix_fmt", "yuv420p",
            "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", str(mp4)]
     subprocess.run(cmd, check=True)
-    out(f"animation: {mp4} ({n} frames at {fps:g} fps)")
+    out(f"{name}: {mp4} ({n} frames at {fps:g} fps{', with sound' if sound else ''})")
     return mp4
 
 
