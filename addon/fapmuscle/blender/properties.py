@@ -44,11 +44,18 @@ MUSCLE_GROUP_ITEMS = [(str(g), f"{g}: {name}", f"FAP group {g}: {name}") for g, 
                       sorted({(f["group"], f["group_name"]) for f in LOW_LEVEL_FAPS})]
 
 
-def _touch(self, context):
-    from . import preview, rig_store
+def _ignore(*args):
+    pass
 
-    rig_store.touch(self.id_data)
-    preview.schedule(self.id_data)
+
+# What an edit of the stored rig sets off (a rebuild, a preview update, a part slot reassigned)
+# belongs to the modules that do it: rig_events.py subscribes them here on registration, so that
+# this data layer imports none of them (rig_store and preview import it).
+ON_EDIT = {"rig": _ignore, "faps": _ignore, "preview": _ignore, "part_kind": _ignore}
+
+
+def _touch(self, context):
+    ON_EDIT["rig"](self.id_data)
 
 
 _quiet = [0]  # > 0 while the add-on itself writes muscles (not a user edit)
@@ -61,15 +68,11 @@ def _muscle_edited(self, context):
 
 
 def _faps_changed(self, context):
-    from . import preview
-
-    preview.on_faps_changed(self.id_data)
+    ON_EDIT["faps"](self.id_data)
 
 
 def _preview_toggled(self, context):
-    from . import preview
-
-    preview.on_preview_toggled(self.id_data)
+    ON_EDIT["preview"](self.id_data)
 
 
 def _muscle_group_changed(self, context):
@@ -101,10 +104,8 @@ class FAPMUSCLE_PG_feature_point(bpy.types.PropertyGroup):
 
 
 def _kind_changed(self, context):
-    from . import parts_store
-
     if not _quiet[0]:
-        parts_store.kind_changed(self, self.id_data)
+        ON_EDIT["part_kind"](self, self.id_data)
     _touch(self, context)
 
 
