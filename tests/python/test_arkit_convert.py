@@ -17,6 +17,7 @@ SEEDS = (0, 1, 2)
 BUMPS = (0, 3)  # each shape rises and falls 0-2 times in a track, as in a capture
 BUMP_FRAMES = (5, 30)  # sigma of a rise, in frames
 BUMP_HEIGHT = (0.2, 1.0)
+AU = 1e-5  # radians in the FAPs' angle unit
 SINGLE_TOL = 0.05  # one shape alone: the ridge leaks a little into its neighbours (0.029 at most)
 
 
@@ -32,14 +33,18 @@ def generated_weights(seed):
     return np.clip(w, 0.0, 1.0)
 
 
-def write_capture(path, weights, cell=None):
-    """A Live Link Face CSV of `weights`; cell=(row, shape, text) puts text in one cell."""
+def write_capture(path, weights, cell=None, rotations=None):
+    """A Live Link Face CSV of `weights`; cell=(row, shape, text) puts text in one cell;
+    rotations (F, 9) radians in capture.ROTATIONS order adds those columns."""
     shapes = [capture.COLUMN_OF_SHAPE[n] for n in table.NAMES]
-    lines = [",".join([capture.TIMECODE, capture.COUNT, *shapes])]
+    extra = list(capture.ROTATIONS) if rotations is not None else []
+    lines = [",".join([capture.TIMECODE, capture.COUNT, *shapes, *extra])]
     for i, row in enumerate(weights):
         s, f = divmod(i, FPS)
         cells = [f"00:00:{s:02d}:{f // 2:02d}.{500 * (f % 2):03d}", "52",
                  *(f"{w:.6f}" for w in row)]
+        if rotations is not None:
+            cells += [f"{r:.6f}" for r in rotations[i]]
         if cell and cell[0] == i:
             cells[2 + table.NAMES.index(cell[1])] = cell[2]
         lines.append(",".join(cells))
@@ -125,6 +130,27 @@ def test_the_csv_is_live_link_faces_layout(round_trips):
     assert lines[2].startswith("00:00:00:01.000,")  # 60 fps timecodes count 60 frames
     back = capture.read(d / "back.csv")
     assert back.fps == FPS and back.frames == FRAMES
+
+
+def test_head_and_eye_rotation_go_to_their_faps_and_back(tmp_path, core):
+    w = generated_weights(1)
+    t = np.arange(FRAMES) / FPS
+    rot = np.stack([0.3 * np.sin(t * (k + 1)) for k in range(len(capture.ROTATIONS))], axis=1)
+    rot[:, [5, 8]] = 0  # eye roll: no FAP carries it
+    src = write_capture(tmp_path / "in.csv", w, rotations=rot)
+    assert fapmuscle("arkit2fap", src, "--out", tmp_path / "t.fap").returncode == 0
+    track = core.decode_fap(str(tmp_path / "t.fap"))
+    col = {c: i for i, c in enumerate(capture.ROTATIONS)}
+    for column, fap in (("HeadYaw", 49), ("HeadPitch", 48), ("HeadRoll", 50),
+                        ("LeftEyeYaw", 23), ("RightEyePitch", 26)):
+        np.testing.assert_allclose(track.values[:, fap - 1], rot[:, col[column]] / AU, atol=1,
+                                   err_msg=column)  # the eyes from rotation, not eyeLook*
+    assert fapmuscle("fap2arkit", tmp_path / "t.fap", "--out", tmp_path / "back.csv"
+                     ).returncode == 0
+    back = capture.read(tmp_path / "back.csv")
+    for column in capture.ROTATIONS:
+        np.testing.assert_allclose(back.rotations[column], rot[:, col[column]], atol=2 * AU,
+                                   err_msg=column)  # whole AU in the track
 
 
 def test_the_output_rate_is_resampled(tmp_path, core):

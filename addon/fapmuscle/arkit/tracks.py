@@ -27,9 +27,10 @@ def capture_to_track(cap, fps=None, name="track"):
     fps = float(fps or cap.fps)
     keys = timeline.lay_out(cap, fps, start_frame=0, resample=True)
     values = convert.weights_to_faps(keys.weights)
-    for number, v in keys.faps.items():  # rotations replace what eyeLook* gave the eyeballs
-        values[:, number - 1] = np.clip(v, convert.RANGE_LO[number - 1],
-                                        convert.RANGE_HI[number - 1])
+    # Measured rotations replace what eyeLook* gave the eyeballs. They are kept as the Blender
+    # import keys them, unclamped: the head FAPs' table range (1860 AU) is about a degree.
+    for number, v in keys.faps.items():
+        values[:, number - 1] = v
     sent = sorted({*convert.SHAPE_FAPS, *keys.faps})
     mask = np.zeros(values.shape, dtype=bool)
     mask[:, [n - 1 for n in sent]] = True

@@ -5,7 +5,7 @@ bin/fapmuscle arkit2fap CAPTURE.csv --out TRACK.fap [--fps FPS] [--timecode-fps 
 Each frame's 52 ARKit weights become FAP values through the ARKit table (docs/arkit.md): the
 weighted sum of the shapes' FAP values, clamped to the FAP ranges. Head rotation goes to FAPs
 48-50; eye rotation, when the capture has it, to the eyeball FAPs (else the eyeLook* weights
-turn the eyes). The track is resampled to FPS (default: the capture's rate) and written with
+turn the eyes); measured angles are not clamped. The track is resampled to FPS (default: the capture's rate) and written with
 integer values. A bad capture is refused whole, naming the line and column; nothing is written."""
 
 from pathlib import Path
