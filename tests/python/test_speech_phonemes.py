@@ -2,6 +2,8 @@
 import re
 from pathlib import Path
 
+import pytest
+
 from fapmuscle.speech import phonemes
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -52,3 +54,38 @@ def test_docs_list_the_table():
     for symbol, entry in phonemes.TABLE.items():
         if symbol != phonemes.SILENCE:
             assert f"`{symbol}`" in rows[str(entry.viseme)].split(), (symbol, entry.viseme)
+
+
+def test_other_languages_fall_back_by_lip_shape():
+    for symbol, nearest in (("ç", "j"), ("çː", "j"), ("tɕ", "tʃ"), ("ʲ", "j"), ("œ̃", "ɔ"),
+                            ("ʁ", "ɡ"), ("dʲ", "d")):
+        assert phonemes.lookup(symbol) == (phonemes.TABLE[nearest], False), symbol
+    assert phonemes.lookup("ə-") == (phonemes.TABLE["ə"], True)  # espeak's syllable mark
+
+
+VOICES = {
+    "de": "Über Bäume fliegen Vögel, ich möchte zwölf Brötchen.",
+    "fr": "Un bon vin blanc, deux œufs et une jeune fille heureuse.",
+    "es": "El niño lleva una guitarra y cierra la puerta de la calle.",
+}
+
+
+@pytest.mark.parametrize("voice", sorted(VOICES))
+def test_other_voices_report_their_fallbacks_and_drop_nothing(tmp_path, voice):
+    import json
+
+    from fapmuscle.speech import espeak, say
+    from speech_support import run
+
+    r = run("say", VOICES[voice], "--voice", voice, "--out", tmp_path / "t.fap",
+            "--json", tmp_path / "t.json")
+    assert r.returncode == 0 and "phonemes outside the table" in r.stderr, r.stderr
+    report = json.loads((tmp_path / "t.json").read_text())
+    fallbacks = {p["symbol"] for p in report["phonemes"] if not phonemes.lookup(p["symbol"])[1]}
+    assert fallbacks and fallbacks <= {u["symbol"] for u in report["unknown_phonemes"]}
+    # Every phoneme espeak-ng sends is a segment or merged into one.
+    spoken = say.speak(VOICES[voice], voice)
+    kept = [s for seg in spoken.segments.items for s in (seg.symbol,) + seg.merged if seg.viseme]
+    sent = [e.symbol for e in espeak.synthesize(VOICES[voice], voice).events
+            if phonemes.lookup(e.symbol)[0].viseme]
+    assert kept == sent

@@ -73,7 +73,7 @@ def test_viseme_onsets_within_one_frame(core, tmp, sentence):
 def test_unknown_phonemes_are_reported(tmp):
     _, _, report = say(tmp, "Le cœur peut être heureux.", "--voice", "fr")
     unknown = {u["symbol"]: u["viseme"] for u in report["unknown_phonemes"]}
-    assert unknown.get("ø") == 13 and unknown.get("œ") == 11
+    assert unknown.get("ø") == 13 and unknown.get("œ") == 13  # front rounded: the lips round
     symbols = {p["symbol"] for p in report["phonemes"]}
     assert {"ø", "œ"} <= symbols  # kept in the track with their fallback
 

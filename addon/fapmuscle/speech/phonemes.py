@@ -64,36 +64,42 @@ TABLE = {
 # articulation and lip shape. Only names TABLE's keys, so visemes stay defined once.
 NEAREST = {
     "β": "b", "ɸ": "f", "ʋ": "v", "c": "k", "ɟ": "ɡ", "q": "k", "ɣ": "ɡ", "χ": "x", "ħ": "h",
-    "ɦ": "h", "ç": "ʃ", "ɕ": "ʃ", "ʑ": "ʒ", "ʂ": "ʃ", "ʐ": "ʒ", "ɲ": "n", "ɳ": "n", "ʎ": "l",
-    "ɭ": "l", "ʀ": "r", "ʁ": "r", "ɻ": "ɹ", "ɽ": "ɾ", "ts": "s", "dz": "z", "y": "u", "ʏ": "ʊ",
-    "ø": "o", "œ": "ɛ", "ɶ": "a", "ɯ": "u", "ɤ": "o", "ɨ": "ᵻ", "ʉ": "u", "ɵ": "o", "ɘ": "ə",
-    "ä": "a",
+    "ɦ": "h", "ç": "j", "ɕ": "ʃ", "ʑ": "ʒ", "tɕ": "tʃ", "dʑ": "dʒ", "ʂ": "ʃ", "ʐ": "ʒ",
+    "ɲ": "n", "ɳ": "n", "ʎ": "l", "ɭ": "l", "ʀ": "ɡ", "ʁ": "ɡ", "ɻ": "ɹ", "ɽ": "ɾ", "ts": "s",
+    "dz": "z", "ʲ": "j", "y": "u", "ʏ": "ʊ", "ø": "o", "œ": "ɔ", "ɶ": "a", "ɯ": "u", "ɤ": "o",
+    "ɨ": "ᵻ", "ʉ": "u", "ɵ": "o", "ɘ": "ə", "ä": "a",
 }
 
-# Marks that change length, stress or voice quality but not the lips.
-_MARKS = "ːˑˈˌ'\u02de"
+# Marks that change length, stress, syllables or voice quality but not the lips.
+_MARKS = "ːˑˈˌ'-\u02de"
 
 
-def _normalise(symbol):
-    """Drop stress/length marks and combining diacritics (nasal, syllabic, ...)."""
-    decomposed = unicodedata.normalize("NFD", symbol)
-    kept = "".join(ch for ch in decomposed
-                   if ch not in _MARKS and not unicodedata.combining(ch))
-    return unicodedata.normalize("NFC", kept)
+def _unmarked(symbol):
+    return "".join(ch for ch in symbol if ch not in _MARKS)
+
+
+def _bare(symbol):
+    """Also without combining diacritics (nasal, syllabic, ...); `ç` loses its cedilla here, so
+    the forms with them are tried first."""
+    decomposed = unicodedata.normalize("NFD", _unmarked(symbol))
+    return unicodedata.normalize("NFC", "".join(ch for ch in decomposed
+                                                if not unicodedata.combining(ch)))
 
 
 def lookup(symbol):
     """(Phoneme, exact): exact is False when the symbol fell back to a nearest entry."""
     if symbol in TABLE:
         return TABLE[symbol], True
-    base = _normalise(symbol)
-    if base in TABLE:
-        return TABLE[base], True
-    # Longest known start: "aɪə" -> "aɪ", "tʲ" handled above, "ɔː" -> "ɔ".
-    for end in range(len(base), 0, -1):
-        head = base[:end]
-        if head in TABLE:
-            return TABLE[head], False
-        if head in NEAREST:
-            return TABLE[NEAREST[head]], False
+    forms = [f for f in dict.fromkeys((_unmarked(symbol), _bare(symbol))) if f]
+    for form in forms:
+        if form in TABLE:
+            return TABLE[form], True
+    # Longest known start: "aɪə" -> "aɪ", "dʲ" -> "d", "ɔø" -> "ɔ".
+    for form in forms:
+        for end in range(len(form), 0, -1):
+            head = form[:end]
+            if head in TABLE:
+                return TABLE[head], False
+            if head in NEAREST:
+                return TABLE[NEAREST[head]], False
     return TABLE["ə"], False  # nothing recognisable: a neutral, half-open mouth

@@ -46,6 +46,10 @@ def from_starts(starts, duration):
         if entry.viseme:
             merged, pending = tuple(pending), []
         items.append(Segment(symbol, start, end, entry.viseme, entry.rounded, merged))
+    spoken = [i for i, s in enumerate(items) if s.viseme]
+    if pending and spoken:  # none came after the pause: the last phoneme before it takes them
+        items[spoken[-1]] = items[spoken[-1]]._replace(merged=items[spoken[-1]].merged +
+                                                       tuple(pending))
     return Segments(items, unknown)
 
 
