@@ -6,14 +6,14 @@ FAP ranges as bounds, that sum clamped: where shapes overlap on a FAP, their mot
 range's end and no further.
 
 Backward: per frame, the 52 weights in 0..1 that best reproduce the frame's FAPs, a bounded least
-squares (scipy's lsq_linear). Each FAP's row is scaled by the largest value a shape gives it, so
-eyeball angles in AU weigh no more than lip heights in MNS. The 52 shapes span fewer FAP
-dimensions than 52 (mouthLeft is minus mouthRight, eyeLookUp minus eyeLookDown, ...), so a small
-ridge picks, among the weights that fit equally, the smallest: the antagonist that is not moving
-stays at 0, as in a capture."""
+squares (scipy's nnls, or lsq_linear where a weight would pass 1). Each FAP's row is scaled by
+the largest value a shape gives it, so eyeball angles in AU weigh no more than lip heights in
+MNS. The 52 shapes span fewer FAP dimensions than 52 (mouthLeft is minus mouthRight, eyeLookUp
+minus eyeLookDown, ...), so a small ridge picks, among the weights that fit equally, the
+smallest: the antagonist that is not moving stays at 0, as in a capture."""
 
 import numpy as np
-from scipy.optimize import lsq_linear
+from scipy.optimize import lsq_linear, nnls
 
 from ..core import _core
 from . import table
@@ -45,7 +45,9 @@ def faps_to_weights(faps):
     zeros = np.zeros(len(table.NAMES))
     for i, frame in enumerate(f):
         b = np.concatenate([frame[_ROWS] / _SCALE[_ROWS], zeros])
-        weights[i] = lsq_linear(_SYSTEM, b, bounds=WEIGHT_BOUNDS).x
+        w = nnls(_SYSTEM, b)[0]  # the active-set solver is fast; the upper bound rarely binds
+        weights[i] = w if w.max(initial=0) <= WEIGHT_BOUNDS[1] else \
+            lsq_linear(_SYSTEM, b, bounds=WEIGHT_BOUNDS).x
         fit = BASIS[_ROWS] @ weights[i] / _SCALE[_ROWS]
         residual[i] = float(np.sqrt(np.mean((fit - b[:len(_ROWS)]) ** 2)))
     return weights, residual
