@@ -68,6 +68,8 @@ def align(path, transcript, voice="en"):
             f"{verdict.median_deficit:.0f} against a free phone loop, refused below "
             f"{verify.REFUSE_MEDIAN_DEFICIT:.0f}; {verdict.squeezed:.0%} of phones squeezed to "
             f"the minimum length, refused above {verify.REFUSE_SQUEEZED:.0%})")
+    # Verified on the first pass (its thresholds were measured on it), timed by both.
+    phones = aligner.averaged(audio16, arpabet, phones)
     phones = onsets.refine(phones, arpabet, audio16, aligner.RATE)
     starts = _timed_starts(spoken, phones, verdict.failed)
     segments = segs.from_starts(starts, audio.duration)

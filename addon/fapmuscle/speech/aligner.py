@@ -18,6 +18,7 @@ MODEL_DIR = "/usr/share/pocketsphinx/model/en-us/en-us"
 PHONE_LM = "/usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin"
 RATE = 16000
 FRAME_SECONDS = 0.01
+HALF_FRAME = FRAME_SECONDS / 2
 # A boundary before frame k lies between the centres of frames k-1 and k (25.6 ms windows every
 # 10 ms): 7.8 ms after frame k's first sample.
 BOUNDARY_OFFSET = 0.0078
@@ -111,6 +112,18 @@ def align_phones(audio16, arpabet) -> Optional[List[PhoneTime]]:
         return [PhoneTime(int(seg.word[2:]), _time(seg.start_frame), _time(seg.end_frame + 1),
                           seg.ascore / (seg.end_frame - seg.start_frame + 1))
                 for seg in decoder.seg() if seg.word.startswith("ph")]
+
+
+def averaged(audio16, arpabet, phones):
+    """A second pass on the audio delayed by half a frame: where it times the same phones, each
+    boundary is the mean of the two passes, so the frame grid no longer rounds them and the
+    recogniser's choice of frame is heard twice."""
+    delay = np.zeros(int(round(HALF_FRAME * RATE)), dtype=np.int16)
+    second = align_phones(np.concatenate([delay, audio16]), arpabet)
+    if not second or [p.index for p in second] != [p.index for p in phones]:
+        return phones
+    return [p._replace(start=(p.start + q.start - HALF_FRAME) / 2,
+                       end=(p.end + q.end - HALF_FRAME) / 2) for p, q in zip(phones, second)]
 
 
 def free_phones(audio16):
