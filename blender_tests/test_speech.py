@@ -93,3 +93,14 @@ def test_align_recording_keys_the_recording():
         raise AssertionError("a transcript the recording does not hold should be refused")
     except RuntimeError as exc:
         assert "does not match the transcript" in str(exc), exc
+
+
+def test_the_demo_keeps_the_wav_where_it_asks():
+    from fapmuscle.blender import ops_speech
+
+    obj = rigged_head(1200)
+    path = Path(tempfile.mkdtemp()) / "line.wav"
+    summary = ops_speech.speak_onto(obj, bpy.context.scene, TEXT, wav_path=str(path))
+    assert path.stat().st_size > 1000 and summary["segments"].items
+    strip = bpy.context.scene.sequence_editor.sequences["FAP speech"]
+    assert strip.sound.packed_file is not None
