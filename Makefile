@@ -3,6 +3,9 @@ PY       := /usr/bin/python3
 BUILD    := build
 JOBS     ?= 2
 CMAKE_FLAGS := -DPython_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release
+# Scripts outside the package import it (and the sample-scene helpers) from here; the tests say
+# the same in pytest.ini and blender_tests/run.py.
+PYPATH   := PYTHONPATH=$(CURDIR)/addon:$(CURDIR)/sample_scenes
 
 .PHONY: setup build test test-native test-python test-blender test-sanitize test-fuzz bench demo zip clean format
 
@@ -41,8 +44,8 @@ test-fuzz:
 
 bench: build
 	$(BUILD)/fap_decode_bench
-	$(PY) native/bench/fap_decode_vs_python.py
-	$(PY) native/bench/frame_bench_heads.py $(BUILD)/bench_heads 10000 100000
+	$(PYPATH) $(PY) native/bench/fap_decode_vs_python.py
+	$(PYPATH) $(PY) native/bench/frame_bench_heads.py $(BUILD)/bench_heads 10000 100000
 	FAPMUSCLE_BENCH_HEADS=$(BUILD)/bench_heads $(BUILD)/frame_bench
 	$(BUILD)/skin_bench
 	$(BUILD)/bake_bench

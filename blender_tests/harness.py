@@ -1,7 +1,9 @@
-"""Runs inside Blender: enables the add-on from the checkout, then runs each test_* function of
-one test file. A test passes when it returns, is skipped when it raises Skip."""
+"""Runs inside Blender: enables the add-on (run.py puts it, these tests' folder and the sample
+scenes on PYTHONPATH), then runs each test_* function of one test file. A test passes when it
+returns, is skipped when it raises Skip."""
 
 import importlib.util
+import os
 import sys
 import time
 import traceback
@@ -10,16 +12,13 @@ from pathlib import Path
 import addon_utils
 import bpy
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "addon"))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
 argv = sys.argv[sys.argv.index("--") + 1:]
 test_file, pattern = Path(argv[0]), (argv[1] if len(argv) > 1 else "")
 
 mod = addon_utils.enable("fapmuscle", default_set=True, handle_error=None)
 if mod is None:
-    raise SystemExit("harness: the fapmuscle add-on could not be enabled from " + str(ROOT / "addon"))
+    raise SystemExit("harness: the fapmuscle add-on could not be enabled from PYTHONPATH "
+                     + os.environ.get("PYTHONPATH", ""))
 
 from support import Skip  # noqa: E402  (blender_tests/support.py)
 

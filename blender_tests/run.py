@@ -3,12 +3,16 @@
 `N passed, N failed`. Exit status 1 when any test fails. Usage: run.py [-k SUBSTRING] [FILES]"""
 
 import argparse
+import os
 import re
 import subprocess
 import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+# What the tests import: the add-on, their own helpers and the sample-scene scripts.
+PYTHONPATH = os.pathsep.join(str(HERE.parent / d) for d in ("addon", "blender_tests",
+                                                             "sample_scenes"))
 
 
 def main():
@@ -21,7 +25,8 @@ def main():
     for f in files:
         cmd = ["blender", "-b", "--factory-startup", "--python-exit-code", "1",
                "--python", str(HERE / "harness.py"), "--", str(f), args.k]
-        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                              env={**os.environ, "PYTHONPATH": PYTHONPATH})
         out = proc.stdout
         m = re.search(r"^HARNESS (\d+) passed, (\d+) failed$", out, re.M)
         if m:

@@ -1,14 +1,13 @@
 """Bake on the project's sample head, headless: every shared .fap in both modes, the scene at a
 frame against the core's solve, re-bake, failure and cancel leaving the scene as it was."""
 
-import sys
 import tempfile
 from pathlib import Path
 
 import bpy
 import numpy as np
 
-from support import ROOT, SHARED, Skip
+from support import SHARED, Skip
 
 TMP = Path(tempfile.mkdtemp(prefix="fapmuscle_bake_test_"))
 _blends = {}
@@ -20,7 +19,6 @@ def rigged_head(vertices=1200):
     fresh from a .blend made once per Blender process; returns the rigged object."""
     path = _blends.get(vertices)
     if path is None:
-        sys.path.insert(0, str(ROOT / "sample_scenes"))
         from fapmuscle.samplehead import generate, write_fp_json, write_obj
 
         from fapmuscle.blender.jobs.rig import rig_face

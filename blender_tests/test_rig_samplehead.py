@@ -3,19 +3,14 @@ by Blender's own importer (which rotates the Y-up file with the object transform
 densities: check, parts, detection against the generator's exact points, build, every FAP
 slider deforms, reset is exact, save/reopen keeps the rig, remove restores the mesh."""
 
-import sys
 import tempfile
 from pathlib import Path
 
 import bpy
 import numpy as np
 
-from support import ROOT
-
-sys.path.insert(0, str(ROOT / "sample_scenes"))
-
-from fapmuscle.blender import compat, mesh_check, rig_store  # noqa: E402
-from fapmuscle.blender.properties import LOW_LEVEL_FAPS, PART_NAMES  # noqa: E402
+from fapmuscle.blender import compat, mesh_check, rig_store
+from fapmuscle.blender.properties import LOW_LEVEL_FAPS, PART_NAMES
 
 TOLERANCE = 0.05  # of the head's width
 

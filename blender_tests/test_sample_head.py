@@ -1,7 +1,6 @@
 """The sample head's OBJ through Blender's own importer comes in upright with its named objects,
 and the .blend script bakes the importer's rotation so vertices are in Blender axes."""
 
-import sys
 import tempfile
 from pathlib import Path
 
@@ -9,10 +8,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "sample_scenes"))
-
-from fapmuscle.samplehead import generate, write_obj  # noqa: E402
+from fapmuscle.samplehead import generate, write_obj
 
 NAMES = {"skin", "eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue"}
 
@@ -53,7 +49,6 @@ def test_importer_brings_the_head_in_upright_with_named_objects():
 
 
 def test_blend_script_saves_separate_objects_in_blender_axes():
-    sys.path.insert(0, str(ROOT / "sample_scenes"))
     import samplehead_blend
 
     with tempfile.TemporaryDirectory() as tmp:

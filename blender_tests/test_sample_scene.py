@@ -2,15 +2,12 @@
 the track's frame range, and a rendered contact sheet of the right size."""
 
 import struct
-import sys
 import tempfile
 from pathlib import Path
 
 import bpy
 import numpy as np
 from support import ROOT
-
-sys.path.insert(0, str(ROOT / "sample_scenes"))
 
 TRACK = ROOT / "sample_scenes" / "tracks" / "expressions.fap"
 

@@ -1,10 +1,10 @@
 """Builds the sample scene inside headless Blender, the way a user would in the add-on:
 import the generated head (OBJ), rig it with detected feature points, dress it (materials, lights,
 camera), import a FAP track, bake it, save the .blend.
-Run by `bin/fapmuscle demo` (cli/blender_run.run_script calls main()), or from a blender_test."""
+Run by `bin/fapmuscle demo` (cli/blender_run.run_script calls main(), with this folder and the
+add-on on PYTHONPATH), or from a blender_test."""
 
 import json
-import sys
 from pathlib import Path
 
 import bpy
@@ -13,8 +13,7 @@ from fapmuscle.blender import bake_run, fap_import, rig_store
 from fapmuscle.blender.jobs import save_blend
 from fapmuscle.blender.jobs.rig import rig_face
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import scene_look  # noqa: E402
+import scene_look
 
 
 def say(msg):

@@ -3,13 +3,10 @@ and lip masks (fapmuscle.samplehead.materials: a signed distance from each edge 
 the shader cuts each at its edge with a soft step, so the borders run smoothly through the
 polygons, and draws the lips' vermilion border as a pale line just outside the red."""
 
-import sys
-from pathlib import Path
 
 import bpy
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "addon"))
-from fapmuscle.samplehead.materials import COLORS, MASK_RANGE, MASKS  # noqa: E402
+from fapmuscle.samplehead.materials import COLORS, MASK_RANGE, MASKS
 
 COLOR_ATTRIBUTE = "Color"  # what Blender's OBJ importer names the vertex colours
 DEG = 3.14159265 / 180

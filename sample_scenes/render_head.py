@@ -1,7 +1,8 @@
 """Inside Blender: render the sample head with Cycles on the CPU to a PNG (Debian's Blender has
 no OpenImageDenoise: the add-on's bilateral clean-up stands in).
 
-    blender -b --factory-startup --python-exit-code 1 --python render_head.py -- HEAD.obj OUT.png \
+    PYTHONPATH=addon:sample_scenes blender -b --factory-startup --python-exit-code 1 \
+        --python sample_scenes/render_head.py -- HEAD.obj OUT.png \
         [SIZE] [SAMPLES] [VIEW]      # VIEW: front (default), three_quarter, side, eye, mouth, nose
 
 docs/images/sample_head.png is `bin/fapmuscle sample-head --vertices 60000 --out /tmp/head.obj`
@@ -10,15 +11,12 @@ rendered with `-- /tmp/head.obj docs/images/sample_head.png 640 64 three_quarter
 
 import math
 import sys
-from pathlib import Path
 
 import bpy
 from mathutils import Vector
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from samplehead_blend import import_head  # noqa: E402
-
-from fapmuscle.blender.render_setup import clean_noise  # noqa: E402  (samplehead_blend's path)
+from fapmuscle.blender.render_setup import clean_noise
+from samplehead_blend import import_head
 
 # name -> yaw, pitch (degrees), camera target, distance (metres)
 VIEWS = {"front": (0.0, 0.0, (0.0, -0.04, -0.035), 0.62), "three_quarter": (30.0, 4.0, (0.0, -0.035, -0.02), 0.70),

@@ -2,17 +2,18 @@
 with the skin and each part as its own named object, transforms applied (Blender axes in the
 vertices), smooth shading and simple materials.
 
-    blender -b --factory-startup --python-exit-code 1 --python samplehead_blend.py -- HEAD.obj HEAD.blend
+    PYTHONPATH=addon:sample_scenes blender -b --factory-startup --python-exit-code 1 \
+        --python sample_scenes/samplehead_blend.py -- HEAD.obj HEAD.blend
+
+(`bin/fapmuscle sample-head --blend` runs it so.)
 """
 
 import sys
-from pathlib import Path
 
 import bpy
 from mathutils import Matrix
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import head_shading  # noqa: E402
+import head_shading
 
 OBJECTS = ["skin", "eyeball_l", "eyeball_r", "teeth_upper", "teeth_lower", "tongue"]
 # material name -> (roughness, subsurface weight)

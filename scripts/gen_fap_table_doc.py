@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Writes docs/fap_table.md from the core's FAP table (the one source of truth).
-`--check` exits 1 when the committed file differs (a test runs it)."""
+`--check` exits 1 when the committed file differs (a test runs it).
+Run: PYTHONPATH=addon /usr/bin/python3 scripts/gen_fap_table_doc.py [--check]"""
 
 import sys
 from pathlib import Path
 
+from fapmuscle.core import _core
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "addon"))
-from fapmuscle.core import _core  # noqa: E402
 
 AXES = "XYZ"
 
@@ -41,7 +42,8 @@ def main():
     text = render()
     if "--check" in sys.argv:
         if not path.exists() or path.read_text() != text:
-            print(f"{path} is out of date: run scripts/gen_fap_table_doc.py", file=sys.stderr)
+            print(f"{path} is out of date: run PYTHONPATH=addon scripts/gen_fap_table_doc.py",
+                  file=sys.stderr)
             return 1
         return 0
     path.write_text(text)

@@ -1,6 +1,7 @@
 """Benchmark: bake a synthetic 1,000-frame track onto the 20k-vertex sample head inside Blender,
 in both modes, and print where the time goes.
-Usage: blender -b --factory-startup --python native/bench/bake_in_blender.py -- [VERTICES FRAMES]
+Usage: PYTHONPATH=addon blender -b --factory-startup --python native/bench/bake_in_blender.py --
+[VERTICES FRAMES]
 The target (issue 6): basis mode under 10 s for 1,000 frames on 20k vertices."""
 
 import math
@@ -13,14 +14,11 @@ import addon_utils
 import bpy
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "addon"))
-sys.path.insert(0, str(ROOT / "sample_scenes"))
 argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 VERTICES = int(argv[0]) if len(argv) > 0 else 20000
 FRAMES = int(argv[1]) if len(argv) > 1 else 1000
 if addon_utils.enable("fapmuscle", default_set=True, handle_error=None) is None:
-    raise SystemExit("the fapmuscle add-on could not be enabled from " + str(ROOT / "addon"))
+    raise SystemExit("the fapmuscle add-on could not be enabled (is addon/ on PYTHONPATH?)")
 
 from fapmuscle.blender import bake_run, fap_import, rig_store  # noqa: E402
 from fapmuscle.blender.jobs.rig import rig_face  # noqa: E402

@@ -1,22 +1,17 @@
 """Native .fap decoder vs a plain Python parser of the same format, on a generated track.
 
-Prints MB/s of each and their ratio (the target is >= 20x). Run: /usr/bin/python3 this.py
-[--frames N]. The Python parser is a straightforward one (str.split, float), handling the same
+Prints MB/s of each and their ratio (the target is >= 20x). Run: PYTHONPATH=addon
+/usr/bin/python3 this.py [--frames N] (`make bench` does). The Python parser is a straightforward one (str.split, float), handling the same
 format: header, '#' comments, 68/69-token masks, FAP 1/2 sub-fields, values held between frames.
 """
 
 import argparse
 import random
-import sys
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "addon"))
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from fapmuscle.core import _core  # noqa: E402
+from fapmuscle.core import _core
 
 
 def generated_track(frames, seed=12345):

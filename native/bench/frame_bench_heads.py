@@ -1,6 +1,6 @@
 """Writes the sample heads frame_bench reads (C++ cannot run the Python generator).
 
-    /usr/bin/python3 native/bench/frame_bench_heads.py DIR [N ...]   # default N: 10000 100000
+    PYTHONPATH=addon /usr/bin/python3 native/bench/frame_bench_heads.py DIR [N ...]   # N: 10000 100000
     FAPMUSCLE_BENCH_HEADS=DIR build/frame_bench
 
 One file per density, DIR/head_N.rig: a plain text dump in Blender axes (not OBJ axes, so the
@@ -16,8 +16,7 @@ bench needs no axis conversion), one record a line:
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "sample_scenes"))
-from fapmuscle.samplehead import generate  # noqa: E402
+from fapmuscle.samplehead import generate
 
 
 def write_head(head, path):

@@ -3,7 +3,8 @@
   phrase.fap       "hello, nice to meet you" as visemes (FAP 1) with blended transitions
   expressions.fap  the six expressions (FAP 2) in turn, each ramping up and down
   lowlevel.fap     jaw, lips, brows, eyelids, eyeballs and head (low-level FAPs)
-Usage: make_tracks.py [OUTDIR] (default: this folder). Deterministic."""
+Usage: PYTHONPATH=addon sample_scenes/tracks/make_tracks.py [OUTDIR] (default: this folder).
+Deterministic."""
 
 import math
 import sys
@@ -11,9 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "addon"))
-from fapmuscle.core import _core  # noqa: E402
+from fapmuscle.core import _core
 
 FPS = 25
 TABLE = {row["name"]: row["number"] for row in _core.fap_table()}

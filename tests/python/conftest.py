@@ -1,13 +1,10 @@
 import os
-import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SHARED = Path(os.environ.get("FAPMUSCLE_SHARED", ROOT.parent / "shared"))
-sys.path.insert(0, str(ROOT / "addon"))
-sys.path.insert(0, str(ROOT / "sample_scenes"))
 
 
 @pytest.fixture(scope="session")

@@ -5,7 +5,6 @@ exported track decodes to the imported values. Bad arguments fail fast with exit
 import json
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +23,6 @@ def fapmuscle(*args, timeout=600):
 def head(tmp_path_factory):
     if shutil.which("blender") is None:
         pytest.skip("Blender is not installed")
-    sys.path.insert(0, str(ROOT / "sample_scenes"))
     from fapmuscle.samplehead import generate, write_fp_json, write_obj
 
     d = tmp_path_factory.mktemp("head")

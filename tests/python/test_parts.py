@@ -2,21 +2,17 @@
 MakeHuman's character of separate objects, their skin, eyeballs, teeth, gums, tongue, lashes and
 eye shells; binding to the skin, the head crop of a full body, and the layout's scatter."""
 
-import sys
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "blender_tests"))
-import real_heads  # noqa: E402
-
-from fapmuscle import parts  # noqa: E402
-from fapmuscle.io.obj import ObjFile  # noqa: E402
-from fapmuscle.parts.bind import SurfaceBinding  # noqa: E402
-from fapmuscle.parts.crop import head_region  # noqa: E402
-from fapmuscle.parts.layout import Layout  # noqa: E402
+import real_heads
+from fapmuscle import parts
+from fapmuscle.io.obj import ObjFile
+from fapmuscle.parts.bind import SurfaceBinding
+from fapmuscle.parts.crop import head_region
+from fapmuscle.parts.layout import Layout
 
 ICT_KINDS = {"skin": 1, "gums": 1, "teeth_upper": 16, "teeth_lower": 16, "eyeball_l": 2,
              "eyeball_r": 2, "shell": 6, "lashes": 12}

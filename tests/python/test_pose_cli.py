@@ -2,15 +2,14 @@
 
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from fapmuscle.io.obj import ObjFile
+
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "addon"))
-from fapmuscle.io.obj import ObjFile  # noqa: E402
 
 
 def fapmuscle(*args):

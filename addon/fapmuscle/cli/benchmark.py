@@ -18,7 +18,6 @@ time beside them):
 
 import importlib.util
 import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -26,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FapmuscleError
+from . import checkout
 from .sample_head import _samplehead
 
 FRACTIONS = (0.1, 0.09)  # of each FAP's range: alternating, as consecutive frames of a track
@@ -104,7 +104,7 @@ def cold_ms(core, rig, viseme, expression):
 
 def time_track(core, rig):
     """Median ms per frame of the shared expressions track, played in order from neutral."""
-    track = core.decode_fap(str(_root() / TRACK))
+    track = core.decode_fap(str(checkout.root() / TRACK))
     rig.evaluate(np.zeros(core.NUM_FAPS))
     ms = []
     for i in range(track.frames):
@@ -115,13 +115,9 @@ def time_track(core, rig):
     return float(np.median(ms))
 
 
-def _root():
-    return Path(os.environ.get("FAPMUSCLE_ROOT", Path.cwd()))
-
-
 def load_peers():
     """The checkout's native/bench/peers package, or None with the reason on stderr."""
-    init = _root() / PEERS / "__init__.py"
+    init = checkout.root() / PEERS / "__init__.py"
     if not init.is_file():
         print(f"bench: the numpy and scipy peers are not available ({init.parent} not found; "
               "they live in the fapmuscle checkout, not in the add-on): timing the core only",

@@ -10,17 +10,16 @@ thin-plate RBF warp of the FAP-coded point displacements, anchored on the back o
 Prints a table per shape and the medians; the report gives the same in JSON."""
 
 import json
-import os
 from pathlib import Path
 
 from ..errors import FapmuscleError
+from . import checkout
 
 DATA = Path("shared") / "data" / "faces" / "ict"  # beside the checkout
 
 
 def _default_data():
-    root = Path(os.environ.get("FAPMUSCLE_ROOT", Path(__file__).resolve().parents[3]))
-    return root.parent / DATA
+    return checkout.root().parent / DATA
 
 
 def add_arguments(p):

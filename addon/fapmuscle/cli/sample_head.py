@@ -3,14 +3,12 @@
 The skin and its parts (eyeballs, teeth, tongue) are separate OBJ objects in the OBJ's usual axes
 (Y up, facing +Z), so Blender's importer brings the head in upright."""
 
-import os
 import sys
 from pathlib import Path
 
 from ..errors import FapmuscleError
+from . import checkout
 
-ROOT = Path(os.environ.get("FAPMUSCLE_ROOT", Path(__file__).resolve().parents[3]))
-SCENES = ROOT / "sample_scenes"
 
 
 def add_arguments(p):
@@ -66,8 +64,9 @@ def run(args):
 def write_blend(obj_path, blend_path):
     from .blender_run import run_blender
 
-    script = SCENES / "samplehead_blend.py"
-    proc = run_blender(["--python", str(script), "--", str(obj_path.resolve()), str(blend_path.resolve())])
+    script = checkout.root() / "sample_scenes" / "samplehead_blend.py"
+    proc = run_blender(["--python", str(script), "--", str(obj_path.resolve()),
+                        str(blend_path.resolve())], [script.parent])
     if proc.returncode != 0 or not blend_path.exists():
         sys.stderr.write(proc.stdout)
         raise FapmuscleError(f"Blender could not write {blend_path} (exit status {proc.returncode}); log above")
