@@ -24,14 +24,24 @@ find_package(OpenMesh REQUIRED)
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
-# The core: every .cpp under native/fap and native/rig.
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS native/fap/*.cpp native/rig/*.cpp native/bake/*.cpp
-     native/fit/*.cpp)
+# The FAP layer (native/fap: the table, .fap/.fdp reading and writing): the standard library
+# only, so that the fuzz target builds it alone.
+file(GLOB FAP_SOURCES CONFIGURE_DEPENDS native/fap/*.cpp)
+add_library(fapmuscle_fap STATIC ${FAP_SOURCES})
+target_include_directories(fapmuscle_fap PUBLIC native)
+target_compile_options(fapmuscle_fap PRIVATE -Wall -Wextra)
+if(FAPMUSCLE_FUZZ)  # coverage for the fuzzer to steer by, and its sanitizers, in the code fuzzed
+  target_compile_options(fapmuscle_fap PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+endif()
+
+# The core: the FAP layer and every .cpp under native/rig, native/bake and native/fit.
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS native/rig/*.cpp native/bake/*.cpp native/fit/*.cpp)
 add_library(fapmuscle_core STATIC ${CORE_SOURCES})
 target_include_directories(fapmuscle_core PUBLIC native)
 target_compile_definitions(fapmuscle_core PUBLIC _USE_MATH_DEFINES FAPMUSCLE_VERSION="${PROJECT_VERSION}"
                                                  GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
-target_link_libraries(fapmuscle_core PUBLIC Eigen3::Eigen OpenMeshCore glm::glm Threads::Threads)
+target_link_libraries(fapmuscle_core PUBLIC fapmuscle_fap Eigen3::Eigen OpenMeshCore glm::glm
+                                            Threads::Threads)
 target_compile_options(fapmuscle_core PRIVATE -Wall -Wextra)
 
 if(FAPMUSCLE_PYTHON)
@@ -76,6 +86,6 @@ if(FAPMUSCLE_FUZZ)
     add_executable(${name} ${src})
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(${name} PRIVATE fapmuscle_core)
+    target_link_libraries(${name} PRIVATE fapmuscle_fap)  # the FAP layer alone
   endforeach()
 endif()
