@@ -439,7 +439,7 @@ void bind_rig(py::module_& m) {
       .def(
           "evaluate",
           [](py::object self, const py::object& faps, const py::object& viseme,
-             const py::object& expression) {
+             const py::object& expression, bool copy) {
             FaceRig& rig = self.cast<FaceRig&>();
             std::vector<double> f = py::cast<std::vector<double>>(faps);
             if (f.size() != static_cast<size_t>(kNumFaps))
@@ -448,15 +448,34 @@ void bind_rig(py::module_& m) {
             std::vector<double> vs, es;
             const double* v = optional_fields(viseme, kVisemeFields, vs, "viseme");
             const double* e = optional_fields(expression, kExpressionFields, es, "expression");
+            if (!copy) {
+              {
+                py::gil_scoped_release release;
+                rig.evaluate(f.data(), v, e);
+              }
+              return outputs(rig, self);
+            }
+            py::dict d;
+            Array skin({static_cast<py::ssize_t>(rig.vertex_count()), py::ssize_t(3)});
+            d["skin"] = skin;
+            std::vector<double*> ptrs;
+            for (int i = 0; i < rig.part_count(); ++i) {
+              Array a({static_cast<py::ssize_t>(rig.part_vertex_count(i)), py::ssize_t(3)});
+              ptrs.push_back(a.mutable_data());
+              d[py::str(rig.part_name(i))] = a;
+            }
+            double* s = skin.mutable_data();
             {
               py::gil_scoped_release release;
-              rig.evaluate(f.data(), v, e);
+              rig.evaluate_into(f.data(), v, e, s, ptrs);
             }
-            return outputs(rig, self);
+            return d;
           },
-          "faps"_a, "viseme"_a = py::none(), "expression"_a = py::none(),
-          "One frame -> dict name -> (n, 3) positions ('skin' and each part): read-only views of\n"
-          "the rig's buffers, valid until the next evaluate (copy to keep).")
+          "faps"_a, "viseme"_a = py::none(), "expression"_a = py::none(), "copy"_a = false,
+          "One frame -> dict name -> (n, 3) positions ('skin' and each part). copy=False:\n"
+          "read-only views of the rig's buffers, which the rig's next evaluate (from any\n"
+          "thread) overwrites: one thread at a time per rig. copy=True: arrays of their own,\n"
+          "copied under the rig's lock, safe while other threads evaluate the same rig.")
       .def(
           "evaluate_track",
           [](FaceRig& rig, const FapTrack& track) {
@@ -480,7 +499,7 @@ void bind_rig(py::module_& m) {
             std::vector<double*> ptrs;
             for (int i = 0; i < rig.part_count(); ++i) {
               parts.emplace_back(std::vector<py::ssize_t>{
-                  track.frames, static_cast<py::ssize_t>(rig.part(i).rows()), 3});
+                  track.frames, static_cast<py::ssize_t>(rig.part_vertex_count(i)), 3});
               ptrs.push_back(parts.back().mutable_data());
             }
             double* s = skin.mutable_data();
@@ -506,8 +525,13 @@ void bind_rig(py::module_& m) {
       .def_property(
           "muscles",
           [](const FaceRig& r) {
+            std::vector<Muscle> muscles;
+            {
+              py::gil_scoped_release release;  // waits while another thread evaluates
+              muscles = r.muscles();
+            }
             py::list l;
-            for (const Muscle& m : r.muscles()) l.append(muscle_dict(m));
+            for (const Muscle& m : muscles) l.append(muscle_dict(m));
             return l;
           },
           &set_muscles,
@@ -547,7 +571,11 @@ void bind_rig(py::module_& m) {
       .def_property(
           "jaw_pivot",
           [](const FaceRig& r) {
-            const Vec3 p = r.jaw_pivot();
+            Vec3 p;
+            {
+              py::gil_scoped_release release;
+              p = r.jaw_pivot();
+            }
             return py::make_tuple(p.x(), p.y(), p.z());
           },
           [](FaceRig& r, const py::object& p) { r.set_jaw_pivot(to_vec3(p, "jaw_pivot")); })
@@ -555,8 +583,13 @@ void bind_rig(py::module_& m) {
            [](FaceRig& r, const py::object& p) { r.set_jaw_pivot(to_vec3(p, "jaw_pivot")); })
       .def_property_readonly("eye_centers",
                              [](const FaceRig& r) {
+                               std::map<std::string, Vec3> centers;
+                               {
+                                 py::gil_scoped_release release;
+                                 centers = r.eye_centers();
+                               }
                                py::dict d;
-                               for (const auto& [k, c] : r.eye_centers())
+                               for (const auto& [k, c] : centers)
                                  d[py::str(k)] = py::make_tuple(c.x(), c.y(), c.z());
                                return d;
                              })

@@ -315,6 +315,24 @@ void FaceRig::evaluate(const double* faps_in, const double* viseme, const double
   evaluate_locked(faps_in, viseme, expression);
 }
 
+void FaceRig::evaluate_into(const double* faps, const double* viseme, const double* expression,
+                            double* skin_out, const std::vector<double*>& parts_out) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  evaluate_locked(faps, viseme, expression);
+  copy_frame(skin_out, parts_out, 0);
+}
+
+void FaceRig::copy_frame(double* skin_out, const std::vector<double*>& parts_out,
+                         size_t frame) const {
+  const size_t n3 = 3 * static_cast<size_t>(vertex_count());
+  if (skin_out) std::copy(skin_out_.data(), skin_out_.data() + n3, skin_out + frame * n3);
+  for (size_t i = 0; i < parts_out.size() && i < parts_.size(); ++i)
+    if (parts_out[i]) {
+      const size_t m3 = 3 * static_cast<size_t>(part_out_[i].rows());
+      std::copy(part_out_[i].data(), part_out_[i].data() + m3, parts_out[i] + frame * m3);
+    }
+}
+
 void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
                               const double* expression) {
   check_faps(faps_in);
@@ -591,7 +609,6 @@ FaceRig::FrameReport FaceRig::last_frame() const {
 void FaceRig::evaluate_track(const FapTrack& track, double* skin_out,
                              const std::vector<double*>& parts_out) {
   std::lock_guard<std::mutex> lock(mutex_);  // the whole track: its copies are of its frames
-  const size_t n3 = 3 * static_cast<size_t>(vertex_count());
   for (int fr = 0; fr < track.frames; ++fr) {
     const double* vis = track.viseme.size() >= static_cast<size_t>(kVisemeFields) * (fr + 1)
                             ? &track.viseme[static_cast<size_t>(fr) * kVisemeFields]
@@ -601,16 +618,12 @@ void FaceRig::evaluate_track(const FapTrack& track, double* skin_out,
             ? &track.expression[static_cast<size_t>(fr) * kExpressionFields]
             : nullptr;
     evaluate_locked(&track.values[static_cast<size_t>(fr) * kNumFaps], vis, expr);
-    if (skin_out) std::copy(skin_out_.data(), skin_out_.data() + n3, skin_out + fr * n3);
-    for (size_t i = 0; i < parts_out.size() && i < parts_.size(); ++i)
-      if (parts_out[i]) {
-        const size_t m3 = 3 * static_cast<size_t>(part_out_[i].rows());
-        std::copy(part_out_[i].data(), part_out_[i].data() + m3, parts_out[i] + fr * m3);
-      }
+    copy_frame(skin_out, parts_out, static_cast<size_t>(fr));
   }
 }
 
 std::vector<Muscle> FaceRig::muscles() const {
+  std::lock_guard<std::mutex> lock(mutex_);
   std::vector<Muscle> out;
   for (const FapField& f : fields_) out.insert(out.end(), f.muscles.begin(), f.muscles.end());
   return out;
@@ -657,7 +670,13 @@ void FaceRig::set_jaw_pivot(const Vec3& pivot) {
   solver_dirty_ = true;
 }
 
+Vec3 FaceRig::jaw_pivot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return jaw_.pivot();
+}
+
 std::map<std::string, Vec3> FaceRig::eye_centers() const {
+  std::lock_guard<std::mutex> lock(mutex_);
   std::map<std::string, Vec3> out;
   for (int s = 0; s < 2; ++s)
     if (eye_[s].radius() > 0) out[s == 0 ? "eyeball_l" : "eyeball_r"] = eye_[s].centre();

@@ -5,8 +5,14 @@
 // eyelids (the base); each muscle FAP adds value x its precomputed sparse field
 // (muscle_placement.h) to make the skin's targets; the skin solver (skin_solver.h, factored here
 // once) minimises the skin energy with feature points pinned, warm-started from the previous frame;
-// the head rotation turns everything last. Evaluation is allocation-free (but for fold relaxation)
-// and serialised per rig by a mutex, so several rigs may be evaluated from several threads at once.
+// the head rotation turns everything last. Evaluation is allocation-free (but for fold relaxation).
+//
+// Threads: every call that reads or writes a rig's state (evaluate*, last_frame, fold_limit, the
+// muscle, jaw and eye getters and setters) takes the rig's one mutex, so several rigs run in
+// parallel and one rig is never torn. skin() and part(i) are references to the rig's own buffers:
+// the next evaluate of the rig, from any thread, overwrites them. A rig shared by threads is read
+// through evaluate_into (copies made under the lock) or by one thread at a time. What is fixed at
+// construction (regions, fapu, unsupported, the part list, vertex_count) is read without the lock.
 #pragma once
 
 #include <limits>
@@ -62,15 +68,21 @@ class FaceRig {
   /// nullptr (high_level.h). Results in skin() and part(i) until the next call.
   void evaluate(const double* faps, const double* viseme = nullptr,
                 const double* expression = nullptr);
+  /// evaluate, then the frame copied out under the same lock, so that another thread's evaluate
+  /// cannot change it: skin_out #V * 3 (may be null), parts_out[i] #M_i * 3 (may be short).
+  void evaluate_into(const double* faps, const double* viseme, const double* expression,
+                     double* skin_out, const std::vector<double*>& parts_out);
   /// Every frame in order, warm-started frame to frame; skin_out: frames * #V * 3 (may be null),
   /// parts_out[i]: frames * #M_i * 3 per part (may be empty). Values a frame does not transmit
   /// hold the track's (decoded) values, which already carry the last transmitted value.
   void evaluate_track(const FapTrack& track, double* skin_out,
                       const std::vector<double*>& parts_out);
 
+  /// The last frame's positions, #V by 3 and #M_i by 3: the rig's buffers (see Threads above).
   const MatX3& skin() const { return skin_out_; }
   int part_count() const { return static_cast<int>(parts_.size()); }
   const std::string& part_name(int i) const { return parts_[i].name; }
+  int part_vertex_count(int i) const { return static_cast<int>(parts_[i].rest.rows()); }
   const MatX3& part(int i) const { return part_out_[i]; }
   int vertex_count() const { return static_cast<int>(rest_.rows()); }
 
@@ -97,7 +109,7 @@ class FaceRig {
   /// k is recomputed). Throws std::invalid_argument naming the muscle at fault.
   void set_muscles(const std::vector<Muscle>& muscles);
 
-  Vec3 jaw_pivot() const { return jaw_.pivot(); }
+  Vec3 jaw_pivot() const;
   void set_jaw_pivot(const Vec3& pivot);
   /// Eye centres by part name (eyeball_l / eyeball_r) where known.
   std::map<std::string, Vec3> eye_centers() const;
@@ -107,6 +119,8 @@ class FaceRig {
  private:
   void build_solver();
   void evaluate_locked(const double* faps, const double* viseme, const double* expression);
+  /// The last frame into skin_out / parts_out (as evaluate_into); the lock is held.
+  void copy_frame(double* skin_out, const std::vector<double*>& parts_out, size_t frame) const;
   void check_faps(const double* faps) const;
   /// The skin of low-level values f: DPA base, muscle targets, skin solve (warm-started, or
   /// from the targets when cold), fold relaxation (freeing still skin when `unlocked`).

@@ -199,6 +199,33 @@ def test_rigs_evaluate_in_parallel_threads(core, h):
     assert np.allclose(results[0], expect) and np.allclose(results[1], expect)
 
 
+def test_one_rig_shared_by_threads_gives_each_its_own_frame(core, h):
+    """evaluate(copy=True) copies the frame under the rig's lock: two threads alternating two
+    poses on one rig each get their own pose whole, never the other's or a mix; the muscle,
+    jaw and eye getters wait for the lock too."""
+    rig = core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, parts=h.parts)
+    poses = [one(3, 300), one(3, 0)]
+    expect = [rig.evaluate(f, copy=True) for f in poses]
+    assert not np.shares_memory(expect[0]["skin"], rig.evaluate(poses[0])["skin"])
+    scale = np.ptp(h.skin_vertices, axis=0).max()
+    bad = []
+
+    def work(i):
+        for _ in range(20):
+            out = rig.evaluate(poses[i], copy=True)
+            for name, a in out.items():
+                if np.abs(a - expect[i][name]).max() > 1e-3 * scale:
+                    bad.append((i, name))
+            assert rig.muscles and rig.jaw_pivot and rig.eye_centers is not None
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not bad
+
+
 def test_build_rig_checks_inputs(h):
     from fapmuscle.rigging import build_rig
 
