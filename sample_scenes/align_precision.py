@@ -2,8 +2,8 @@
 is said and aligned in a process of its own, as the command line runs them (espeak-ng keeps
 state between syntheses), and the start errors of every phoneme are summed up.
 
-/usr/bin/python3 sample_scenes/align_precision.py [--voices en:175,en-us:175,en:240,en-us:300]
-                                                  [--misses] [--jobs 2]
+PYTHONPATH=addon /usr/bin/python3 sample_scenes/align_precision.py [--misses] [--jobs 2]
+    [--voices en:175,en-us:175,en:240,en-us:300]
 """
 
 import argparse
@@ -16,7 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+from fapmuscle.errors import FapmuscleError
+from fapmuscle.speech import align, say, wav
+
 TOLERANCE = 0.04  # seconds: the issue's bound on an aligned start
 LINES = [
     "Peter Piper picked a peck of pickled peppers. Maybe the baby bumped the moped.",
@@ -33,10 +35,6 @@ LINES = [
 def one(line, voice, rate):
     """(symbol, previous symbol, say's start, say's end, aligned start) per phoneme, or the
     error `align` gave."""
-    sys.path.insert(0, str(ROOT / "addon"))
-    from fapmuscle.errors import FapmuscleError
-    from fapmuscle.speech import align, say, wav
-
     spoken = say.speak(line, voice, rate)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "line.wav"

@@ -3,6 +3,7 @@ change (the frame at the middle of the phoneme, cropped to the mouth), labelled 
 from the frames that `bin/fapmuscle demo` rendered (out/speech_frames/, out/speech.json).
 
 /usr/bin/python3 sample_scenes/speech_strip.py [--out-dir out] [--png docs/images/speech_strip.png]
+(from the checkout: the defaults are relative to it)
 """
 
 import argparse
@@ -12,7 +13,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
 TILES = 12
 TILE_SIZE = 160  # px: twelve tiles make a strip as wide as the README's other images
 # The lower face in the demo's 512 px frames (its own camera): w:h:x:y as fractions of the frame.
@@ -34,8 +34,8 @@ def pick(phonemes, fps, count):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out-dir", default=str(ROOT / "out"))
-    ap.add_argument("--png", default=str(ROOT / "docs" / "images" / "speech_strip.png"))
+    ap.add_argument("--out-dir", default="out")
+    ap.add_argument("--png", default=str(Path("docs") / "images" / "speech_strip.png"))
     args = ap.parse_args(argv)
     out = Path(args.out_dir)
     try:

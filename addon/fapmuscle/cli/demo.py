@@ -5,13 +5,13 @@ feature points, imports a sample FAP track, bakes it, saves out/sample.blend and
 out/contact_sheet.png, out/before_after.png and out/animation.mp4; then the head says a line
 (espeak-ng, baked the same way): out/speech.mp4 with its sound, at 25 fps."""
 
-import os
 import time
 from pathlib import Path
 
+from . import checkout
 from .blender_run import run_job, run_script
 
-ROOT = Path(os.environ.get("FAPMUSCLE_ROOT", Path(__file__).resolve().parents[3]))
+ROOT = checkout.root()
 # Short (1.8 s, 46 frames: the demo stays fast), with closures and open and rounded vowels.
 LINE = "Maybe the baby bumped the moped."
 
