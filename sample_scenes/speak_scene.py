@@ -11,8 +11,8 @@ from pathlib import Path
 import bpy
 from fapmuscle.blender import bake_run, fap_import, ops_speech, render_setup, rig_store
 from fapmuscle.blender.jobs import render
-from fapmuscle.speech import segments as segs
 from fapmuscle.blender.jobs.render_sizes import ANIM_SIZE
+from fapmuscle.speech import segments as segs
 
 FPS = 25
 # 2 samples: 1.4 s a frame at 512 px on two shared cores (4: 2.1 s), the grain cleaned as the
