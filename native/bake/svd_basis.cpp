@@ -101,6 +101,17 @@ Eigen::MatrixXd extend_basis(const Eigen::MatrixXd& q, Eigen::MatrixXd y) {
 
 }  // namespace
 
+void scale_to_peak(SvdBasis& b) {
+  for (Eigen::Index i = 0; i < b.coeffs.cols(); ++i) {
+    Eigen::Index at;
+    b.coeffs.col(i).cwiseAbs().maxCoeff(&at);
+    const double s = b.coeffs(at, i);
+    if (s == 0) continue;
+    b.coeffs.col(i) /= s;
+    b.basis.row(i) *= s;
+  }
+}
+
 SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max_rank) {
   if (d.rows() < 1 || d.cols() < 3)
     throw std::invalid_argument("svd_basis: need at least one frame and one vertex, got " +
@@ -204,15 +215,7 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
   out.guaranteed_bound = std::max(out.guaranteed_bound, err.max);
   out.max_error = err.max;
   out.mean_error = err.mean();
-  // Scale each pair so its coefficient peaks at +1: shape keys read like poses, values in [-1, 1].
-  for (Eigen::Index i = 0; i < k; ++i) {
-    Eigen::Index at;
-    out.coeffs.col(i).cwiseAbs().maxCoeff(&at);
-    const double s = out.coeffs(at, i);
-    if (s == 0) continue;
-    out.coeffs.col(i) /= s;
-    out.basis.row(i) *= s;
-  }
+  scale_to_peak(out);
   return out;
 }
 

@@ -33,4 +33,8 @@ struct SvdBasis {
 /// count not a multiple of 3, a negative bound or max_rank < 1.
 SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& displacements, double bound, int max_rank);
 
+/// Scales each shape and its coefficients so the coefficient peaks at +1 (the product is kept):
+/// shape keys read like poses, their values in [-1, 1].
+void scale_to_peak(SvdBasis& b);
+
 }  // namespace fapmuscle

@@ -7,7 +7,10 @@
 
 namespace fapmuscle {
 
-VertexError residual_error(const Eigen::Ref<const RowMatrixXd>& r) {
+namespace {
+
+template <typename Rows>
+VertexError residual_rows(const Rows& r) {
   if (r.cols() % 3 != 0)
     throw std::invalid_argument("residual_error: " + std::to_string(r.cols()) +
                                 " columns is not 3 per vertex");
@@ -18,8 +21,8 @@ VertexError residual_error(const Eigen::Ref<const RowMatrixXd>& r) {
   for (Eigen::Index f = 0; f < r.rows(); ++f) {
     double fmax = 0, fsum = 0;
     for (Eigen::Index c = 0; c < r.cols(); c += 3) {
-      const double dist =
-          std::sqrt(r(f, c) * r(f, c) + r(f, c + 1) * r(f, c + 1) + r(f, c + 2) * r(f, c + 2));
+      const double x = r(f, c), y = r(f, c + 1), z = r(f, c + 2);
+      const double dist = std::sqrt(x * x + y * y + z * z);
       fmax = std::max(fmax, dist);
       fsum += dist;
     }
@@ -29,6 +32,12 @@ VertexError residual_error(const Eigen::Ref<const RowMatrixXd>& r) {
   }
   return e;
 }
+
+}  // namespace
+
+VertexError residual_error(const Eigen::Ref<const RowMatrixXd>& r) { return residual_rows(r); }
+
+VertexError residual_error(const Eigen::Ref<const RowMatrixXf>& r) { return residual_rows(r); }
 
 VertexError mix_error(const Eigen::Ref<const RowMatrixXd>& exact,
                       const Eigen::Ref<const Eigen::VectorXd>& neutral,

@@ -27,5 +27,7 @@ VertexError mix_error(const Eigen::Ref<const RowMatrixXd>& exact,
 
 /// Largest and summed vertex distance of residual rows R (#F by 3N), per frame; used by both.
 VertexError residual_error(const Eigen::Ref<const RowMatrixXd>& residual);
+/// The same for float residuals (distances accumulated in double).
+VertexError residual_error(const Eigen::Ref<const RowMatrixXf>& residual);
 
 }  // namespace fapmuscle

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bake/rigid_fit.h"
+#include "bake/streaming_basis.h"
 #include "bake/svd_basis.h"
 #include "bake/vertex_error.h"
 #include "bindings.h"
@@ -28,6 +29,19 @@ std::pair<Eigen::Index, Eigen::Index> frames_shape(const py::buffer_info& b, con
 py::array_t<double> as_points(const RowMatrixXd& m, Eigen::Index rows) {
   py::array_t<double> out({rows, m.cols() / 3, Eigen::Index(3)});
   std::copy(m.data(), m.data() + m.size(), out.mutable_data());
+  return out;
+}
+
+py::dict basis_dict(const SvdBasis& s) {
+  py::dict out;
+  out["basis"] = as_points(s.basis, s.basis.rows());
+  out["coeffs"] = s.coeffs;
+  out["singular_values"] = s.singular_values;
+  out["rank"] = s.basis.rows();
+  out["guaranteed_bound"] = s.guaranteed_bound;
+  out["max_error"] = s.max_error;
+  out["mean_error"] = s.mean_error;
+  out["bound_met"] = s.bound_met;
   return out;
 }
 
@@ -54,16 +68,7 @@ void bind_bake(py::module_& m) {
           py::gil_scoped_release release;
           s = svd_basis(d, bound, max_rank);
         }
-        py::dict out;
-        out["basis"] = as_points(s.basis, s.basis.rows());
-        out["coeffs"] = s.coeffs;
-        out["singular_values"] = s.singular_values;
-        out["rank"] = s.basis.rows();
-        out["guaranteed_bound"] = s.guaranteed_bound;
-        out["max_error"] = s.max_error;
-        out["mean_error"] = s.mean_error;
-        out["bound_met"] = s.bound_met;
-        return out;
+        return basis_dict(s);
       },
       py::arg("displacements"), py::arg("bound"), py::arg("max_rank") = 64,
       "Truncated SVD of per-frame displacements (frames, N, 3) (float32) to a per-vertex error\n"
@@ -71,6 +76,47 @@ void bind_bake(py::module_& m) {
       "puts no vertex of any frame further than `bound` from its input. Returns a dict: basis\n"
       "(K, N, 3), coeffs (frames, K) (each column peaks at +1), singular_values, rank,\n"
       "guaranteed_bound (sigma_{K+1}), max_error and mean_error (measured), bound_met.");
+  py::class_<StreamingBasis>(m, "StreamingBasis",
+                             "The exact bake's basis built while frames are solved, each frame\n"
+                             "seen once: bounded memory for a take of any length. Every frame's\n"
+                             "error is measured when it is added.")
+      .def(py::init([](Eigen::Index vertices, double bound, int max_rank, int chunk_frames) {
+             StreamingBasisSettings s;
+             s.bound = bound;
+             s.max_rank = max_rank;
+             s.chunk_frames = chunk_frames;
+             return std::make_unique<StreamingBasis>(3 * vertices, s);
+           }),
+           py::arg("vertices"), py::arg("bound"),
+           py::arg("max_rank") = StreamingBasisSettings{}.max_rank,
+           py::arg("chunk_frames") = StreamingBasisSettings{}.chunk_frames,
+           "vertices N; bound: largest vertex error in mesh units; at most max_rank shapes;\n"
+           "chunk_frames analysed together (more: fewer shapes, more memory).")
+      .def(
+          "add",
+          [](StreamingBasis& sb, CArray<float> displacements) {
+            const py::buffer_info b = displacements.request();
+            const auto [rows, cols] = frames_shape(b, "StreamingBasis.add displacements");
+            Eigen::Map<const RowMatrixXf> d(static_cast<const float*>(b.ptr), rows, cols);
+            py::gil_scoped_release release;
+            sb.add(d);
+          },
+          py::arg("displacements"), "Frames (k, N, 3) float32 displacements, in take order.")
+      .def(
+          "finish",
+          [](StreamingBasis& sb) {
+            SvdBasis s;
+            {
+              py::gil_scoped_release release;
+              s = sb.finish();
+            }
+            return basis_dict(s);
+          },
+          "The basis, once: a dict as svd_basis returns (guaranteed_bound = max_error: every\n"
+          "frame was measured).")
+      .def_property_readonly("frames", &StreamingBasis::frames)
+      .def_property_readonly("rank", &StreamingBasis::rank)
+      .def_property_readonly("bytes", &StreamingBasis::bytes, "memory the builder holds now");
   m.def(
       "mix_error",
       [](CArray<double> exact, CArray<double> neutral, CArray<double> basis,

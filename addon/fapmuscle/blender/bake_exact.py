@@ -1,31 +1,49 @@
 """Bake mode "exact" (and every separate part in both modes): the per-frame solved shapes stored
-as a small shape-key basis, the truncated SVD of the per-frame displacements computed in the core
-to a stated per-vertex error bound, with the coefficients keyed per frame."""
+as a small shape-key basis. The core builds it while the frames are solved (StreamingBasis), each
+frame measured against the stated per-vertex error bound when it is added, so no frame is kept:
+memory stays flat however long the take."""
 
 import numpy as np
 
 from ..core import _core
 from .bake_basis import KeySet
 
-
-class Displacements:
-    """Per-frame displacements of one mesh (frames, N, 3), float32 (the SVD's input)."""
-
-    def __init__(self, frames, neutral):
-        self.neutral = neutral
-        self.data = np.empty((frames,) + neutral.shape, dtype=np.float32)
-
-    def put(self, frame, positions):
-        self.data[frame] = positions - self.neutral
+# Frames the core analyses together: more frames give fewer shapes (each direction serves more of
+# the take) but cost 12 bytes per vertex per frame, so dense heads get fewer.
+CHUNK_BYTES = 256 << 20
+CHUNK_FRAMES = (64, 512)
 
 
-def svd_keys(disp, bound, max_shapes, prefix="fap:svd"):
-    """(KeySet, stats) from Displacements: the smallest basis keeping every vertex of every frame
-    within `bound` (mesh units) of the solve, at most max_shapes shapes."""
-    res = _core.svd_basis(disp.data, float(bound), int(max_shapes))
-    k = int(res["rank"])
-    names = [f"{prefix}:{i:03d}" for i in range(k)]
-    stats = dict(max_error=float(res["max_error"]), mean_error=float(res["mean_error"]),
-                 bound=float(bound), guaranteed_bound=float(res["guaranteed_bound"]),
-                 bound_met=bool(res["bound_met"]), rank=k)
-    return KeySet(names, res["basis"], np.asarray(res["coeffs"]).reshape(len(disp.data), k)), stats
+def chunk_frames(vertices):
+    """Frames per analysed chunk for a mesh of `vertices`, within CHUNK_BYTES."""
+    return int(np.clip(CHUNK_BYTES // (12 * max(vertices, 1)), *CHUNK_FRAMES))
+
+
+class ExactShapes:
+    """The exact basis of one mesh, fed frame by frame in take order."""
+
+    def __init__(self, neutral, bound, max_shapes):
+        self.neutral = np.asarray(neutral, dtype=np.float64)
+        self.bound = float(bound)
+        self._builder = _core.StreamingBasis(len(self.neutral), self.bound, int(max_shapes),
+                                             chunk_frames(len(self.neutral)))
+
+    def put(self, positions):
+        """The next frames' solved positions (k, N, 3)."""
+        self._builder.add((np.asarray(positions) - self.neutral).astype(np.float32))
+
+    @property
+    def frames(self):
+        return self._builder.frames
+
+    def keys(self, prefix="fap:svd"):
+        """(KeySet, stats): every frame within the bound (mesh units), at most max_shapes shapes
+        (stats say bound_met = False when that cap stopped it)."""
+        res = self._builder.finish()
+        k = int(res["rank"])
+        names = [f"{prefix}:{i:03d}" for i in range(k)]
+        stats = dict(max_error=float(res["max_error"]), mean_error=float(res["mean_error"]),
+                     bound=self.bound, guaranteed_bound=float(res["guaranteed_bound"]),
+                     bound_met=bool(res["bound_met"]), rank=k)
+        coeffs = np.asarray(res["coeffs"]).reshape(self.frames, k)
+        return KeySet(names, res["basis"], coeffs), stats

@@ -1,36 +1,47 @@
-"""Separate parts (eyeballs, teeth, tongue) in both bake modes: their own shape keys from the SVD
-of their per-frame solved positions, to the same error bound as the skin. A rigid motion about a
-fixed centre is exactly a mix of at most 12 displacement fields (the 9 rotation entries and the 3
-translation components act linearly on the rest positions), so rigid parts cost a few keys and
-non-rigid ones (a dilating pupil, a rolling tongue) are covered by the same path."""
-
-import numpy as np
+"""Separate parts (eyeballs, teeth, tongue) in both bake modes: their own shape keys from the
+streaming basis of their per-frame solved positions, to the same error bound as the skin. A rigid
+motion about a fixed centre is exactly a mix of at most 12 displacement fields (the 9 rotation
+entries and the 3 translation components act linearly on the rest positions), so rigid parts cost
+a few keys and non-rigid ones (a dilating pupil, a rolling tongue) are covered by the same path."""
 
 from ..core import _core
 from . import rig_store
-from .bake_exact import Displacements, svd_keys
+from .bake_exact import ExactShapes
 
 
-def collect(obj, frames, rig_output_names):
-    """{part name: (Object, Displacements)} for the rig's mesh parts the core evaluates."""
+class PartBake:
+    """One part's exact basis, and the largest vertex distance a rigid motion (Kabsch) leaves in
+    any frame, so the report says whether the part moved as a rigid body."""
+
+    def __init__(self, obj, neutral, bound, max_shapes):
+        self.obj = obj
+        self.shapes = ExactShapes(neutral, bound, max_shapes)
+        self.rigid_residual = 0.0
+
+    def put(self, positions):
+        """The next frames' solved positions (k, M, 3)."""
+        self.shapes.put(positions)
+        if len(self.shapes.neutral) >= 3:
+            fit = _core.rigid_fit(self.shapes.neutral, positions)
+            self.rigid_residual = max(self.rigid_residual, float(fit["max_residual"].max()))
+
+
+def collect(obj, rig_output_names, bound, max_shapes):
+    """{part name: PartBake} for the rig's mesh parts the core evaluates."""
     out = {}
     for name, ob in rig_store.rig_parts(obj).items():
         if ob.type != "MESH" or name not in rig_output_names:
             continue
         neutral = rig_store.local_to_face(obj, rig_store.neutral_positions(ob), ob)
-        out[name] = (ob, Displacements(frames, neutral))
+        out[name] = PartBake(ob, neutral, bound, max_shapes)
     return out
 
 
-def keysets(parts, bound, max_shapes):
-    """{part name: (Object, KeySet, stats)}; a part that never moves gets no keys. stats also
-    hold rigid_residual: the largest vertex distance a rigid motion (Kabsch) leaves in any
-    frame, so the report says whether the part moved as a rigid body."""
+def keysets(parts):
+    """{part name: (Object, KeySet, stats)}; a part that never moves gets no keys."""
     out = {}
-    for name, (ob, disp) in parts.items():
-        ks, stats = svd_keys(disp, bound, max_shapes)
-        if len(disp.neutral) >= 3:
-            fit = _core.rigid_fit(disp.neutral, disp.neutral + disp.data.astype(np.float64))
-            stats["rigid_residual"] = float(fit["max_residual"].max(initial=0.0))
-        out[name] = (ob, ks, stats)
+    for name, part in parts.items():
+        ks, stats = part.shapes.keys()
+        stats["rigid_residual"] = part.rigid_residual
+        out[name] = (part.obj, ks, stats)
     return out

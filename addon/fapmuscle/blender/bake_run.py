@@ -2,6 +2,7 @@
 a time (and Esc can stop it) while headless jobs run it to the end. Nothing in the scene changes
 until bake_write.write() at the very end."""
 
+import sys
 import time
 
 import numpy as np
@@ -101,16 +102,18 @@ class Bake:
         # The skin solve is warm-started from the previous evaluation: start every bake from the
         # neutral face (an all-zero frame resets it exactly) so that it does not depend on history.
         outputs = set(rig.evaluate(np.zeros(68)))
-        parts = bake_parts.collect(obj, n, outputs) if s["parts"] else {}
+        parts = bake_parts.collect(obj, outputs, bound, s["max_shapes"]) if s["parts"] else {}
         basis, exact_wanted = s["mode"] in ("AUTO", "BASIS"), s["mode"] in ("AUTO", "EXACT")
         ph.start("shapes")
         if basis:
             skin = bake_basis.shapes(rig, neutral, rows, diag, n)
             err_max, err_sum = 0.0, 0.0
             frame_max = np.zeros(n)
-            exact = np.empty((min(chunk, n),) + neutral.shape)
+        solved = np.empty((min(chunk, n),) + neutral.shape)
+        solved_parts = {name: np.empty((len(solved),) + p.shapes.neutral.shape)
+                        for name, p in parts.items()}
         if exact_wanted:
-            disp = bake_exact.Displacements(n, neutral)
+            exact_skin = bake_exact.ExactShapes(neutral, bound, s["max_shapes"])
         yield 0.1
 
         rig.evaluate(np.zeros(68))
@@ -126,15 +129,17 @@ class Bake:
                     folded.append(int(frames[f]))
                 if rig.last_report["saturated_faps"]:
                     saturated.append(int(frames[f]))
-                if basis:
-                    exact[f - a] = pos["skin"]
-                if exact_wanted:
-                    disp.put(f, pos["skin"])
-                for name, (_, pdisp) in parts.items():
-                    pdisp.put(f, pos[name])
+                solved[f - a] = pos["skin"]
+                for name, buf in solved_parts.items():
+                    buf[f - a] = pos[name]
+            ph.start("exact_basis")  # built as the frames come: no frame is kept
+            if exact_wanted:
+                exact_skin.put(solved[: b - a])
+            for name, part in parts.items():
+                part.put(solved_parts[name][: b - a])
             ph.start("mix_error")
             if basis:
-                e = bake_basis.mix_error(exact[: b - a], neutral, skin, slice(a, b))
+                e = bake_basis.mix_error(solved[: b - a], neutral, skin, slice(a, b))
                 err_max = max(err_max, e["max"])
                 err_sum += e["sum"]
                 frame_max[a:b] = e["frame_max"]
@@ -142,7 +147,7 @@ class Bake:
             self.frames_done = b
             yield 0.1 + 0.8 * b / n
 
-        ph.start("svd")
+        ph.start("exact_basis")
         basis_error = err_max / diag if basis else None
         mode = s["mode"]
         if mode == "AUTO":
@@ -151,9 +156,9 @@ class Bake:
             stats = dict(max_error=err_max, mean_error=err_sum / (n * len(neutral)),
                          bound=None, bound_met=err_max <= bound)
         else:
-            skin, stats = bake_exact.svd_keys(disp, bound, s["max_shapes"])
+            skin, stats = exact_skin.keys()
             frame_max = None
-        part_keys = bake_parts.keysets(parts, bound, s["max_shapes"])
+        part_keys = bake_parts.keysets(parts)
         ph.stop()
         yield 0.98
 
@@ -210,6 +215,7 @@ def finish(obj, result, t0):
         requested_mode=result.requested_mode.lower(),
         basis_error=result.basis_error,
         keys_stamp=bake_source.keys_stamp(obj),
+        peak_memory_mb=peak_memory_mb(),
     )
     rep["warning"] = warning(rep, result.stats)
     bake_write.store_record(obj, rep)
@@ -239,6 +245,24 @@ def warning(rep, stats):
                 f"the tolerance {tol:.3f}%, at {stats['rank']} shapes: "
                 "raise Max shapes (or the tolerance)")
     return None
+
+
+def progress_text(done, total, seconds_left):
+    """Frames solved and time left, for the status bar and the command line."""
+    text = f"Baking FAP animation: {done}/{total} frames"
+    if seconds_left is not None:
+        text += f", about {seconds_left:.0f} s left"
+    return text
+
+
+def peak_memory_mb():
+    """This process's peak resident memory so far, in MB (None where the OS does not say)."""
+    try:
+        import resource
+    except ImportError:  # Windows
+        return None
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return round(peak / (1 << 20 if sys.platform == "darwin" else 1 << 10), 1)  # bytes / KiB
 
 
 def summary(rep):

@@ -68,10 +68,7 @@ def _poll(cls, context):
 
 def status_text(done, total, seconds_left):
     """The status bar's line while a bake runs."""
-    text = f"Baking FAP animation: {done}/{total} frames"
-    if seconds_left is not None:
-        text += f", about {seconds_left:.0f} s left"
-    return text + " (Esc cancels)"
+    return bake_run.progress_text(done, total, seconds_left) + " (Esc cancels)"
 
 
 class FAPMUSCLE_OT_bake(bpy.types.Operator):

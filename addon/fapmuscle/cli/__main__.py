@@ -25,6 +25,9 @@ VERBS = {
 }
 
 
+EXIT_CANCELLED = 130  # the shell's code for a command stopped by Ctrl+C
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     parser = argparse.ArgumentParser(prog="fapmuscle", description="MPEG-4 FAP facial animation")
@@ -44,6 +47,9 @@ def main(argv=None):
     except FapmuscleError as exc:
         print(f"fapmuscle {args.verb}: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"fapmuscle {args.verb}: cancelled; no output was written", file=sys.stderr)
+        return EXIT_CANCELLED
 
 
 if __name__ == "__main__":

@@ -1,13 +1,17 @@
 """`bin/fapmuscle bake` inside Blender: open the rig (or import and rig a raw face first), import
 the track (scene rate and range set to the track's), bake, save, write the report."""
 
+import time
 from pathlib import Path
 
 import bpy
 
+from ...cli.blender_run import PROGRESS_TAG
 from ...errors import FapmuscleError
 from . import save_blend, write_report
 from .. import bake_run, face_import, fap_import, rig_store
+
+PROGRESS_SECONDS = 5.0  # a progress line at most this often: long takes show time left
 
 
 def rigged_face(face, fp_file=None, forward=None):
@@ -20,6 +24,20 @@ def rigged_face(face, fp_file=None, forward=None):
 
     bpy.ops.wm.read_homefile(use_empty=True)
     return rig_face(face, fp_file, forward)
+
+
+def bake_with_progress(obj, scene, settings):
+    """bake_run.bake, printing frames done and time left as it goes (Ctrl+C stops it; nothing is
+    written before the end)."""
+    t0 = time.perf_counter()
+    job = bake_run.Bake(obj, scene, **settings)
+    shown = t0
+    for _ in job.run():
+        now = time.perf_counter()
+        if now - shown >= PROGRESS_SECONDS:
+            shown = now
+            print(PROGRESS_TAG + bake_run.progress_text(*job.progress()), flush=True)
+    return bake_run.finish(obj, job.result, t0)
 
 
 def main(face, track, out, mode="auto", json_out=None, tolerance=None, max_shapes=None,
@@ -37,7 +55,7 @@ def main(face, track, out, mode="auto", json_out=None, tolerance=None, max_shape
         settings["tolerance"] = tolerance
     if max_shapes is not None:
         settings["max_shapes"] = max_shapes
-    rep = bake_run.bake(obj, scene, **settings)
+    rep = bake_with_progress(obj, scene, settings)
     rep["track"] = summary["file"]
     rep["faps_used"] = summary["faps_used"]
     if rig_report is not None:

@@ -1,0 +1,74 @@
+// A shape basis built while the frames are solved, seeing each frame once: the exact bake of a
+// take of any length in bounded memory. Memory is the basis (at most max_rank rows of 3N floats),
+// one chunk of frames and K coefficients per frame, whatever the take's length.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "bake/svd_basis.h"
+#include "bake/vertex_error.h"
+
+namespace fapmuscle {
+
+struct StreamingBasisSettings {
+  /// Mesh units: no vertex of any frame may end further than this from its input.
+  double bound = 0;
+  /// At most this many shapes. Past it, frames keep their projection on the basis and the
+  /// result says bound_met = false.
+  int max_rank = 128;
+  /// Frames whose residual is analysed together. More frames show more of the motion at once,
+  /// so the directions added serve more frames (fewer shapes), at chunk_frames x 3N floats.
+  int chunk_frames = 256;
+};
+
+/// Usage: StreamingBasis b(3 * N, settings); b.add(frames) as they are solved (any number of
+/// rows at a time, in order); SvdBasis s = b.finish().
+///
+/// Each chunk of frames is projected on the basis so far. Where a frame's residual leaves a
+/// vertex further than the bound, the chunk's failing residuals are decomposed (SVD through
+/// their small Gram matrix) and their principal directions join the basis, largest first, until
+/// every frame of the chunk is within the bound. So every frame's error is measured on the
+/// frame itself, exactly, when it is seen: the bound holds without keeping any frame. finish()
+/// rotates the basis to the principal directions of all the coefficients (largest first) and
+/// scales each so its coefficient peaks at +1, as svd_basis does. The result is deterministic
+/// for the same frames in the same order.
+class StreamingBasis {
+ public:
+  /// columns: 3N. Throws std::invalid_argument on a column count not a multiple of 3, a
+  /// negative bound, max_rank < 1 or chunk_frames < 1.
+  StreamingBasis(Eigen::Index columns, const StreamingBasisSettings& settings);
+
+  /// Frames (#rows by 3N displacements) in take order. Throws std::invalid_argument on a
+  /// column count other than the constructor's, std::logic_error after finish().
+  void add(const Eigen::Ref<const RowMatrixXf>& frames);
+
+  /// The basis (once). guaranteed_bound is the largest measured error: every frame was
+  /// measured. Throws std::logic_error when no frame was added or on a second call.
+  SvdBasis finish();
+
+  Eigen::Index frames() const { return frames_; }
+  Eigen::Index rank() const { return rank_; }
+  /// Bytes the builder holds now (basis, chunk, coefficients): what stays flat as a take grows
+  /// is all but the coefficients' K per frame.
+  std::size_t bytes() const;
+
+ private:
+  void flush();
+  void grow_basis(RowMatrixXf& residual, Eigen::MatrixXf& coeffs, VertexError& err);
+  std::vector<Eigen::Index> failing_rows(const VertexError& err) const;
+  bool append_direction(Eigen::VectorXf u);
+
+  StreamingBasisSettings settings_;
+  Eigen::Index columns_;
+  RowMatrixXf basis_;  // capacity rows; the first rank_ are orthonormal
+  Eigen::Index rank_ = 0;
+  RowMatrixXf chunk_;  // chunk_frames rows; the first pending_ hold frames not yet analysed
+  Eigen::Index pending_ = 0;
+  std::vector<Eigen::VectorXf> coeffs_;  // per frame: its coefficients on the rank at its time
+  Eigen::Index frames_ = 0;
+  double max_error_ = 0, error_sum_ = 0;
+  bool bound_met_ = true, finished_ = false;
+};
+
+}  // namespace fapmuscle
