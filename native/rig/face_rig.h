@@ -6,6 +6,9 @@
 // (muscle_placement.h) to make the skin's targets; the skin solver (skin_solver.h, factored here
 // once) minimises the skin energy with feature points pinned, warm-started from the previous frame;
 // the head rotation turns everything last. Evaluation is allocation-free (but for fold relaxation).
+// Its steps are units of their own: rig_inputs (validation, snapping), fap_support (what the rig
+// cannot show), face_dpa and part_motion, muscle_targets, fold_saturation (the limit search),
+// frame_folds (fold relaxation) and muscle_edit; FaceRig holds their data and orders them.
 //
 // Threads: every call that reads or writes a rig's state (evaluate*, last_frame, fold_limit, the
 // muscle, jaw and eye getters and setters) takes the rig's one mutex, so several rigs run in
@@ -15,45 +18,28 @@
 // construction (regions, fapu, unsupported, the part list, vertex_count) is read without the lock.
 #pragma once
 
-#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "fap/fap_track.h"
-#include "rig/dpa_eyes.h"
-#include "rig/dpa_head.h"
-#include "rig/dpa_jaw.h"
-#include "rig/dpa_tongue.h"
+#include "rig/face_dpa.h"
 #include "rig/face_landmarks.h"
 #include "rig/fap_coupling.h"
 #include "rig/fold_relax.h"
+#include "rig/fold_saturation.h"
+#include "rig/frame_folds.h"
 #include "rig/lip_split.h"
 #include "rig/mesh_topology.h"
 #include "rig/muscle_placement.h"
+#include "rig/muscle_targets.h"
+#include "rig/rig_inputs.h"
 #include "rig/rig_settings.h"
 #include "rig/skin_solver.h"
 
 namespace fapmuscle {
-
-/// A feature point as given: a skin vertex index, or a position off the skin.
-struct FeaturePointInput {
-  int vertex = -1;
-  std::optional<Vec3> co;
-};
-
-/// A separate part: eyeball_l, eyeball_r, teeth_upper, teeth_lower or tongue.
-struct RigPart {
-  std::string name;
-  MatX3 rest;                           ///< #M by 3
-  std::vector<std::vector<int>> polys;  ///< may be empty
-};
-
-/// The names a part may have, in output order after "skin".
-const std::vector<std::string>& part_names();
 
 class FaceRig {
  public:
@@ -79,7 +65,7 @@ class FaceRig {
                       const std::vector<double*>& parts_out);
 
   /// The last frame's positions, #V by 3 and #M_i by 3: the rig's buffers (see Threads above).
-  const MatX3& skin() const { return skin_out_; }
+  const MatX3& skin() const { return frame_.skin; }
   int part_count() const { return static_cast<int>(parts_.size()); }
   const std::string& part_name(int i) const { return parts_[i].name; }
   int part_vertex_count(int i) const { return static_cast<int>(parts_[i].rest.rows()); }
@@ -117,30 +103,25 @@ class FaceRig {
   void set_eye_center(const std::string& part, const Vec3& centre);
 
  private:
+  /// One frame's skin state: the solve's warm start and result, and what relaxation did.
+  struct PoseState {
+    MatX3 x, prev_target, skin;
+    SolveReport report;
+    FoldReport folds;
+  };
+
   void build_solver();
   void evaluate_locked(const double* faps, const double* viseme, const double* expression);
   /// The last frame into skin_out / parts_out (as evaluate_into); the lock is held.
   void copy_frame(double* skin_out, const std::vector<double*>& parts_out, size_t frame) const;
   void check_faps(const double* faps) const;
-  /// The skin of low-level values f: DPA base, muscle targets, skin solve (warm-started, or
-  /// from the targets when cold), fold relaxation (freeing still skin when `unlocked`).
-  void pose_skin(const double* f, bool unlocked, bool cold);
-  void relax_folds(const double* faps, bool unlocked);
-  /// Clamps each FAP past fold_locality to its limit (RigSettings::fold_saturation_steps);
-  /// f holds the values applied on return; returns the smallest fraction a FAP kept.
-  double saturate(double* f);
-  void forget_limits();
-  /// The largest fraction of FAP `fap`'s range end on `side` (0 positive, 1 negative), up to
-  /// 1, that alone folds nothing, found once per rig and kept.
-  double limit_fraction(int fap, int side);
-  /// Whether FAP `fap` moves skin by a field of its own (muscles, jaw, eyelids).
-  bool moves_skin(int fap) const;
-  /// Whether FAP `fap` moves skin and is past fold_locality of its range.
-  bool beyond_locality(int fap, const double* faps) const;
-  /// Whether FAP `fap` saturates past fold_locality (it moves skin; saturation is on).
-  bool saturates(int fap) const;
-  bool beyond_locality(const double* faps) const;
-  int part_index(const std::string& name) const;
+  /// The skin of low-level values f into `st`: DPA base, muscle targets, skin solve
+  /// (warm-started from st, or from the targets when cold), fold relaxation (freeing still skin
+  /// when `unlocked`).
+  void pose_skin(const double* f, bool unlocked, bool cold, PoseState& st);
+  /// A saturation trial: f alone, from its targets, relaxed as past fold_locality, into trial_
+  /// (the frame's state stays as it is); whether it folds nothing.
+  bool folds_nothing(const double* f);
 
   RigSettings settings_;
   MatX3 rest_;
@@ -152,37 +133,25 @@ class FaceRig {
   LipSplit lips_;  ///< borrowed by the jaw and the muscle fields
   std::vector<FapField> fields_;
   FapCoupling coupling_;  ///< joint scaling of fields active together
-  std::vector<double> field_value_, field_wide_, field_scale_, field_pair_;  ///< per-frame scratch
   std::map<int, std::string> unsupported_;
   std::array<char, kNumFaps> active_{};  // FAP i+1 is supported
-  JawDpa jaw_;
-  EyeDpa eye_[2];  // 0 left, 1 right
-  EyeballShape ball_[2];
-  int ball_part_[2] = {-1, -1};
-  HeadDpa head_;
-  TongueDpa tongue_;
+  FaceDpa dpa_;
   std::vector<RigPart> parts_;
   std::unique_ptr<SkinSolver> solver_;
   std::vector<int> pinned_;
   bool solver_dirty_ = true;
-
-  // Per-frame buffers (no allocation while evaluating a frame without folds).
-  MatX3 base_, target_, prev_target_, x_, skin_out_;
-  std::vector<MatX3> part_out_;
-  SolveReport report_;
   FoldRelax fold_;
-  FoldReport fold_report_;
-  std::array<int, kNumFaps> fap_vertex_;    ///< skin vertex of FAP i+1's feature point, or -1
-  std::vector<char> fixed_, still_;         ///< relaxation scratch
+  FoldSaturation saturation_;
+  std::array<int, kNumFaps> fap_vertex_;  ///< skin vertex of FAP i+1's feature point, or -1
+
+  // Per-frame state and buffers (no allocation while evaluating a frame without folds).
+  PoseState frame_;  ///< the last frame's
+  PoseState trial_;  ///< saturation trials'
+  MatX3 base_, target_;
+  std::vector<MatX3> part_out_;
+  MuscleTargetsScratch muscle_scratch_;
+  FrameFoldsScratch fold_scratch_;
   std::array<char, kNumFaps> saturated_{};  ///< FAP i+1 was scaled back in the last frame
-  struct PoseState {
-    MatX3 skin, x, prev_target;
-    SolveReport report;
-    FoldReport folds;
-  };
-  PoseState kept_pose_;  ///< the frame before a limit's trials
-  static constexpr double kUnknownLimit = std::numeric_limits<double>::quiet_NaN();
-  std::array<std::array<double, 2>, kNumFaps> fold_limit_;  ///< NaN: not yet found
   mutable std::mutex mutex_;
 };
 
