@@ -53,10 +53,11 @@ def timed(fn, repeats):
 
 
 def all_faps(core, fraction):
-    """Every low-level FAP (3..68) at `fraction` of its range maximum: (68,)."""
+    """Every low-level FAP at `fraction` of its range maximum: (NUM_FAPS,)."""
     f = np.zeros(core.NUM_FAPS)
-    for row in core.fap_table()[2:]:
-        f[row["number"] - 1] = fraction * row["range"][1]
+    for row in core.fap_table():
+        if row["kind"] != "high_level":
+            f[row["number"] - 1] = fraction * row["range"][1]
     return f
 
 

@@ -4,8 +4,7 @@ translation FAP's value is its feature point's displacement along the FAP's axis
 import numpy as np
 
 from ..errors import FapmuscleError
-
-NUM_FAPS = 68
+from ..fap_names import NUM_FAPS
 
 
 def coded_faps(table, fdps):
@@ -15,7 +14,7 @@ def coded_faps(table, fdps):
 
 
 def fap_values(faps, point_displacements, fapu):
-    """(68,) FAP i+1 at index i in FAPU; point_displacements FDP id -> (3,) Blender axes."""
+    """(NUM_FAPS,) FAP i+1 at index i in FAPU; point_displacements FDP id -> (3,) Blender axes."""
     values = np.zeros(NUM_FAPS)
     for number, fdp, axis, sign, unit in faps:
         if not fapu.get(unit, 0) > 0:
