@@ -2,16 +2,17 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "bake/vertex_error.h"
 
 namespace fapmuscle {
 namespace {
 
-// Columns per block: the Gram matrix's float products are summed in double block by block
-// (a 300k-column dot product in float alone would lose the small singular values).
+// Columns per block of the Gram products (a multiple of 3: a block never splits a vertex).
 constexpr Eigen::Index kColumnBlock = 3 * 1024;
 // A direction whose norm falls below this fraction of the residual it came from after the
 // projections is round-off, not motion: it is not added.
@@ -19,12 +20,23 @@ constexpr float kLostDirection = 1e-4f;
 // Rows the basis grows by when it is full (it starts here): memory follows the rank reached.
 constexpr Eigen::Index kBasisGrowth = 16;
 
-Eigen::MatrixXd gram(const Eigen::Ref<const RowMatrixXf>& rows) {
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(rows.rows(), rows.rows());
-  for (Eigen::Index c0 = 0; c0 < rows.cols(); c0 += kColumnBlock) {
-    const Eigen::Index w = std::min(kColumnBlock, rows.cols() - c0);
-    const auto block = rows.middleCols(c0, w);
-    g += (block * block.transpose()).cast<double>();
+// The largest vertex distance of one row of 3N coordinates.
+template <typename Row>
+double max_distance(const Row& row) {
+  float best = 0;
+  for (Eigen::Index c = 0; c < row.size(); c += 3)
+    best = std::max(best, row[c] * row[c] + row[c + 1] * row[c + 1] + row[c + 2] * row[c + 2]);
+  return std::sqrt(static_cast<double>(best));
+}
+
+// a * b^T for rows of 3N floats, summed in double block by block (a 300k-term dot product in
+// float alone would lose the small singular values).
+template <typename A, typename B>
+Eigen::MatrixXd cross_gram(const A& a, const B& b) {
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(a.rows(), b.rows());
+  for (Eigen::Index c0 = 0; c0 < a.cols(); c0 += kColumnBlock) {
+    const Eigen::Index w = std::min(kColumnBlock, a.cols() - c0);
+    g += (a.middleCols(c0, w) * b.middleCols(c0, w).transpose()).template cast<double>();
   }
   return g;
 }
@@ -42,10 +54,21 @@ StreamingBasis::StreamingBasis(Eigen::Index columns, const StreamingBasisSetting
   chunk_.resize(s.chunk_frames, columns);
 }
 
-std::size_t StreamingBasis::bytes() const {
+StreamingBasis::~StreamingBasis() {
+  if (worker_.joinable()) worker_.join();
+}
+
+Eigen::Index StreamingBasis::rank() {
+  wait();
+  return rank_;
+}
+
+std::size_t StreamingBasis::bytes() {
+  wait();
   std::size_t coeffs = 0;
   for (const Eigen::VectorXf& c : coeffs_) coeffs += static_cast<std::size_t>(c.size());
-  return sizeof(float) * (static_cast<std::size_t>(basis_.size() + chunk_.size()) + coeffs);
+  const auto held = basis_.size() + chunk_.size() + analysing_.size();
+  return sizeof(float) * (static_cast<std::size_t>(held) + coeffs);
 }
 
 void StreamingBasis::add(const Eigen::Ref<const RowMatrixXf>& frames) {
@@ -57,9 +80,36 @@ void StreamingBasis::add(const Eigen::Ref<const RowMatrixXf>& frames) {
     const Eigen::Index take = std::min(frames.rows() - r, chunk_.rows() - pending_);
     chunk_.middleRows(pending_, take) = frames.middleRows(r, take);
     pending_ += take;
+    frames_ += take;
     r += take;
-    if (pending_ == chunk_.rows()) flush();
+    if (pending_ == chunk_.rows()) hand_over();
   }
+}
+
+void StreamingBasis::wait() {
+  if (worker_.joinable()) worker_.join();
+  if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
+}
+
+// A full chunk is analysed here, or by the worker while the next chunk fills.
+void StreamingBasis::hand_over() {
+  wait();
+  if (!settings_.background) {
+    analyse(chunk_.topRows(pending_));
+    pending_ = 0;
+    return;
+  }
+  if (analysing_.rows() != chunk_.rows()) analysing_.resize(chunk_.rows(), columns_);
+  analysing_.swap(chunk_);
+  const Eigen::Index rows = pending_;
+  pending_ = 0;
+  worker_ = std::thread([this, rows] {
+    try {
+      analyse(analysing_.topRows(rows));
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
+  });
 }
 
 bool StreamingBasis::append_direction(Eigen::VectorXf u) {
@@ -82,72 +132,106 @@ bool StreamingBasis::append_direction(Eigen::VectorXf u) {
 }
 
 // Adds principal directions of the failing rows' residuals (largest first) until every row of
-// the chunk is within the bound or the rank is full. Taking a direction out lowers each row's
-// norm but can raise one vertex's distance, so all rows are measured after each direction, and
-// rows that fail anew get a fresh decomposition.
-void StreamingBasis::grow_basis(RowMatrixXf& residual, Eigen::MatrixXf& coeffs, VertexError& err) {
-  std::vector<Eigen::Index> fail_rows = failing_rows(err);
-  while (!fail_rows.empty() && rank_ < settings_.max_rank) {
-    RowMatrixXf failing(static_cast<Eigen::Index>(fail_rows.size()), columns_);
-    for (size_t i = 0; i < fail_rows.size(); ++i)
-      failing.row(static_cast<Eigen::Index>(i)) = residual.row(fail_rows[i]);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(gram(failing));
+// the chunk is within the bound or the rank is full; `residual` and `coeffs` follow.
+// - Taking a direction out lowers each row's norm but can raise one vertex's distance. A passing
+//   row keeps its slack (bound - distance) less |coefficient| x the direction's longest vertex
+//   (the most any vertex can have moved), and is measured again only when the slack runs out.
+// - Rows that fail anew get a fresh decomposition. It is cheap: the Gram matrix of the rows that
+//   ever failed is kept up to date (removing direction u with coefficients p lowers it by p p^T),
+//   so only a newly failing row costs a pass over the columns.
+void StreamingBasis::grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixXf& coeffs) {
+  const Eigen::Index rows = residual.rows();
+  Eigen::VectorXd dist(rows), slack(rows);
+  for (Eigen::Index r = 0; r < rows; ++r) dist[r] = max_distance(residual.row(r));
+  slack = settings_.bound - dist.array();
+  std::vector<Eigen::Index> fail = failing(slack);
+  std::vector<Eigen::Index> tracked;       // rows in the Gram matrix, in its order
+  std::vector<Eigen::Index> at(rows, -1);  // row -> its index in `tracked`
+  Eigen::MatrixXd g(0, 0);                 // Gram matrix of the tracked residuals
+  while (!fail.empty() && rank_ < settings_.max_rank) {
+    std::vector<Eigen::Index> joining;
+    for (Eigen::Index r : fail)
+      if (at[r] < 0) joining.push_back(r);
+    if (!joining.empty()) {
+      for (Eigen::Index r : joining) {
+        at[r] = static_cast<Eigen::Index>(tracked.size());
+        tracked.push_back(r);
+      }
+      const Eigen::MatrixXd cross =
+          cross_gram(residual(joining, Eigen::all), residual(tracked, Eigen::all));
+      g.conservativeResize(static_cast<Eigen::Index>(tracked.size()),
+                           static_cast<Eigen::Index>(tracked.size()));
+      g.bottomRows(cross.rows()) = cross;
+      g.rightCols(cross.rows()) = cross.transpose();
+    }
+    std::vector<Eigen::Index> idx;
+    for (Eigen::Index r : fail) idx.push_back(at[r]);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(g(idx, idx));
     if (eig.info() != Eigen::Success)
       throw std::runtime_error("streaming basis: the eigen-decomposition did not converge");
     const Eigen::MatrixXf v = eig.eigenvectors().rowwise().reverse().cast<float>();
-    bool added = false;
-    for (Eigen::Index j = 0; j < v.cols() && !fail_rows.empty() && rank_ < settings_.max_rank;
+    const std::vector<Eigen::Index> decomposed = fail;
+    bool added = false, anew = false;
+    for (Eigen::Index j = 0; j < v.cols() && !fail.empty() && !anew && rank_ < settings_.max_rank;
          ++j) {
-      if (!append_direction(failing.transpose() * v.col(j))) continue;
+      // The failing rows' current residuals give the same direction as when decomposed: the
+      // directions already taken out are orthogonal to this one.
+      if (!append_direction(residual(decomposed, Eigen::all).transpose() * v.col(j))) continue;
       added = true;
       const auto u = basis_.row(rank_ - 1);
+      const double reach = max_distance(u);
       const Eigen::VectorXf proj = residual * u.transpose();
       residual.noalias() -= proj * u;
       coeffs.conservativeResize(Eigen::NoChange, coeffs.cols() + 1);
       coeffs.col(coeffs.cols() - 1) = proj;
-      err = residual_error(residual);
-      const std::vector<Eigen::Index> now = failing_rows(err);
-      const bool anew = std::any_of(now.begin(), now.end(), [&](Eigen::Index r) {
-        return !std::binary_search(fail_rows.begin(), fail_rows.end(), r);
+      const Eigen::VectorXd p = proj(tracked).cast<double>();
+      g.noalias() -= p * p.transpose();
+      std::vector<Eigen::Index> now;
+      for (Eigen::Index r = 0; r < rows; ++r) {
+        slack[r] -= std::abs(proj[r]) * reach;
+        if (slack[r] < 0) slack[r] = settings_.bound - max_distance(residual.row(r));
+        if (slack[r] < 0) now.push_back(r);
+      }
+      anew = std::any_of(now.begin(), now.end(), [&](Eigen::Index r) {
+        return !std::binary_search(decomposed.begin(), decomposed.end(), r);
       });
-      fail_rows = now;
-      if (anew) break;  // decompose the new failing set
+      fail.swap(now);
     }
     if (!added) break;  // nothing left to add: round-off only
   }
 }
 
-std::vector<Eigen::Index> StreamingBasis::failing_rows(const VertexError& err) const {
+std::vector<Eigen::Index> StreamingBasis::failing(const Eigen::VectorXd& slack) const {
   std::vector<Eigen::Index> rows;
-  for (Eigen::Index r = 0; r < err.frame_max.size(); ++r)
-    if (err.frame_max[r] > settings_.bound) rows.push_back(r);
+  for (Eigen::Index r = 0; r < slack.size(); ++r)
+    if (slack[r] < 0) rows.push_back(r);
   return rows;
 }
 
-void StreamingBasis::flush() {
-  if (pending_ == 0) return;
-  const auto x = chunk_.topRows(pending_);
-  Eigen::MatrixXf coeffs(pending_, rank_);
-  RowMatrixXf residual = x;
+// The chunk's frames become their residuals in place (no second copy of the chunk).
+void StreamingBasis::analyse(Eigen::Ref<RowMatrixXf> residual) {
+  Eigen::MatrixXf coeffs(residual.rows(), rank_);
   if (rank_ > 0) {
-    coeffs.noalias() = x * basis_.topRows(rank_).transpose();
+    coeffs.noalias() = residual * basis_.topRows(rank_).transpose();
     residual.noalias() -= coeffs * basis_.topRows(rank_);
   }
-  VertexError err = residual_error(residual);
-  grow_basis(residual, coeffs, err);
+  grow_basis(residual, coeffs);
+  const VertexError err = residual_error(Eigen::Ref<const RowMatrixXf>(residual));  // all, measured
   if (err.max > settings_.bound) bound_met_ = false;
   max_error_ = std::max(max_error_, err.max);
   error_sum_ += err.sum;
-  for (Eigen::Index r = 0; r < pending_; ++r) coeffs_.emplace_back(coeffs.row(r).transpose());
-  frames_ += pending_;
-  pending_ = 0;
+  for (Eigen::Index r = 0; r < residual.rows(); ++r)
+    coeffs_.emplace_back(coeffs.row(r).transpose());
 }
 
 SvdBasis StreamingBasis::finish() {
   if (finished_) throw std::logic_error("streaming basis: finish called twice");
-  flush();
+  wait();
+  if (pending_ > 0) analyse(chunk_.topRows(pending_));
+  pending_ = 0;
   if (frames_ == 0) throw std::logic_error("streaming basis: no frame was added");
   finished_ = true;
+  analysing_.resize(0, columns_);
   const Eigen::Index k = rank_, f = frames_;
   // All frames' coefficients on the final rank (a frame has none on directions added after it).
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(f, k);

@@ -4,10 +4,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <exception>
+#include <thread>
 #include <vector>
 
 #include "bake/svd_basis.h"
-#include "bake/vertex_error.h"
 
 namespace fapmuscle {
 
@@ -20,6 +21,9 @@ struct StreamingBasisSettings {
   /// Frames whose residual is analysed together. More frames show more of the motion at once,
   /// so the directions added serve more frames (fewer shapes), at chunk_frames x 3N floats.
   int chunk_frames = 256;
+  /// Analyse a full chunk on a second thread while the next frames arrive (and are solved): the
+  /// work leaves the solving thread, for a second chunk of memory. The result is the same.
+  bool background = true;
 };
 
 /// Usage: StreamingBasis b(3 * N, settings); b.add(frames) as they are solved (any number of
@@ -47,16 +51,24 @@ class StreamingBasis {
   /// measured. Throws std::logic_error when no frame was added or on a second call.
   SvdBasis finish();
 
+  ~StreamingBasis();
+  StreamingBasis(const StreamingBasis&) = delete;
+  StreamingBasis& operator=(const StreamingBasis&) = delete;
+
+  /// Frames added so far.
   Eigen::Index frames() const { return frames_; }
-  Eigen::Index rank() const { return rank_; }
-  /// Bytes the builder holds now (basis, chunk, coefficients): what stays flat as a take grows
-  /// is all but the coefficients' K per frame.
-  std::size_t bytes() const;
+  /// Shapes so far (waits for a chunk being analysed).
+  Eigen::Index rank();
+  /// Bytes the builder holds now (basis, chunks, coefficients; waits for a chunk being
+  /// analysed): what stays flat as a take grows is all but the coefficients' K per frame.
+  std::size_t bytes();
 
  private:
-  void flush();
-  void grow_basis(RowMatrixXf& residual, Eigen::MatrixXf& coeffs, VertexError& err);
-  std::vector<Eigen::Index> failing_rows(const VertexError& err) const;
+  void hand_over();
+  void wait();
+  void analyse(Eigen::Ref<RowMatrixXf> residual);
+  void grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixXf& coeffs);
+  std::vector<Eigen::Index> failing(const Eigen::VectorXd& slack) const;
   bool append_direction(Eigen::VectorXf u);
 
   StreamingBasisSettings settings_;
@@ -65,6 +77,9 @@ class StreamingBasis {
   Eigen::Index rank_ = 0;
   RowMatrixXf chunk_;  // chunk_frames rows; the first pending_ hold frames not yet analysed
   Eigen::Index pending_ = 0;
+  RowMatrixXf analysing_;  // the chunk the worker analyses (background only)
+  std::thread worker_;
+  std::exception_ptr failure_;           // what the worker threw, rethrown by the next call
   std::vector<Eigen::VectorXf> coeffs_;  // per frame: its coefficients on the rank at its time
   Eigen::Index frames_ = 0;
   double max_error_ = 0, error_sum_ = 0;

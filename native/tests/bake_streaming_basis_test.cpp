@@ -38,11 +38,13 @@ double max_vertex_error(const RowMatrixXf& d, const SvdBasis& s) {
   return residual_error(r).max;
 }
 
-SvdBasis stream(const RowMatrixXf& d, double bound, int max_rank, int chunk, int feed = 7) {
+SvdBasis stream(const RowMatrixXf& d, double bound, int max_rank, int chunk, int feed = 7,
+                bool background = true) {
   StreamingBasisSettings s;
   s.bound = bound;
   s.max_rank = max_rank;
   s.chunk_frames = chunk;
+  s.background = background;
   StreamingBasis b(d.cols(), s);
   for (Eigen::Index r = 0; r < d.rows(); r += feed)
     b.add(d.middleRows(r, std::min<Eigen::Index>(feed, d.rows() - r)));
@@ -131,6 +133,15 @@ TEST(StreamingBasis, HowFramesAreFedDoesNotChangeTheResult) {
   ASSERT_EQ(a.basis.rows(), b.basis.rows());
   EXPECT_EQ((a.basis - b.basis).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(a.max_error, b.max_error);
+}
+
+TEST(StreamingBasis, AnalysingOnASecondThreadGivesTheSameResult) {
+  const RowMatrixXf d = take(500, 200, 8, 8);
+  const SvdBasis a = stream(d, 1e-4, 64, 40, 7, true);
+  const SvdBasis b = stream(d, 1e-4, 64, 40, 7, false);
+  ASSERT_EQ(a.basis.rows(), b.basis.rows());
+  EXPECT_EQ((a.basis - b.basis).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((a.coeffs - b.coeffs).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(StreamingBasis, ARankCapStopsShortAndSaysSo) {
