@@ -44,14 +44,21 @@ def test_a_generated_take_bakes_exact_within_the_bound_and_reports_its_memory():
 
 
 def test_a_shape_cap_short_of_the_bound_is_a_warning_with_the_fix():
-    from fapmuscle.blender import bake_run
+    from fapmuscle.blender import bake_run, bake_write
 
     obj = rigged_head(1200)
     import_take(obj)
     rep = bake_run.bake(obj, bpy.context.scene, mode="exact", max_shapes=3)
     assert not rep["bound_met"] and rep["shape_keys"] >= 3
     assert rep["max_error"] > rep["bound"]
-    assert "Max shapes" in rep["warning"] and "WARNING" in bake_run.summary(rep)
+    assert "raise Max shapes to 6" in rep["warning"] and "WARNING" in bake_run.summary(rep)
+    assert rep["fix"] == {"mode": "EXACT", "max_shapes": 6}
+    # The panel's fix button: the bake operator with the shapes raised, kept in the scene.
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.fapmuscle.bake(mode="EXACT", max_shapes=6) == {"FINISHED"}
+    assert bpy.context.scene.fapmuscle_bake.max_shapes == 6
+    again = bake_write.record(obj)
+    assert "at 6 shapes" in again["warning"] and again["max_error"] < rep["max_error"]
 
 
 def test_a_bake_cancelled_halfway_leaves_the_scene_and_the_last_bake_as_they_were():

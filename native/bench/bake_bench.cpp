@@ -1,9 +1,12 @@
-// The exact bake's SVD basis and the basis bake's mix error on a 1,000-frame sequence of a
+// The exact bake's streaming basis (against the in-memory SVD of all frames at once) and the
+// basis bake's mix error on a 1,000-frame sequence of a
 // 20k-vertex head's displacements (synthetic: 12 smooth shapes plus small noise).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
+#include "bake/streaming_basis.h"
 #include "bake/svd_basis.h"
 #include "bake/vertex_error.h"
 
@@ -31,6 +34,28 @@ static void BM_SvdBasis(benchmark::State& state) {
   state.counters["vertices"] = n;
 }
 BENCHMARK(BM_SvdBasis)->Args({100, 20000})->Args({1000, 20000})->Unit(benchmark::kMillisecond);
+
+static void BM_StreamingBasis(benchmark::State& state) {
+  const int f = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
+  const RowMatrixXf d = frames(f, n, 12).cast<float>();
+  StreamingBasisSettings s;
+  s.bound = 1e-4;
+  s.max_rank = 64;
+  constexpr int kFeed = 16;  // frames per add, as the bake feeds them
+  for (auto _ : state) {
+    StreamingBasis b(d.cols(), s);
+    for (Eigen::Index r = 0; r < d.rows(); r += kFeed)
+      b.add(d.middleRows(r, std::min<Eigen::Index>(kFeed, d.rows() - r)));
+    benchmark::DoNotOptimize(b.finish());
+  }
+  state.counters["frames"] = f;
+  state.counters["vertices"] = n;
+}
+BENCHMARK(BM_StreamingBasis)
+    ->Args({100, 20000})
+    ->Args({1000, 20000})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();  // the analysis runs on a second thread
 
 static void BM_MixError(benchmark::State& state) {
   const int f = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));

@@ -12,6 +12,7 @@ from . import bake_basis, bake_exact, bake_parts, bake_source, rig_store
 
 DEFAULTS = dict(mode="AUTO", frame_start=None, frame_end=None, tolerance=2e-4, max_shapes=128,
                 parts=True)
+MAX_SHAPES_LIMIT = 512  # the most shape keys a bake offers (the panel's range, the fix's ceiling)
 # AUTO (the default) keeps the FAP basis when its linear mix stays within the tolerance of the
 # exact solve at every frame, and bakes exact otherwise: the bake plays back what the preview
 # shows either way.
@@ -218,6 +219,7 @@ def finish(obj, result, t0):
         peak_memory_mb=peak_memory_mb(),
     )
     rep["warning"] = warning(rep, result.stats)
+    rep["fix"] = fix(rep, result.stats)
     bake_write.store_record(obj, rep)
     return rep
 
@@ -241,10 +243,22 @@ def warning(rep, stats):
                 f"of the head, over the tolerance {tol:.3f}%: playback is not what the preview "
                 "shows. Bake in Auto or Exact mode")
     if not stats["bound_met"]:
+        more = fix(rep, stats).get("max_shapes")
+        raise_to = f"raise Max shapes to {more}" if more else "raise the tolerance"
         return (f"the exact bake keeps an error of {100 * rep['max_error']:.3f}% of the head, over "
-                f"the tolerance {tol:.3f}%, at {stats['rank']} shapes: "
-                "raise Max shapes (or the tolerance)")
+                f"the tolerance {tol:.3f}%, at {stats['rank']} shapes (Max shapes): {raise_to} "
+                "and bake again")
     return None
+
+
+def fix(rep, stats):
+    """What a re-bake should change when the playback departs from the preview, as bake
+    settings: {} when nothing would help (or nothing is wrong)."""
+    if rep["mode"] == "basis" and rep["max_error"] > rep["tolerance"]:
+        return dict(mode="EXACT")
+    if rep["mode"] != "basis" and not stats["bound_met"] and stats["rank"] < MAX_SHAPES_LIMIT:
+        return dict(mode="EXACT", max_shapes=min(MAX_SHAPES_LIMIT, 2 * max(stats["rank"], 1)))
+    return {}
 
 
 def progress_text(done, total, seconds_left):

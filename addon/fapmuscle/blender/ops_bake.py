@@ -26,12 +26,14 @@ SLICE_SECONDS = 0.05  # work per timer tick, so the UI stays responsive and Esc 
 class FAPMUSCLE_PG_bake_settings(bpy.types.PropertyGroup):
     mode: EnumProperty(name="Mode", items=MODE_ITEMS, default="AUTO")
     tolerance: FloatProperty(
-        name="Tolerance", default=2e-4, min=1e-7, max=0.1, precision=6, step=0.001,
+        name="Tolerance", default=bake_run.DEFAULTS["tolerance"], min=1e-7, max=0.1, precision=6, step=0.001,
         description="Largest vertex error allowed against the exact solve, as a fraction of the "
                     "head's bounding-box diagonal (exact and auto modes, and parts; basis mode "
                     "warns past it)")
-    max_shapes: IntProperty(name="Max shapes", default=128, min=1, max=512,
-                            description="Exact and auto modes, and parts: at most this many SVD shape keys")
+    max_shapes: IntProperty(name="Max shapes", default=bake_run.DEFAULTS["max_shapes"], min=1,
+                            max=bake_run.MAX_SHAPES_LIMIT,
+                            description="Exact and auto modes, and parts: at most this many "
+                                        "shape keys for the solved frames")
     parts: BoolProperty(name="Parts", default=True,
                         description="Bake the eyeballs, teeth and tongue too (their own keys)")
     use_scene_range: BoolProperty(
@@ -79,11 +81,16 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
 
     mode: EnumProperty(name="Mode", items=MODE_ITEMS + [("SCENE", "Scene setting", "")],
                        default="SCENE")
+    max_shapes: IntProperty(name="Max shapes", default=0, min=0, max=bake_run.MAX_SHAPES_LIMIT,
+                            description="0: the scene's setting; otherwise the scene's Max "
+                                        "shapes becomes this (the fix a warning offers)")
 
     poll = classmethod(_poll)
 
     def _start(self, context):
         self._obj = ops_common.face_object(context)
+        if self.max_shapes:
+            context.scene.fapmuscle_bake.max_shapes = self.max_shapes
         kw = settings_of(context.scene)
         if self.mode != "SCENE":
             kw["mode"] = self.mode

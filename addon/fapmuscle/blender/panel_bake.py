@@ -52,20 +52,27 @@ class FAPMUSCLE_PT_animation(bpy.types.Panel):
             box.label(text=f"error max {100 * rep['max_error']:.3f}% "
                            f"mean {100 * rep['mean_error']:.4f}% of head")
             if rep.get("warning"):
-                _draw_warning(box, rep["warning"])
+                _draw_warning(box, rep["warning"], rep.get("fix", {}))
             for k, why in rep.get("unsupported_faps", {}).items():
                 box.label(text=f"FAP {k}: {why}", icon="ERROR")
             if obj.fapmuscle.preview:
                 box.label(text="Live preview is on: it adds to the bake", icon="ERROR")
 
 
-def _draw_warning(layout, text):
-    """The bake's warning, wrapped to lines the sidebar shows whole, and the fix: an exact bake."""
+def _draw_warning(layout, text, fix):
+    """The bake's warning, wrapped to lines the sidebar shows whole, and its fix as a button: an
+    exact bake, or one with more shapes."""
     col = layout.column(align=True)
     col.alert = True
     for i, line in enumerate(textwrap.wrap(f"WARNING: {text}", WARNING_WIDTH)):
         col.label(text=line, icon="ERROR" if i == 0 else "BLANK1")
-    layout.operator("fapmuscle.bake", text="Bake Exact", icon="REC").mode = "EXACT"
+    if not fix:
+        return
+    more = fix.get("max_shapes", 0)
+    op = layout.operator("fapmuscle.bake", icon="REC",
+                         text=f"Bake Exact with {more} Shapes" if more else "Bake Exact")
+    op.mode = fix["mode"]
+    op.max_shapes = more
 
 
 CLASSES = (FAPMUSCLE_PT_animation,)

@@ -8,7 +8,9 @@ basis of the per-frame solve to --tolerance. The JSON report gives frames, fps, 
 seconds, max_error and mean_error (relative to the head's bounding-box diagonal) and
 unsupported_faps, folded_frames (frames that keep folded polygons after fold relaxation) and
 saturated_frames (frames where FAPs past half their range stopped short, as more would fold the
-skin)."""
+skin), peak_memory_mb (Blender's peak resident memory) and fix (the settings a re-bake should
+change when the playback departs from the solve). Progress and the time left go to stderr;
+Ctrl+C stops the bake and writes nothing (exit 130)."""
 
 from pathlib import Path
 
