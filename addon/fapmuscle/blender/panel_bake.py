@@ -9,7 +9,10 @@ from . import bake_source, bake_write, ops_arkit, ops_common
 from .panels import CATEGORY
 
 REGISTER_ORDER = 80  # below the rig helper's panels in the tab
-WARNING_WIDTH = 38  # characters a line at the default sidebar width shows whole
+CHAR_PIXELS = 7.0  # a character's width in the interface font at UI scale 1
+TEXT_MARGIN = 60  # pixels of a box line taken by the panel's margins and an icon
+MIN_CHARS = 16
+ICON_CHARS = 3  # characters an icon in front of a line takes
 
 
 class FAPMUSCLE_PT_animation(bpy.types.Panel):
@@ -47,25 +50,39 @@ class FAPMUSCLE_PT_animation(bpy.types.Panel):
             col.label(text="The FAP keys changed since the last bake: bake again", icon="INFO")
         elif rep:
             box = col.box()
-            box.label(text=f"{rep['mode']}: {rep['frames']} frames, {rep['shape_keys']} shape "
-                           f"keys, {rep['keys']} keys, {rep['seconds']:.1f} s")
-            box.label(text=f"error max {100 * rep['max_error']:.3f}% "
-                           f"mean {100 * rep['mean_error']:.4f}% of head")
+            width = line_chars(context)
+            _draw_lines(box, f"{rep['mode']}: {rep['frames']} frames, {rep['shape_keys']} shape "
+                             f"keys, {rep['keys']} keys, {rep['seconds']:.1f} s", width)
+            _draw_lines(box, f"error max {100 * rep['max_error']:.3f}% "
+                             f"mean {100 * rep['mean_error']:.4f}% of head", width)
             if rep.get("warning"):
-                _draw_warning(box, rep["warning"], rep.get("fix", {}))
+                _draw_warning(box, rep["warning"], rep.get("fix", {}), width)
             for k, why in rep.get("unsupported_faps", {}).items():
-                box.label(text=f"FAP {k}: {why}", icon="ERROR")
+                _draw_lines(box, f"FAP {k}: {why}", width, icon="ERROR")
             if obj.fapmuscle.preview:
                 box.label(text="Live preview is on: it adds to the bake", icon="ERROR")
 
 
-def _draw_warning(layout, text, fix):
+def line_chars(context):
+    """Characters a line of the sidebar shows whole at its current width and UI scale."""
+    scale = context.preferences.system.ui_scale
+    return max(MIN_CHARS, int((context.region.width - TEXT_MARGIN) / (CHAR_PIXELS * scale)))
+
+
+def _draw_lines(layout, text, width, icon="NONE"):
+    """`text` wrapped to `width` characters; the icon on the first line, the rest indented."""
+    if icon != "NONE":
+        width -= ICON_CHARS
+    for i, line in enumerate(textwrap.wrap(text, width)):
+        layout.label(text=line, icon=icon if i == 0 else ("BLANK1" if icon != "NONE" else icon))
+
+
+def _draw_warning(layout, text, fix, width):
     """The bake's warning, wrapped to lines the sidebar shows whole, and its fix as a button: an
     exact bake, or one with more shapes."""
     col = layout.column(align=True)
     col.alert = True
-    for i, line in enumerate(textwrap.wrap(f"WARNING: {text}", WARNING_WIDTH)):
-        col.label(text=line, icon="ERROR" if i == 0 else "BLANK1")
+    _draw_lines(col, f"WARNING: {text}", width, icon="ERROR")
     if not fix:
         return
     more = fix.get("max_shapes", 0)
