@@ -5,6 +5,7 @@ linear mix reproduces the track; then the mix is measured against the exact per-
 import numpy as np
 
 from ..core import _core
+from ..fap_names import FIRST_LOW_LEVEL, NUM_FAPS, zeros
 
 VISEME_NAMES = list(_core.VISEMES)
 EXPRESSION_NAMES = list(_core.EXPRESSIONS)
@@ -48,30 +49,30 @@ def _expression_weights(expression):
 
 
 def plan(values, mask, viseme, expression):
-    """What the basis holds: [(key name, faps (68,), viseme (3,), expression (4,), weights (F,))]
+    """What the basis holds: [(key name, faps (NUM_FAPS,), viseme (3,), expression (4,), weights (F,))]
     one entry per FAP / viseme / expression the track uses."""
     n = len(values)
     zero_v, zero_e = np.zeros(3), np.zeros(4)
     out = []
-    for i in range(2, 68):
+    for i in range(FIRST_LOW_LEVEL - 1, NUM_FAPS):
         col = values[:, i]
         if not np.any(col != 0):
             continue
         peak = col[np.argmax(np.abs(col))]
-        faps = np.zeros(68)
+        faps = zeros()
         faps[i] = peak
         out.append((f"fap:{_FAP_NAMES[i + 1]}", faps, zero_v, zero_e, col / peak))
     if mask[:, 0].any():
         w = _viseme_weights(viseme)
         for v in range(1, len(VISEME_NAMES)):  # viseme 0 is "none": the neutral face
             if np.any(w[:, v] > 0):
-                out.append((f"fap:viseme:{VISEME_NAMES[v]}", np.zeros(68),
+                out.append((f"fap:viseme:{VISEME_NAMES[v]}", zeros(),
                             np.array([v, v, 0.0]), zero_e, w[:, v]))
     if mask[:, 1].any():
         w = _expression_weights(expression)
         for e in range(1, len(EXPRESSION_NAMES)):  # expression 0 is neutral
             if np.any(w[:, e] > 0):
-                out.append((f"fap:expression:{EXPRESSION_NAMES[e]}", np.zeros(68), zero_v,
+                out.append((f"fap:expression:{EXPRESSION_NAMES[e]}", zeros(), zero_v,
                             np.array([e, 63.0, 0, 0]), w[:, e]))
     assert all(len(p[4]) == n for p in out)
     return out
@@ -81,7 +82,7 @@ def shapes(rig, neutral, plan_rows, diag, n_frames):
     """Evaluate each planned shape alone on the skin: a KeySet (parts are baked from the exact
     per-frame solve, see bake_parts)."""
     names, disp, weights = [], [], []
-    zero = np.zeros(68)
+    zero = zeros()
     for name, faps, vis, expr, w in plan_rows:
         rig.evaluate(zero)  # each shape solved from the neutral face, not from the previous one
         pos = rig.evaluate(faps, vis, expr)

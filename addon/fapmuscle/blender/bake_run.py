@@ -8,6 +8,7 @@ import time
 import numpy as np
 
 from ..errors import FapmuscleError
+from ..fap_names import zeros
 from . import bake_basis, bake_exact, bake_parts, bake_source, rig_store
 
 DEFAULTS = dict(mode="AUTO", frame_start=None, frame_end=None, tolerance=2e-4, max_shapes=128,
@@ -102,7 +103,7 @@ class Bake:
 
         # The skin solve is warm-started from the previous evaluation: start every bake from the
         # neutral face (an all-zero frame resets it exactly) so that it does not depend on history.
-        outputs = set(rig.evaluate(np.zeros(68)))
+        outputs = set(rig.evaluate(zeros()))
         parts = bake_parts.collect(obj, outputs, bound, s["max_shapes"]) if s["parts"] else {}
         basis, exact_wanted = s["mode"] in ("AUTO", "BASIS"), s["mode"] in ("AUTO", "EXACT")
         ph.start("shapes")
@@ -117,7 +118,7 @@ class Bake:
             exact_skin = bake_exact.ExactShapes(neutral, bound, s["max_shapes"])
         yield 0.1
 
-        rig.evaluate(np.zeros(68))
+        rig.evaluate(zeros())
         self._solve_t0 = time.perf_counter()
         folded = []  # frames that keep folded polygons after the rig's fold relaxation
         saturated = []  # frames whose FAPs stopped short where more would fold the skin

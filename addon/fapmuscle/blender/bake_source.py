@@ -7,6 +7,7 @@ import zlib
 import numpy as np
 
 from ..errors import FapmuscleError
+from ..fap_names import zeros
 from . import bake_fcurves
 from .properties import LOW_LEVEL_FAPS
 
@@ -76,14 +77,14 @@ def _field(curves, props, name, frames):
 
 def sample_faps(obj, frames):
     """The FAP values at `frames` (scene frames, fractional allowed) as a dict of arrays:
-    values (F, 68) (column i = FAP i+1), mask (F, 68) bool (keyed or non-zero), viseme (F, 3),
+    values (F, NUM_FAPS) (column i = FAP i+1), mask (F, NUM_FAPS) bool (keyed or non-zero), viseme (F, 3),
     expression (F, 4)."""
     frames = np.asarray(frames, dtype=np.float64)
     n = len(frames)
     curves = bake_fcurves.curves_of(obj, PREFIX)
     props = obj.fapmuscle.faps
-    values = np.zeros((n, 68))
-    mask = np.zeros((n, 68), dtype=bool)
+    values = zeros(n)
+    mask = np.zeros(values.shape, dtype=bool)
     for i, name in LOW:
         values[:, i], mask[:, i] = _field(curves, props, name, frames)
     viseme = np.zeros((n, 3))

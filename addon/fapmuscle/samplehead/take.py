@@ -1,25 +1,25 @@
-"""A generated take of any length, for long-take benchmarks and tests: every low-level FAP (3-68)
+"""A generated take of any length, for long-take benchmarks and tests: every low-level FAP
 moves gently and continuously, tens of units as captured dialogue does, so that no two frames
 are alike and the bake's basis has to cover a rich motion space."""
 
 import numpy as np
 
 from ..core import _core
+from ..fap_names import FIRST_LOW_LEVEL, NUM_FAPS, zeros
 
-LOW_LEVEL = range(3, 69)  # FAP numbers; 1 and 2 (viseme, expression) stay off
 AMPLITUDE = (10.0, 50.0)  # units (FAPU multiples), drawn per FAP
 FREQUENCY = (0.1, 1.2)  # Hz, drawn per wave: from slow drifts to syllable rate
 WAVES = 2  # sines summed per FAP
 
 
 def take_values(frames, fps=25.0, seed=0):
-    """(frames, 68) FAP values (column i = FAP i+1), deterministic for a seed. One-sided FAPs
+    """(frames, NUM_FAPS) FAP values (column i = FAP i+1), deterministic for a seed. One-sided FAPs
     (range starting at 0) move within [0, amplitude]; the others about 0."""
     rng = np.random.default_rng(seed)
     t = np.arange(frames)[:, None] / fps
-    values = np.zeros((frames, 68))
+    values = zeros(frames)
     table = {f["number"]: f for f in _core.fap_table()}
-    for number in LOW_LEVEL:
+    for number in range(FIRST_LOW_LEVEL, NUM_FAPS + 1):  # the high-level viseme, expression: off
         amp = rng.uniform(*AMPLITUDE)
         freq = rng.uniform(*FREQUENCY, size=WAVES)
         phase = rng.uniform(0.0, 2.0 * np.pi, size=WAVES)
