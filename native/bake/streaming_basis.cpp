@@ -17,16 +17,28 @@ constexpr Eigen::Index kColumnBlock = 3 * 1024;
 // A direction whose norm falls below this fraction of the residual it came from after the
 // projections is round-off, not motion: it is not added.
 constexpr float kLostDirection = 1e-4f;
-// Rows the basis grows by when it is full (it starts here): memory follows the rank reached.
-constexpr Eigen::Index kBasisGrowth = 16;
+// Residual directions weaker than this fraction of the chunk's frames (Frobenius norms) are
+// float round-off: a bound below what float32 frames can resolve is reported missed instead of
+// being chased with noise shapes.
+constexpr double kRoundOff = 1e-6;
+// The basis's first rows, and how it grows when full: memory follows the rank reached, and
+// growing by half keeps the copies few.
+constexpr Eigen::Index kBasisStart = 16;
+constexpr double kBasisGrowth = 1.5;
+// Relative precision of the Gram matrix (float products over column blocks, and the float
+// coefficients of its downdates): an eigenvalue below this fraction of its trace when built is
+// noise, so the residuals left are decomposed afresh, at their own scale.
+constexpr double kGramPrecision = 1e-6;
 
 // The largest vertex distance of one row of 3N coordinates.
 template <typename Row>
 double max_distance(const Row& row) {
-  float best = 0;
-  for (Eigen::Index c = 0; c < row.size(); c += 3)
-    best = std::max(best, row[c] * row[c] + row[c + 1] * row[c + 1] + row[c + 2] * row[c + 2]);
-  return std::sqrt(static_cast<double>(best));
+  double best = 0;  // in double, as residual_error measures: one verdict on the bound
+  for (Eigen::Index c = 0; c < row.size(); c += 3) {
+    const double x = row[c], y = row[c + 1], z = row[c + 2];
+    best = std::max(best, x * x + y * y + z * z);
+  }
+  return std::sqrt(best);
 }
 
 // a * b^T for rows of 3N floats, summed in double block by block (a 300k-term dot product in
@@ -72,10 +84,14 @@ std::size_t StreamingBasis::bytes() {
 }
 
 void StreamingBasis::add(const Eigen::Ref<const RowMatrixXf>& frames) {
-  if (finished_) throw std::logic_error("streaming basis: add after finish");
+  usable();
   if (frames.cols() != columns_)
     throw std::invalid_argument("streaming basis: frames have " + std::to_string(frames.cols()) +
                                 " columns, the basis " + std::to_string(columns_));
+  for (Eigen::Index r = 0; r < frames.rows(); ++r)
+    if (!frames.row(r).allFinite())
+      throw std::invalid_argument("streaming basis: frame " + std::to_string(frames_ + r) +
+                                  " has a NaN or infinite coordinate");
   for (Eigen::Index r = 0; r < frames.rows();) {
     const Eigen::Index take = std::min(frames.rows() - r, chunk_.rows() - pending_);
     chunk_.middleRows(pending_, take) = frames.middleRows(r, take);
@@ -88,28 +104,43 @@ void StreamingBasis::add(const Eigen::Ref<const RowMatrixXf>& frames) {
 
 void StreamingBasis::wait() {
   if (worker_.joinable()) worker_.join();
-  if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
+  if (failure_) {
+    broken_ = true;  // the failed chunk's frames have no coefficients: nothing can follow
+    std::rethrow_exception(std::exchange(failure_, nullptr));
+  }
+}
+
+void StreamingBasis::usable() const {
+  if (finished_) throw std::logic_error("streaming basis: already finished");
+  if (broken_) throw std::logic_error("streaming basis: an earlier call failed; start a new one");
 }
 
 // A full chunk is analysed here, or by the worker while the next chunk fills.
 void StreamingBasis::hand_over() {
   wait();
   if (!settings_.background) {
+    broken_ = true;  // until the chunk is analysed
     analyse(chunk_.topRows(pending_));
     pending_ = 0;
+    broken_ = false;
     return;
   }
   if (analysing_.rows() != chunk_.rows()) analysing_.resize(chunk_.rows(), columns_);
   analysing_.swap(chunk_);
   const Eigen::Index rows = pending_;
   pending_ = 0;
-  worker_ = std::thread([this, rows] {
-    try {
-      analyse(analysing_.topRows(rows));
-    } catch (...) {
-      failure_ = std::current_exception();
-    }
-  });
+  try {
+    worker_ = std::thread([this, rows] {
+      try {
+        analyse(analysing_.topRows(rows));
+      } catch (...) {
+        failure_ = std::current_exception();
+      }
+    });
+  } catch (...) {
+    broken_ = true;
+    throw;
+  }
 }
 
 bool StreamingBasis::append_direction(Eigen::VectorXf u) {
@@ -123,9 +154,9 @@ bool StreamingBasis::append_direction(Eigen::VectorXf u) {
   const float left = u.norm();
   if (!(left > kLostDirection * start)) return false;
   if (rank_ == basis_.rows()) {
-    const Eigen::Index grown =
-        std::min<Eigen::Index>(settings_.max_rank, basis_.rows() + kBasisGrowth);
-    basis_.conservativeResize(grown, columns_);
+    const auto grown = std::max<Eigen::Index>(
+        kBasisStart, static_cast<Eigen::Index>(kBasisGrowth * double(basis_.rows())));
+    basis_.conservativeResize(std::min<Eigen::Index>(settings_.max_rank, grown), columns_);
   }
   basis_.row(rank_++) = u.transpose() / left;
   return true;
@@ -139,7 +170,8 @@ bool StreamingBasis::append_direction(Eigen::VectorXf u) {
 // - Rows that fail anew get a fresh decomposition. It is cheap: the Gram matrix of the rows that
 //   ever failed is kept up to date (removing direction u with coefficients p lowers it by p p^T),
 //   so only a newly failing row costs a pass over the columns.
-void StreamingBasis::grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixXf& coeffs) {
+void StreamingBasis::grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixXf& coeffs,
+                                double floor) {
   const Eigen::Index rows = residual.rows();
   Eigen::VectorXd dist(rows), slack(rows);
   for (Eigen::Index r = 0; r < rows; ++r) dist[r] = max_distance(residual.row(r));
@@ -148,10 +180,16 @@ void StreamingBasis::grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixX
   std::vector<Eigen::Index> tracked;       // rows in the Gram matrix, in its order
   std::vector<Eigen::Index> at(rows, -1);  // row -> its index in `tracked`
   Eigen::MatrixXd g(0, 0);                 // Gram matrix of the tracked residuals
+  double built = 0;                        // its trace when last computed from the residuals
+  bool refresh = false;                    // its small eigenvalues are noise: compute it again
   while (!fail.empty() && rank_ < settings_.max_rank) {
     std::vector<Eigen::Index> joining;
     for (Eigen::Index r : fail)
       if (at[r] < 0) joining.push_back(r);
+    if (refresh) {
+      g = cross_gram(residual(tracked, Eigen::all), residual(tracked, Eigen::all));
+      built = g.trace();
+    }
     if (!joining.empty()) {
       for (Eigen::Index r : joining) {
         at[r] = static_cast<Eigen::Index>(tracked.size());
@@ -163,6 +201,7 @@ void StreamingBasis::grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixX
                            static_cast<Eigen::Index>(tracked.size()));
       g.bottomRows(cross.rows()) = cross;
       g.rightCols(cross.rows()) = cross.transpose();
+      built = g.trace();
     }
     std::vector<Eigen::Index> idx;
     for (Eigen::Index r : fail) idx.push_back(at[r]);
@@ -170,10 +209,21 @@ void StreamingBasis::grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixX
     if (eig.info() != Eigen::Success)
       throw std::runtime_error("streaming basis: the eigen-decomposition did not converge");
     const Eigen::MatrixXf v = eig.eigenvectors().rowwise().reverse().cast<float>();
+    const Eigen::VectorXd strength = eig.eigenvalues().reverse().cwiseMax(0.0).cwiseSqrt();
     const std::vector<Eigen::Index> decomposed = fail;
-    bool added = false, anew = false;
+    const bool was_fresh = refresh || !joining.empty();
+    bool added = false, anew = false, noise = false;
+    refresh = false;
     for (Eigen::Index j = 0; j < v.cols() && !fail.empty() && !anew && rank_ < settings_.max_rank;
          ++j) {
+      if (strength[j] <= floor) {  // round-off from here on (largest first)
+        noise = true;
+        break;
+      }
+      if (strength[j] * strength[j] <= kGramPrecision * built) {
+        refresh = true;
+        break;
+      }
       // The failing rows' current residuals give the same direction as when decomposed: the
       // directions already taken out are orthogonal to this one.
       if (!append_direction(residual(decomposed, Eigen::all).transpose() * v.col(j))) continue;
@@ -197,8 +247,9 @@ void StreamingBasis::grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixX
       });
       fail.swap(now);
     }
-    if (!added) break;  // nothing left to add: round-off only
+    if (noise || (!added && !(refresh && !was_fresh))) break;  // round-off only is left
   }
+  if (!fail.empty() && rank_ == settings_.max_rank) capped_ = true;
 }
 
 std::vector<Eigen::Index> StreamingBasis::failing(const Eigen::VectorXd& slack) const {
@@ -210,12 +261,13 @@ std::vector<Eigen::Index> StreamingBasis::failing(const Eigen::VectorXd& slack) 
 
 // The chunk's frames become their residuals in place (no second copy of the chunk).
 void StreamingBasis::analyse(Eigen::Ref<RowMatrixXf> residual) {
+  const double floor = kRoundOff * static_cast<double>(residual.norm());
   Eigen::MatrixXf coeffs(residual.rows(), rank_);
   if (rank_ > 0) {
     coeffs.noalias() = residual * basis_.topRows(rank_).transpose();
     residual.noalias() -= coeffs * basis_.topRows(rank_);
   }
-  grow_basis(residual, coeffs);
+  grow_basis(residual, coeffs, floor);
   const VertexError err = residual_error(Eigen::Ref<const RowMatrixXf>(residual));  // all, measured
   if (err.max > settings_.bound) bound_met_ = false;
   max_error_ = std::max(max_error_, err.max);
@@ -225,10 +277,12 @@ void StreamingBasis::analyse(Eigen::Ref<RowMatrixXf> residual) {
 }
 
 SvdBasis StreamingBasis::finish() {
-  if (finished_) throw std::logic_error("streaming basis: finish called twice");
+  usable();
   wait();
+  broken_ = true;  // until the last chunk is analysed
   if (pending_ > 0) analyse(chunk_.topRows(pending_));
   pending_ = 0;
+  broken_ = false;
   if (frames_ == 0) throw std::logic_error("streaming basis: no frame was added");
   finished_ = true;
   analysing_.resize(0, columns_);
@@ -244,6 +298,7 @@ SvdBasis StreamingBasis::finish() {
   out.mean_error = error_sum_ / (double(f) * double(columns_ / 3));
   out.guaranteed_bound = max_error_;  // every frame was measured
   out.bound_met = bound_met_;
+  out.capped = capped_;
   if (k == 0) {
     out.basis = RowMatrixXd(0, columns_);
     out.coeffs = Eigen::MatrixXd(f, 0);

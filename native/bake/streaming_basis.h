@@ -1,6 +1,7 @@
 // A shape basis built while the frames are solved, seeing each frame once: the exact bake of a
 // take of any length in bounded memory. Memory is the basis (at most max_rank rows of 3N floats),
-// one chunk of frames and K coefficients per frame, whatever the take's length.
+// two chunks of frames (one filling, one analysed) and K coefficients per frame, whatever the
+// take's length.
 #pragma once
 
 #include <Eigen/Core>
@@ -44,11 +45,14 @@ class StreamingBasis {
   StreamingBasis(Eigen::Index columns, const StreamingBasisSettings& settings);
 
   /// Frames (#rows by 3N displacements) in take order. Throws std::invalid_argument on a
-  /// column count other than the constructor's, std::logic_error after finish().
+  /// column count other than the constructor's or a NaN / infinite coordinate (naming the
+  /// frame), std::logic_error after finish() or after a call that failed (the builder cannot go
+  /// on: the failed chunk's frames have no coefficients). Not thread-safe: one caller at a time.
   void add(const Eigen::Ref<const RowMatrixXf>& frames);
 
   /// The basis (once). guaranteed_bound is the largest measured error: every frame was
-  /// measured. Throws std::logic_error when no frame was added or on a second call.
+  /// measured; capped says whether max_rank is what kept it from the bound. Throws
+  /// std::logic_error when no frame was added, on a second call or after a failed call.
   SvdBasis finish();
 
   ~StreamingBasis();
@@ -67,7 +71,8 @@ class StreamingBasis {
   void hand_over();
   void wait();
   void analyse(Eigen::Ref<RowMatrixXf> residual);
-  void grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixXf& coeffs);
+  void usable() const;
+  void grow_basis(Eigen::Ref<RowMatrixXf> residual, Eigen::MatrixXf& coeffs, double floor);
   std::vector<Eigen::Index> failing(const Eigen::VectorXd& slack) const;
   bool append_direction(Eigen::VectorXf u);
 
@@ -83,7 +88,7 @@ class StreamingBasis {
   std::vector<Eigen::VectorXf> coeffs_;  // per frame: its coefficients on the rank at its time
   Eigen::Index frames_ = 0;
   double max_error_ = 0, error_sum_ = 0;
-  bool bound_met_ = true, finished_ = false;
+  bool bound_met_ = true, capped_ = false, finished_ = false, broken_ = false;
 };
 
 }  // namespace fapmuscle

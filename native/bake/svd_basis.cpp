@@ -208,6 +208,7 @@ SvdBasis svd_basis(const Eigen::Ref<const RowMatrixXf>& d, double bound, int max
     err = measure<double>(d, v.leftCols(k), basis_d.topRows(k));
   }
   out.bound_met = err.max <= bound;
+  out.capped = !out.bound_met && k == max_rank;
   out.basis = basis_d.topRows(k);
   out.coeffs = v.leftCols(k);
   // Outside span(Q) nothing is known without a full SVD: the bound is the measured one then.

@@ -20,7 +20,10 @@ struct SvdBasis {
   double guaranteed_bound = 0;
   double max_error = 0;   ///< measured (double): largest |D - coeffs*basis| vertex distance
   double mean_error = 0;  ///< measured: mean vertex distance over all frames and vertices
-  bool bound_met = true;  ///< false when max_rank stopped the basis short of `bound`
+  bool bound_met = true;  ///< false when the basis stops short of `bound`
+  /// true when max_rank is what stopped it (more shapes would help); false with bound_met false
+  /// means the bound is finer than the frames' float precision.
+  bool capped = false;
 };
 
 /// Finds a small K (<= max_rank) such that the rank-K reconstruction puts no vertex of any

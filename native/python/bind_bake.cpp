@@ -42,6 +42,7 @@ py::dict basis_dict(const SvdBasis& s) {
   out["max_error"] = s.max_error;
   out["mean_error"] = s.mean_error;
   out["bound_met"] = s.bound_met;
+  out["capped"] = s.capped;
   return out;
 }
 

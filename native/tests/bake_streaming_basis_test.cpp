@@ -149,8 +149,43 @@ TEST(StreamingBasis, ARankCapStopsShortAndSaysSo) {
   const SvdBasis s = stream(d, 1e-6, 4, 64);
   EXPECT_EQ(s.basis.rows(), 4);
   EXPECT_FALSE(s.bound_met);
+  EXPECT_TRUE(s.capped);
   EXPECT_GT(s.max_error, 1e-6);
   EXPECT_NEAR(max_vertex_error(d, s), s.max_error, 1e-6 * s.max_error + 1e-9);
+}
+
+TEST(StreamingBasis, ABoundFinerThanFloatIsMissedWithoutNoiseShapes) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  RowMatrixXd shapes(3, 600), weights(200, 3);
+  for (int i = 0; i < shapes.size(); ++i) shapes.data()[i] = g(rng);
+  for (int i = 0; i < weights.size(); ++i) weights.data()[i] = g(rng);
+  const RowMatrixXf d = (weights * shapes).cast<float>();
+  const SvdBasis s = stream(d, 0.0, 128, 64);
+  EXPECT_LE(s.basis.rows(), 4);  // the three shapes (and at most one of round-off)
+  EXPECT_FALSE(s.bound_met);
+  EXPECT_FALSE(s.capped);  // more shapes would not help: the warning must not say so
+  EXPECT_LT(s.max_error, 1e-4);
+}
+
+TEST(StreamingBasis, RejectsNaNFramesAndGoesOn) {
+  StreamingBasisSettings set;
+  set.bound = 1e-3;
+  set.chunk_frames = 4;
+  StreamingBasis b(6, set);
+  b.add(RowMatrixXf::Ones(3, 6));
+  RowMatrixXf bad = RowMatrixXf::Ones(2, 6);
+  bad(1, 4) = std::nanf("");
+  try {
+    b.add(bad);
+    FAIL() << "a NaN frame was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 4"), std::string::npos) << e.what();
+  }
+  b.add(RowMatrixXf::Ones(2, 6));  // nothing of the bad call was kept
+  const SvdBasis s = b.finish();
+  EXPECT_EQ(s.coeffs.rows(), 5);
+  EXPECT_TRUE(s.bound_met);
 }
 
 TEST(StreamingBasis, AStillTakeNeedsNoShape) {

@@ -110,3 +110,23 @@ def test_memory_stays_flat_as_the_take_grows():
     grown_mb = (long_["peak_kb"] - short["peak_kb"]) / 1024
     kept_mb = (long_frames - short_frames) * vertices * 3 * 4 / 2**20  # keeping the extra frames
     assert grown_mb < kept_mb / 3, (grown_mb, kept_mb)
+
+
+def test_a_frame_with_nan_is_refused_by_name_and_the_builder_goes_on():
+    d, diag = solved_take(30)
+    sb = _core.StreamingBasis(d.shape[1], BOUND * diag)
+    sb.add(d[:10])
+    bad = d[10:12].copy()
+    bad[1, 5, 2] = np.nan
+    with pytest.raises(ValueError, match="frame 11"):
+        sb.add(bad)
+    sb.add(d[10:])
+    res = sb.finish()
+    assert res["coeffs"].shape[0] == 30 and res["bound_met"]
+
+
+def test_a_bound_finer_than_float_is_missed_but_not_blamed_on_the_shape_cap():
+    d, _ = solved_take(100)
+    res = streamed(d, 0.0)
+    assert not res["bound_met"] and not res["capped"]
+    assert res["rank"] < 128

@@ -25,7 +25,8 @@ class ExactShapes:
     def __init__(self, neutral, bound, max_shapes):
         self.neutral = np.asarray(neutral, dtype=np.float64)
         self.bound = float(bound)
-        self._builder = _core.StreamingBasis(len(self.neutral), self.bound, int(max_shapes),
+        self.max_shapes = int(max_shapes)
+        self._builder = _core.StreamingBasis(len(self.neutral), self.bound, self.max_shapes,
                                              chunk_frames(len(self.neutral)))
 
     def put(self, positions):
@@ -38,12 +39,14 @@ class ExactShapes:
 
     def keys(self, prefix="fap:svd"):
         """(KeySet, stats): every frame within the bound (mesh units), at most max_shapes shapes
-        (stats say bound_met = False when that cap stopped it)."""
+        (stats say bound_met = False when it stopped short, and capped = True when max_shapes is
+        what stopped it)."""
         res = self._builder.finish()
         k = int(res["rank"])
         names = [f"{prefix}:{i:03d}" for i in range(k)]
         stats = dict(max_error=float(res["max_error"]), mean_error=float(res["mean_error"]),
                      bound=self.bound, guaranteed_bound=float(res["guaranteed_bound"]),
-                     bound_met=bool(res["bound_met"]), rank=k)
+                     bound_met=bool(res["bound_met"]), rank=k, capped=bool(res["capped"]),
+                     max_shapes=self.max_shapes)
         coeffs = np.asarray(res["coeffs"]).reshape(self.frames, k)
         return KeySet(names, res["basis"], coeffs), stats

@@ -219,8 +219,9 @@ def finish(obj, result, t0):
         keys_stamp=bake_source.keys_stamp(obj),
         peak_memory_mb=peak_memory_mb(),
     )
-    rep["warning"] = warning(rep, result.stats)
-    rep["fix"] = fix(rep, result.stats)
+    judged = dict(result.stats, parts={n: pst for n, (_, _, pst) in result.parts.items()})
+    rep["warning"] = warning(rep, judged)
+    rep["fix"] = fix(rep, judged)
     bake_write.store_record(obj, rep)
     return rep
 
@@ -243,13 +244,32 @@ def warning(rep, stats):
         return (f"the FAP basis departs from the exact solve by up to {100 * rep['max_error']:.3f}% "
                 f"of the head, over the tolerance {tol:.3f}%: playback is not what the preview "
                 "shows. Bake in Auto or Exact mode")
-    if not stats["bound_met"]:
+    short = shortfalls(rep, stats)
+    if short:
         more = fix(rep, stats).get("max_shapes")
-        raise_to = f"raise Max shapes to {more}" if more else "raise the tolerance"
-        return (f"the exact bake keeps an error of {100 * rep['max_error']:.3f}% of the head, over "
-                f"the tolerance {tol:.3f}%, at {stats['rank']} shapes (Max shapes): {raise_to} "
-                "and bake again")
+        what = ", ".join(f"{name} keeps {100 * err:.3f}% at {rank} shapes"
+                         for name, err, rank, _ in short)
+        if more:
+            todo = f"raise Max shapes to {more} and bake again"
+        elif any(capped for *_, capped in short):
+            todo = "raise the tolerance: Max shapes is at its limit"
+        else:
+            todo = "raise the tolerance: it is finer than the solved frames' float precision"
+        return f"the exact bake misses the tolerance {tol:.3f}% of the head ({what}): {todo}"
     return None
+
+
+def shortfalls(rep, stats):
+    """[(mesh, error relative to the head, shapes, capped)] of the exactly baked meshes (the
+    skin, unless it kept the FAP basis, and each part) that missed the bound."""
+    d = rep["head_diagonal"] or 1.0
+    out = []
+    if rep["mode"] != "basis" and not stats["bound_met"]:
+        out.append(("the skin", rep["max_error"], stats["rank"], stats.get("capped", False)))
+    for name, part in sorted(stats.get("parts", {}).items()):
+        if not part["bound_met"]:
+            out.append((name, part["max_error"] / d, part["rank"], part["capped"]))
+    return out
 
 
 def fix(rep, stats):
@@ -257,8 +277,11 @@ def fix(rep, stats):
     settings: {} when nothing would help (or nothing is wrong)."""
     if rep["mode"] == "basis" and rep["max_error"] > rep["tolerance"]:
         return dict(mode="EXACT")
-    if rep["mode"] != "basis" and not stats["bound_met"] and stats["rank"] < MAX_SHAPES_LIMIT:
-        return dict(mode="EXACT", max_shapes=min(MAX_SHAPES_LIMIT, 2 * max(stats["rank"], 1)))
+    short = shortfalls(rep, stats)
+    capped = [s for s in short if s[3]]
+    limit = stats.get("max_shapes") or max((s[2] for s in capped), default=0)
+    if capped and limit < MAX_SHAPES_LIMIT:
+        return dict(mode="EXACT", max_shapes=min(MAX_SHAPES_LIMIT, 2 * max(limit, 1)))
     return {}
 
 
