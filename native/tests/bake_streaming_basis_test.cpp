@@ -32,6 +32,16 @@ RowMatrixXf take(int frames, int vertices, int shapes, unsigned seed) {
   return (weights * fields).cast<float>();
 }
 
+// Frames mixing `rank` random shapes with random weights: exactly that rank.
+RowMatrixXf low_rank(int frames, int columns, int rank, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  RowMatrixXd shapes(rank, columns), weights(frames, rank);
+  for (int i = 0; i < shapes.size(); ++i) shapes.data()[i] = g(rng);
+  for (int i = 0; i < weights.size(); ++i) weights.data()[i] = g(rng);
+  return (weights * shapes).cast<float>();
+}
+
 double max_vertex_error(const RowMatrixXf& d, const SvdBasis& s) {
   RowMatrixXd r = d.cast<double>();
   if (s.basis.rows()) r -= s.coeffs * s.basis;
@@ -54,12 +64,7 @@ SvdBasis stream(const RowMatrixXf& d, double bound, int max_rank, int chunk, int
 }  // namespace
 
 TEST(StreamingBasis, RecoversAnExactLowRankTakeWithItsRank) {
-  std::mt19937 rng(1);
-  std::normal_distribution<double> g(0.0, 1.0);
-  RowMatrixXd shapes(5, 600), weights(300, 5);
-  for (int i = 0; i < shapes.size(); ++i) shapes.data()[i] = g(rng);
-  for (int i = 0; i < weights.size(); ++i) weights.data()[i] = g(rng);
-  const RowMatrixXf d = (weights * shapes).cast<float>();
+  const RowMatrixXf d = low_rank(300, 600, 5, 1);
   const SvdBasis s = stream(d, 1e-4, 64, 32);
   EXPECT_EQ(s.basis.rows(), 5);
   EXPECT_TRUE(s.bound_met);
@@ -155,12 +160,7 @@ TEST(StreamingBasis, ARankCapStopsShortAndSaysSo) {
 }
 
 TEST(StreamingBasis, ABoundFinerThanFloatIsMissedWithoutNoiseShapes) {
-  std::mt19937 rng(9);
-  std::normal_distribution<double> g(0.0, 1.0);
-  RowMatrixXd shapes(3, 600), weights(200, 3);
-  for (int i = 0; i < shapes.size(); ++i) shapes.data()[i] = g(rng);
-  for (int i = 0; i < weights.size(); ++i) weights.data()[i] = g(rng);
-  const RowMatrixXf d = (weights * shapes).cast<float>();
+  const RowMatrixXf d = low_rank(200, 600, 3, 9);
   const SvdBasis s = stream(d, 0.0, 128, 64);
   EXPECT_LE(s.basis.rows(), 4);  // the three shapes (and at most one of round-off)
   EXPECT_FALSE(s.bound_met);
