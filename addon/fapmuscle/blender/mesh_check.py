@@ -54,10 +54,16 @@ def check(obj, forward="AUTO"):
     for item in check_mesh(verts, polys, skin=np.sort(np.concatenate(skin)) if skin else None):
         if item["code"] == "orientation" and forward != "AUTO":
             continue  # the user named the axis
-        if item["code"] == "no_mouth_opening" and _lips_apart(obj, verts, polys):
-            out.append(finding("lips_touch", "the lips touch but are apart (they run on into a "
-                               "mouth socket): they can part as they are", "", "info"))
-            continue
+        if item["code"] == "no_mouth_opening":
+            apart = _lips_apart(obj, verts, polys)
+            if apart:
+                out.append(finding("lips_touch", "the lips touch but are apart (they run on into "
+                                   "a mouth socket): they can part as they are", "", "info"))
+                continue
+            if apart is None:  # without the lip points, joined and touching lips look alike
+                out.append(finding("no_mouth_opening", "no mouth opening: the lips are joined, or "
+                                   "they touch and run on into a mouth socket", UNSURE_LIPS_FIX))
+                continue
         out.append(_as_finding(item))
     frame = None
     if forward != "AUTO":  # check_mesh found the frame by itself; validate the user's axis
@@ -69,14 +75,21 @@ def check(obj, forward="AUTO"):
     return out, frame
 
 
+UNSURE_LIPS_FIX = ("Detect Feature Points, then Check Face Mesh again: touching lips can part "
+                   "as they are; joined lips need Cut Mouth Open")
+
+
 def _lips_apart(obj, verts, polys):
-    """With the lip points stored: do the lips touch without being joined (ICT's head)?"""
+    """With the lip points stored: do the lips touch without being joined (ICT's head)? None
+    when the lip points are not stored yet."""
     from ..detect.cut import LIP_POINTS, lips_apart
 
     fps = obj.fapmuscle.feature_points
     points = {k: {"vertex": fps[k].vertex} for k in LIP_POINTS
               if fps.get(k) is not None and fps[k].object == "skin" and fps[k].vertex >= 0}
-    return len(points) == len(LIP_POINTS) and lips_apart(verts, polys, points)
+    if len(points) != len(LIP_POINTS):
+        return None
+    return lips_apart(verts, polys, points)
 
 
 def _loose_parts(kinds):
