@@ -1,7 +1,10 @@
 """Speak Text keys a spoken line on the rig with its sound as a packed strip at the start frame,
-bakes it, and all of it survives a save and reload."""
+bakes it, and all of it survives a save and reload; from the dialog the line is prepared on a
+thread, and Esc cancels it with nothing keyed."""
 
 import tempfile
+import time
+import types
 from pathlib import Path
 
 import bpy
@@ -96,11 +99,70 @@ def test_align_recording_keys_the_recording():
 
 
 def test_the_demo_keeps_the_wav_where_it_asks():
-    from fapmuscle.blender import ops_speech
+    from fapmuscle.blender import speech_keying
 
     obj = rigged_head(1200)
     path = Path(tempfile.mkdtemp()) / "line.wav"
-    summary = ops_speech.speak_onto(obj, bpy.context.scene, TEXT, wav_path=str(path))
+    summary = speech_keying.speak_onto(obj, bpy.context.scene, TEXT, wav_path=str(path))
     assert path.stat().st_size > 1000 and summary["segments"].items
     strip = bpy.context.scene.sequence_editor.sequences["FAP speech"]
     assert strip.sound.packed_file is not None
+
+
+class _Event:
+    def __init__(self, kind):
+        self.type = kind
+
+
+def _dialog_run(obj, work):
+    """The state the dialog's execute leaves for modal(): its thread, and a report log."""
+    from fapmuscle.blender import ops_speech
+    from fapmuscle.speech import job
+
+    log = []
+    run = types.SimpleNamespace(
+        _job=job.Job(*work), _obj_name=obj.name, bl_label="Speak Text", start_frame=3,
+        bake="NONE", _end=lambda context: log.append("end"),
+        report=lambda kind, text: log.append((set(kind).pop(), text)))
+    run._key = lambda context, o, speech: ops_speech._Speaking._key(run, context, o, speech)
+    return run, log, lambda kind: ops_speech._Speaking.modal(run, bpy.context, _Event(kind))
+
+
+def test_the_dialogs_thread_keys_the_line_when_done():
+    from fapmuscle.blender import bake_source, speech_keying
+
+    obj = rigged_head(1200)
+    fps = bake_source.scene_fps(bpy.context.scene)
+    run, log, modal = _dialog_run(obj, (speech_keying.prepare_say, TEXT, "en", 175, fps))
+    assert modal("MOUSEMOVE") == {"PASS_THROUGH"}
+    run._job.wait(60)
+    assert modal("TIMER") == {"FINISHED"} and log[0] == "end", log
+    assert bpy.context.scene.sequence_editor.sequences["FAP speech"].frame_start == 3
+    assert obj.animation_data.action is not None
+
+
+def test_esc_cancels_a_long_alignment_with_nothing_keyed():
+    from fapmuscle.blender import bake_source, speech_keying
+    from fapmuscle.speech import job, say, wav
+
+    obj = rigged_head(1200)
+    page = " ".join([TEXT] * 12)
+    path = Path(tempfile.mkdtemp()) / "page.wav"
+    spoken = say.speak(page)
+    wav.write(path, spoken.utterance.samples, spoken.utterance.rate)
+    fps = bake_source.scene_fps(bpy.context.scene)
+    run, log, modal = _dialog_run(obj, (speech_keying.prepare_align, str(path), page, fps))
+    while run._job.fraction == 0 and not run._job.done:  # until the recogniser's first pass
+        assert modal("TIMER") == {"RUNNING_MODAL"}
+        time.sleep(0.05)
+    assert modal("ESC") == {"CANCELLED"}
+    assert log[0] == "end" and "cancelled: nothing was keyed" in log[1][1], log
+    assert run._job.wait(120)
+    try:
+        run._job.result()
+        raise AssertionError("a cancelled job should end in Cancelled")
+    except job.Cancelled:
+        pass
+    assert obj.animation_data is None or obj.animation_data.action is None
+    editor = bpy.context.scene.sequence_editor
+    assert editor is None or "FAP speech" not in editor.sequences

@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 
 import bpy
-from fapmuscle.blender import bake_run, fap_import, ops_speech, render_setup, rig_store
+from fapmuscle.blender import bake_run, fap_import, render_setup, rig_store, speech_keying
 from fapmuscle.blender.jobs import render
 from fapmuscle.blender.jobs.render_sizes import ANIM_SIZE
 from fapmuscle.speech import segments as segs
@@ -27,7 +27,7 @@ def main(scene_path, out_dir, text, mode="exact"):
     face = render.find_face(scene)
     fap_import.set_scene_rate(scene, FPS)
     wav = out_dir / "speech.wav"
-    summary = ops_speech.speak_onto(face, scene, text, start_frame=1, wav_path=str(wav))
+    summary = speech_keying.speak_onto(face, scene, text, start_frame=1, wav_path=str(wav))
     render.out(f"said \"{text}\": {summary['phonemes']} phonemes, {summary['duration']:.2f} s")
     render.out(bake_run.summary(bake_run.bake(face, scene, mode=mode)))
     rig_store.reset_preview(face)

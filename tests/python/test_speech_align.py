@@ -68,7 +68,7 @@ def test_silence_noise_and_not_audio_are_refused(tmp):
     }
     (tmp / "text.wav").write_text("not audio at all\n")
     cases[tmp / "text.wav"] = "not a PCM WAV file"
-    cases[tmp / "missing.wav"] = "no such file"
+    cases[tmp / "missing.wav"] = "No such file"
     for path, message in cases.items():
         r, out = aligned(tmp, path, SENTENCES[0])
         assert r.returncode == 2 and message in r.stderr, (path, r.stderr)

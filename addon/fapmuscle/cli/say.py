@@ -26,14 +26,13 @@ def add_arguments(p):
 
 def run(args):
     from ..core import _core
-    from ..speech import say, wav
+    from ..speech import say
 
     speech_output.check_fps(args.fps)
     spoken = say.speak(args.text, args.voice, args.rate)
     track = say.track(_core, spoken, args.fps)
-    if args.wav:
-        wav.write(args.wav, spoken.utterance.samples, spoken.utterance.rate)
-    speech_output.write(_core, track, spoken.segments, spoken.duration, args)
+    audio = (spoken.utterance.samples, spoken.utterance.rate) if args.wav else None
+    speech_output.write(_core, track, spoken.segments, spoken.duration, args, audio=audio)
     if spoken.segments.unknown:
         print(f"say: phonemes outside the table: {speech_output.unknown_text(spoken.segments)}",
               file=sys.stderr)

@@ -1,6 +1,7 @@
 """What say and align share: the --fps/--json options, and writing the track and report."""
 
 import json
+import os
 
 from ..errors import FapmuscleError
 
@@ -21,19 +22,35 @@ def unknown_text(segments):
     return ", ".join(f"'{s}' -> viseme {v}" for s, v in segments.unknown.items())
 
 
-def write(core, track, segments, duration, args, extra=None):
-    from ..speech import timeline
-
+def _write_report(report, path):
     try:
-        core.write_fap(track, args.out)
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(report, f, indent=1, ensure_ascii=False)
     except OSError as exc:
-        raise FapmuscleError(f"{args.out}: {exc.strerror or exc}") from exc
-    report = timeline.report(segments, track, duration, getattr(args, "wav", None))
-    report.update(extra or {})
-    if args.json:
+        raise FapmuscleError(f"{path}: {exc.strerror or exc}") from exc
+
+
+def write(core, track, segments, duration, args, extra=None, audio=None):
+    """Write the track, the report (--json) and `audio` (samples, rate) to --wav; when one of
+    them cannot be written, none is left behind."""
+    from ..speech import timeline, wav
+
+    written = []
+    try:
+        if audio is not None:
+            wav.write(args.wav, *audio)
+            written.append(args.wav)
         try:
-            with open(args.json, "w", encoding="utf-8") as f:
-                json.dump(report, f, indent=1, ensure_ascii=False)
+            core.write_fap(track, args.out)
         except OSError as exc:
-            raise FapmuscleError(f"{args.json}: {exc.strerror or exc}") from exc
+            raise FapmuscleError(f"{args.out}: {exc.strerror or exc}") from exc
+        written.append(args.out)
+        report = timeline.report(segments, track, duration, getattr(args, "wav", None))
+        report.update(extra or {})
+        if args.json:
+            _write_report(report, args.json)
+    except FapmuscleError:
+        for path in written:
+            os.remove(path)
+        raise
     return report

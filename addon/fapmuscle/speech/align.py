@@ -15,6 +15,7 @@ from . import aligner, onsets, phonemes, say, segments as segs, verify, wav
 
 MIN_SECONDS = 0.2
 SILENT_PEAK = 10 ** (-40 / 20)  # -40 dBFS: nothing louder means no speech to align
+FULL_SCALE = 32768.0  # int16 samples to -1..1
 
 
 class Aligned(NamedTuple):
@@ -51,25 +52,34 @@ def _timed_starts(spoken, phones, failed):
     return starts
 
 
-def align(path, transcript, voice="en"):
+def _no_step(fraction):
+    pass
+
+
+def align(path, transcript, voice="en", step=_no_step):
+    """`step(fraction)` is told how far the work got (each pass of the recogniser is a step)."""
+    say.check_text(transcript, "transcript")
     audio = wav.read(path)
     _check_audio(audio, path)
     spoken = say.speak(transcript, voice)
     arpabet = [_pronunciation(s) for s in spoken.segments.items]
     audio16 = aligner.resample(audio.samples, audio.rate)
+    step(0.05)
     phones = aligner.align_phones(audio16, arpabet)
     if not phones:
         raise FapmuscleError(f"{path}: the recording does not match the transcript: no "
                              "alignment reaches its end (silence, noise or other words?)")
-    verdict = verify.verify(phones, arpabet, aligner.free_phones(audio16))
+    step(0.35)
+    reading = aligner.resample(spoken.utterance.samples / FULL_SCALE, spoken.utterance.rate)
+    tempo = verify.speaking_time(audio16) / max(verify.speaking_time(reading), MIN_SECONDS)
+    verdict = verify.verify(phones, arpabet, aligner.free_phones(audio16), tempo)
     if verdict.refused:
-        raise FapmuscleError(
-            f"{path}: the recording does not match the transcript as English speech (score "
-            f"{verdict.median_deficit:.0f} against a free phone loop, refused below "
-            f"{verify.REFUSE_MEDIAN_DEFICIT:.0f}; {verdict.squeezed:.0%} of phones squeezed to "
-            f"the minimum length, refused above {verify.REFUSE_SQUEEZED:.0%})")
+        raise FapmuscleError(f"{path}: the recording does not match the transcript as English "
+                             f"speech ({verify.reason(verdict)})")
+    step(0.6)
     # Verified on the first pass (its thresholds were measured on it), timed by both.
     phones = aligner.averaged(audio16, arpabet, phones)
+    step(0.9)
     phones = onsets.refine(phones, arpabet, audio16, aligner.RATE)
     starts = _timed_starts(spoken, phones, verdict.failed)
     segments = segs.from_starts(starts, audio.duration)
@@ -81,6 +91,7 @@ def verdict_report(verdict):
     return {
         "median_deficit": round(verdict.median_deficit, 1),
         "squeezed": round(verdict.squeezed, 3),
+        "tempo": round(verdict.tempo, 3),
         "failed": [{"start": round(s.start, 3), "end": round(s.end, 3),
                     "deficit": round(s.deficit, 1)} for s in verdict.failed],
     }

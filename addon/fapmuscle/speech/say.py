@@ -12,10 +12,14 @@ class Spoken(NamedTuple):
     duration: float
 
 
+def check_text(text, what="text"):
+    if not any(ch.isalnum() for ch in text):
+        raise FapmuscleError(f"the {what} has nothing to say (no letters or digits)")
+
+
 def speak(text, voice="en", rate=espeak.RATE_DEFAULT):
     """Synthesise `text`; the segments come from the synthesiser's own phoneme events."""
-    if not any(ch.isalnum() for ch in text):
-        raise FapmuscleError("the text has nothing to say (no letters or digits)")
+    check_text(text)
     utt = espeak.synthesize(text, voice, rate)
     duration = len(utt.samples) / utt.rate
     starts = [(e.symbol, e.sample / utt.rate) for e in utt.events]
