@@ -69,10 +69,18 @@ def test_silence_noise_and_not_audio_are_refused(tmp):
     (tmp / "text.wav").write_text("not audio at all\n")
     cases[tmp / "text.wav"] = "not a PCM WAV file"
     cases[tmp / "missing.wav"] = "No such file"
+    (tmp / "folder.wav").mkdir()
+    cases[tmp / "folder.wav"] = "Is a directory"
     for path, message in cases.items():
         r, out = aligned(tmp, path, SENTENCES[0])
         assert r.returncode == 2 and message in r.stderr, (path, r.stderr)
         assert "Traceback" not in r.stderr and not out.with_suffix(".fap").exists()
+
+
+def test_a_transcript_with_nothing_to_say_is_named(tmp):
+    _, wav, _ = say(str(tmp), SENTENCES[0])
+    r, out = aligned(tmp, wav, "?! ...")
+    assert r.returncode == 2 and "the transcript has nothing to say" in r.stderr, r.stderr
 
 
 @pytest.mark.parametrize("voice, text", [

@@ -91,8 +91,10 @@ def test_a_page_of_text(core, tmp):
     (("hello", "--rate", "10"), "outside espeak-ng's 80..450"),
     (("hello", "--fps", "-5"), "--fps -5"),
     (("hello", "--wav", "/nonexistent/x.wav"), "/nonexistent/x.wav: No such file"),
+    (("hello", "--json", "/nonexistent/x.json"), "/nonexistent/x.json: No such file"),
 ])
-def test_bad_input_exits_2(tmp_path, args, message):
-    r = run("say", *args, "--out", tmp_path / "x.fap")
+def test_bad_input_exits_2_and_writes_nothing(tmp_path, args, message):
+    wav = ("--wav", tmp_path / "x.wav") if "--wav" not in args else ()
+    r = run("say", *args, "--out", tmp_path / "x.fap", *wav)
     assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, r.stderr
-    assert not (tmp_path / "x.fap").exists()
+    assert list(tmp_path.iterdir()) == []
