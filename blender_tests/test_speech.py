@@ -36,7 +36,7 @@ def test_speak_keys_visemes_adds_the_sound_and_bakes():
     # The track spans the sound: the strip's frames equal the keyed ones, within a frame.
     assert abs(strip.frame_final_duration - len(keyed)) <= 1, (strip.frame_final_duration, keyed)
     assert {int(k.co[1]) for k in select.keyframe_points} >= {1, 10, 11}  # b/m, a, e
-    assert scene.sync_mode == "AUDIO_SYNC" and fps == 24
+    assert scene.sync_mode == "AUDIO_SYNC" and scene.use_audio_scrub and fps == 24
     rep = bake_run.bake(obj, scene)
     assert rep["frames"] == len(keyed) and rep["shape_keys"] > 0, rep
 
@@ -163,6 +163,21 @@ def test_esc_cancels_a_long_alignment_with_nothing_keyed():
         raise AssertionError("a cancelled job should end in Cancelled")
     except job.Cancelled:
         pass
+    assert obj.animation_data is None or obj.animation_data.action is None
+    editor = bpy.context.scene.sequence_editor
+    assert editor is None or "FAP speech" not in editor.sequences
+
+
+def test_speaking_undoes():
+    obj = rigged_head(1200)
+    name = obj.name
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.ed.undo_push(message="start")
+    assert bpy.ops.fapmuscle.speak_text("EXEC_DEFAULT", True, text=TEXT,
+                                        bake="NONE") == {"FINISHED"}
+    assert bpy.data.objects[name].animation_data.action is not None
+    assert bpy.ops.ed.undo() == {"FINISHED"}
+    obj = bpy.data.objects[name]
     assert obj.animation_data is None or obj.animation_data.action is None
     editor = bpy.context.scene.sequence_editor
     assert editor is None or "FAP speech" not in editor.sequences

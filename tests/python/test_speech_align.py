@@ -7,9 +7,9 @@ import pytest
 
 from speech_support import SENTENCES, run, say
 
-# Measured on these sentences (espeak-ng's voice against pocketsphinx's en-us model, two passes
-# half a frame apart, onsets refined to the sound): median 5-6 ms, 98% within 40 ms (one start
-# each: 55 and 62 ms), worst 62 ms (docs/speech.md: eight sentences, more voices and rates).
+# Measured on these sentences (espeak-ng's voice against pocketsphinx's en-us model, four passes
+# a quarter frame apart, onsets refined to the sound): median 5-6 ms, 98-100% within 40 ms (one
+# start at 63 ms), worst 63 ms (docs/speech.md: eight sentences, more voices and rates).
 MEDIAN_ERROR = 0.01
 WITHIN_40MS = 0.96
 WORST_ERROR = 0.08

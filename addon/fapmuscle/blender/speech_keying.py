@@ -61,6 +61,7 @@ def _replace_sound_strip(scene, wav_path, start_frame):
     strip = editor.sequences.new_sound(STRIP_NAME, wav_path, SOUND_CHANNEL, start_frame)
     strip.sound.pack()
     scene.sync_mode = "AUDIO_SYNC"  # playback drops frames rather than drift from the sound
+    scene.use_audio_scrub = True  # and scrubbing plays the sound of the frame it shows
     return strip
 
 

@@ -69,17 +69,16 @@ def align(path, transcript, voice="en", step=_no_step):
     if not phones:
         raise FapmuscleError(f"{path}: the recording does not match the transcript: no "
                              "alignment reaches its end (silence, noise or other words?)")
-    step(0.35)
+    step(0.2)
     reading = aligner.resample(spoken.utterance.samples / FULL_SCALE, spoken.utterance.rate)
     tempo = verify.speaking_time(audio16) / max(verify.speaking_time(reading), MIN_SECONDS)
     verdict = verify.verify(phones, arpabet, aligner.free_phones(audio16), tempo)
     if verdict.refused:
         raise FapmuscleError(f"{path}: the recording does not match the transcript as English "
                              f"speech ({verify.reason(verdict)})")
-    step(0.6)
-    # Verified on the first pass (its thresholds were measured on it), timed by both.
-    phones = aligner.averaged(audio16, arpabet, phones)
-    step(0.9)
+    step(0.4)
+    # Verified on the first pass (its thresholds were measured on it), timed by all.
+    phones = aligner.averaged(audio16, arpabet, phones, lambda f: step(0.4 + 0.55 * f))
     phones = onsets.refine(phones, arpabet, audio16, aligner.RATE)
     starts = _timed_starts(spoken, phones, verdict.failed)
     segments = segs.from_starts(starts, audio.duration)

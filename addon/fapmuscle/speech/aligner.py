@@ -18,7 +18,7 @@ MODEL_DIR = "/usr/share/pocketsphinx/model/en-us/en-us"
 PHONE_LM = "/usr/share/pocketsphinx/model/en-us/en-us-phone.lm.bin"
 RATE = 16000
 FRAME_SECONDS = 0.01
-HALF_FRAME = FRAME_SECONDS / 2
+PASSES = 4  # alignments, each delayed a quarter of a frame more (`averaged`)
 # A boundary before frame k lies between the centres of frames k-1 and k (25.6 ms windows every
 # 10 ms): 7.8 ms after frame k's first sample.
 BOUNDARY_OFFSET = 0.0078
@@ -114,16 +114,23 @@ def align_phones(audio16, arpabet) -> Optional[List[PhoneTime]]:
                 for seg in decoder.seg() if seg.word.startswith("ph")]
 
 
-def averaged(audio16, arpabet, phones):
-    """A second pass on the audio delayed by half a frame: where it times the same phones, each
-    boundary is the mean of the two passes, so the frame grid no longer rounds them and the
-    recogniser's choice of frame is heard twice."""
-    delay = np.zeros(int(round(HALF_FRAME * RATE)), dtype=np.int16)
-    second = align_phones(np.concatenate([delay, audio16]), arpabet)
-    if not second or [p.index for p in second] != [p.index for p in phones]:
-        return phones
-    return [p._replace(start=(p.start + q.start - HALF_FRAME) / 2,
-                       end=(p.end + q.end - HALF_FRAME) / 2) for p, q in zip(phones, second)]
+def averaged(audio16, arpabet, phones, step=lambda fraction: None):
+    """More passes on the audio delayed by a quarter, a half and three quarters of a frame:
+    each boundary is the mean over the passes that time the same phones, so the frame grid no
+    longer rounds it and the recogniser's choice of frame is heard up to four times.
+    `step(fraction)` is told as each pass ends."""
+    passes = [phones]
+    for k in range(1, PASSES):
+        delay = k * FRAME_SECONDS / PASSES
+        shifted = align_phones(np.concatenate([np.zeros(int(round(delay * RATE)), np.int16),
+                                               audio16]), arpabet)
+        if shifted and [p.index for p in shifted] == [p.index for p in phones]:
+            passes.append([p._replace(start=p.start - delay, end=p.end - delay)
+                           for p in shifted])
+        step(k / (PASSES - 1))
+    return [p._replace(start=float(np.mean([q[i].start for q in passes])),
+                       end=float(np.mean([q[i].end for q in passes])))
+            for i, p in enumerate(phones)]
 
 
 def free_phones(audio16):
