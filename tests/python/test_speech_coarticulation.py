@@ -63,3 +63,16 @@ def test_onsets_within_one_frame():
         while first > 0 and select[first - 1] == s.viseme:  # a run begun earlier
             first -= 1
         assert abs(t[first] - s.start) <= 1 / FPS + 1e-9, s
+
+
+def test_a_bilabial_shorter_than_a_frame_closes_and_delays_no_onset():
+    # Its closed frame is the one before it: the vowel after it is select1 within a frame (a
+    # plateau centred after that frame once held it up to 47 ms).
+    for length in np.linspace(0.005, 0.022, 8):
+        for offset in np.linspace(0, 0.04, 17):
+            segs = line(("s", 0.2 + offset, 7), ("b", length, 1), ("a", 0.2, 10))
+            t = frames(segs)
+            pairs = encode.viseme_pairs(co.viseme_weights(segs, t))
+            assert encode.bilabial_share(pairs).max() >= 60 / 63, (length, offset)
+            first = t[np.flatnonzero(pairs[:, 0] == 10)[0]]
+            assert first - segs[3].start <= 1 / FPS + 1e-9, (length, offset)

@@ -34,13 +34,14 @@ def _dominance(segment, times):
         # Shrink the plateau so that the bilabial's fall-off meets an ordinary neighbour's
         # plateau at the segment's edges (the neighbours' onsets stay in sync), but keep one
         # frame inside it (every closure is seen): the one nearest its centre that does not
-        # come after its end, so that a closure shorter than a frame delays no onset.
+        # come after its end, so that a closure shorter than a frame delays no onset. A
+        # segment shorter than two overlaps keeps just that frame, and never its centre:
+        # the fall-off from a centre after the frame would outlast the segment's end.
         overlap = FALLOFF_BILABIAL * math.log(MAGNITUDE_BILABIAL / MAGNITUDE)
         mid = (start + end) / 2
         candidates = times[times <= end] if times[0] <= end else times[:1]
         nearest = candidates[np.argmin(np.abs(candidates - mid))]
-        start = min(start + overlap, mid, nearest)
-        end = max(end - overlap, mid, nearest)
+        start, end = min(start + overlap, nearest), max(end - overlap, nearest)
     if segment.rounded:
         before = FALLOFF_ROUNDED_BEFORE
     outside = np.where(times < start, (start - times) / before,
