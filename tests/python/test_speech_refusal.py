@@ -53,7 +53,7 @@ def test_fast_speech_without_the_transcript_is_refused(tmp, voice, text):
 
 
 def test_the_limits_widen_with_the_tempo_and_not_for_slow_speech():
-    assert verify.squeezed_limit(1.2) == verify.squeezed_limit(verify.SQUEEZE_TEMPO) == \
+    assert verify.squeezed_limit(1.2) == verify.squeezed_limit(verify.FAST_TEMPO) == \
         verify.REFUSE_SQUEEZED
     assert verify.median_limit(1.2) == verify.median_limit(verify.FAST_TEMPO) == \
         verify.REFUSE_MEDIAN_DEFICIT

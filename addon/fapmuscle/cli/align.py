@@ -7,7 +7,7 @@ bin/fapmuscle align SPEECH.wav "TRANSCRIPT" --out TRACK.fap [--voice en] [--fps 
 Audio that does not hold the transcript (silence, noise, another language, other words) exits
 with status 2 and says why; stretches that fail inside an aligned recording are reported
 (stderr and the report's alignment.failed) and kept silent in the track. The report has the keys
-of `say`'s plus alignment (median_deficit, squeezed, failed).
+of `say`'s plus alignment (median_deficit, squeezed, tempo, failed).
 """
 
 import sys

@@ -10,10 +10,10 @@ the minimum and are rightly held there, and the scores of the frames they overru
 limits follow the tempo: the recording's speaking time (pauses left out) over that of espeak-ng's
 reading of the transcript at its default 175 words a minute.
 
-Thresholds from espeak-ng speech (docs/speech.md, 168 recordings of 8 lines, voices en, en-us and
-en-gb-x-rp at 150-450 words a minute, against 112 of other English lines, half lines, French,
-German and noise): from 240 words a minute on (tempo 0.75 and under), matching speech has medians
-down to -58 and up to 40% squeezed phones, where the flat limits of slower speech (-55, 30%)
+Thresholds from espeak-ng speech (docs/speech.md: 168 recordings of 8 lines, voices en, en-us
+and en-gb-x-rp at 150-450 words a minute, against 112 of other English lines, half lines, French,
+German and noise): from 240 words a minute on (tempo 0.8 and under), matching speech has medians
+down to -60 and up to 40% squeezed phones, where the flat limits of slower speech (-55, 30%)
 refused it; refusing below a tempo of 0.5 keeps 300 words a minute (tempo 0.55 and over) and
 refuses half a transcript said at 300 (0.34-0.36).
 """
@@ -32,10 +32,9 @@ STRETCH_DEFICIT = -75.0  # a window this far below the free loop failed
 PAUSE_SECONDS = 0.15  # silences this long are pauses, not part of the speaking time
 REFUSE_MEDIAN_DEFICIT = -55.0  # at tempo FAST_TEMPO and slower
 REFUSE_MEDIAN_FASTEST = -65.0  # at tempo MIN_TEMPO; linear in between
-REFUSE_SQUEEZED = 0.30  # at tempo SQUEEZE_TEMPO and slower
+REFUSE_SQUEEZED = 0.30  # at tempo FAST_TEMPO and slower
 SQUEEZED_PER_TEMPO = 0.6  # the share allowed grows by this per unit of tempo below it
-SQUEEZE_TEMPO = 0.8
-FAST_TEMPO = 0.75
+FAST_TEMPO = 0.8  # about 220 words a minute: the limits widen from here
 MIN_TEMPO = 0.5  # about 350 words a minute: faster than the recogniser's phones can follow
 
 
@@ -63,16 +62,16 @@ def speaking_time(audio16):
     edges = np.flatnonzero(np.diff(inside.astype(np.int8)))
     runs = edges[1::2] - edges[::2]
     pauses = runs[runs * onsets.HOP_SECONDS >= PAUSE_SECONDS].sum()
-    return (loud[-1] - loud[0] + 1 - pauses) * onsets.HOP_SECONDS
+    return float(loud[-1] - loud[0] + 1 - pauses) * onsets.HOP_SECONDS
 
 
 def median_limit(tempo):
-    share = np.clip((FAST_TEMPO - tempo) / (FAST_TEMPO - MIN_TEMPO), 0.0, 1.0)
+    share = min(max((FAST_TEMPO - tempo) / (FAST_TEMPO - MIN_TEMPO), 0.0), 1.0)
     return REFUSE_MEDIAN_DEFICIT + share * (REFUSE_MEDIAN_FASTEST - REFUSE_MEDIAN_DEFICIT)
 
 
 def squeezed_limit(tempo):
-    return REFUSE_SQUEEZED + SQUEEZED_PER_TEMPO * max(0.0, SQUEEZE_TEMPO - tempo)
+    return REFUSE_SQUEEZED + SQUEEZED_PER_TEMPO * max(0.0, FAST_TEMPO - tempo)
 
 
 def reason(v):
@@ -125,6 +124,6 @@ def verify(phones, arpabet, free, tempo):
     lengths = np.array([p.end - p.start for p in speech])
     squeezed = float(np.mean(lengths <= MIN_PHONE_SECONDS + 1e-9))
     median = float(np.median(windows)) if windows else float("-inf")
-    refused = (tempo < MIN_TEMPO or median < median_limit(tempo)
-               or squeezed > squeezed_limit(tempo))
+    refused = bool(tempo < MIN_TEMPO or median < median_limit(tempo)
+                   or squeezed > squeezed_limit(tempo))
     return Verdict(median, squeezed, tempo, failed, refused)
