@@ -22,6 +22,7 @@ VERBS = {
     "arkit2fap": "arkit2fap",
     "fap2arkit": "fap2arkit",
     "realism": "realism",
+    "calibrate": "calibrate",
 }
 
 

@@ -1,0 +1,139 @@
+"""Fit to Shapes: the FAP values of each target and the per-region constants that reproduce the
+targets best. `Calibration(model, targets).run()` is a generator yielding progress (fraction
+done, what it is doing) after every rig evaluation or build, so a caller can show it and stop
+between any two; `.result` holds the report when it has run to the end.
+
+Rounds: FAPs fitted with the rig's constants; then ROUNDS times the constants fitted with those
+FAPs held (and, with OBJECTIVE "both", the standard's coding of each target too, so that the
+constants also serve a rig driven by coded feature-point motion, as the realism benchmark
+drives it), and the FAPs fitted again with the new constants."""
+
+import time
+
+from .. import realism
+from ..errors import FapmuscleError
+from .bounds import BOUNDS, KEYS, clip
+from .constants_fit import ConstantsFit
+from .fap_fit import FapFit, coded_start, fitted_numbers
+from .parameters import Parameters
+
+ROUNDS = 2
+OBJECTIVES = ("fitted", "coded", "both")
+OBJECTIVE = "fitted"
+FAP_DIGITS = 1  # FAP values in the report, rounded
+
+
+def _total(errors):
+    return sum(e * e for e in errors)
+
+
+def _clipped(regions):
+    return {r: {k: clip(k, v[k]) for k in KEYS} for r, v in regions.items()}
+
+
+class Calibration:
+    """model: RigModel; targets: [(name, (F, 3) displacement of the face area)]; regions: the
+    regions whose constants may change (default all the rig has)."""
+
+    def __init__(self, model, targets, regions=None, objective=OBJECTIVE, rounds=ROUNDS):
+        if not targets:
+            raise FapmuscleError("no target shapes to fit")
+        if objective not in OBJECTIVES:
+            raise FapmuscleError(f"objective {objective!r}: use one of {', '.join(OBJECTIVES)}")
+        names = [n for n, _ in targets]
+        if len(set(names)) != len(names):
+            raise FapmuscleError(f"target names repeat: {names}")
+        self.model, self.targets = model, targets
+        self.region_names = list(regions or model.regions)
+        self.objective, self.rounds = objective, rounds
+        self.result = None
+        self._done, self._total, self._stage = 0, 1, ""
+
+    # ------------------------------------------------------------ progress
+    def _plan(self, faps):
+        n, p = len(self.targets), len(self.region_names) * len(KEYS)
+        fap_stage = n * (faps + 1) * 2  # about two Jacobians and a sweep per target
+        const_stage = 2 * (p + 4)  # screening Jacobian and one more, and the steps' trials
+        self._total = 2 * n + fap_stage * (self.rounds + 1) + const_stage * self.rounds
+
+    def _run(self, stage, gen):
+        """Drive the generator `gen`, yielding progress once per step it takes; its value."""
+        self._stage = stage
+        while True:
+            try:
+                next(gen)
+            except StopIteration as stop:
+                return stop.value
+            self._done += 1
+            yield min(self._done / self._total, 0.99), stage
+
+    # ------------------------------------------------------------ the fit
+    def _errors(self, rig, faps):
+        return [realism.relative_error(self.model.displacement(rig, f), d)
+                for (_, d), f in zip(self.targets, faps)]
+
+    def _fit_faps(self, rig, starts, label):
+        """Generator returning the FAP values of each target and their Jacobians."""
+        faps, jacobians = [], []
+        for (name, d), s in zip(self.targets, starts):
+            fit = FapFit(self.model, rig, d)
+            faps.append((yield from self._run(f"{label}: FAP values of {name}", fit.run(s))))
+            jacobians.append(fit.jacobian)
+        return faps, jacobians
+
+    def run(self):
+        t0 = time.perf_counter()
+        model = self.model
+        self._stage = "building the rig"
+        rig = model.build(model.regions)
+        self._plan(len(fitted_numbers(rig)))
+        yield 0.0, self._stage
+        coded = [coded_start(model, rig, d) for _, d in self.targets]
+        before = self._errors(rig, coded)
+        faps, jacobians = yield from self._fit_faps(rig, coded, "the rig's constants")
+        faps_only = self._errors(rig, faps)
+        regions, entries = _clipped(model.regions), [(r, k) for r in self.region_names
+                                                      for k in KEYS]
+        best = (_total(faps_only), model.regions, faps, faps_only, [], rig)
+        for i in range(self.rounds):
+            label = f"round {i + 1} of {self.rounds}"
+            job = ConstantsFit(model, *self._objective_terms(coded, faps, jacobians))
+            regions, fitted = yield from self._run(
+                f"{label}: region constants", job.fit(Parameters(entries, regions), i == 0))
+            if not fitted:
+                break
+            entries = fitted  # later rounds refit what the first one found to matter
+            rig = model.build(regions)
+            faps, jacobians = yield from self._fit_faps(rig, faps, label)
+            after = self._errors(rig, faps)
+            if _total(after) < best[0]:  # a round that fits worse is not kept
+                best = (_total(after), regions, faps, after, fitted, rig)
+        _, regions, faps, after, fitted, rig = best
+        coded_after = self._errors(rig, coded)
+        self.result = {
+            "targets": [self._target_report(*row) for row in
+                        zip(self.targets, before, faps_only, after, coded_after, faps)],
+            "regions": regions,
+            "fitted": sorted({f"{r}.{k}" for r, k in fitted}),
+            "bounds": {k: list(v) for k, v in BOUNDS.items()},
+            "objective": self.objective,
+            "seconds": round(time.perf_counter() - t0, 1),
+        }
+        yield 1.0, "done"
+
+    def _objective_terms(self, coded, faps, jacobians):
+        """(targets, their FAP values, their FAP Jacobians where the FAPs are free)."""
+        d, n = [t for _, t in self.targets], len(self.targets)
+        if self.objective == "fitted":
+            return d, faps, jacobians
+        if self.objective == "coded":
+            return d, coded, [None] * n
+        return d + d, faps + coded, jacobians + [None] * n
+
+    @staticmethod
+    def _target_report(target, before, faps_only, after, coded_after, faps):
+        return {"name": target[0], "before": before, "faps_fitted": faps_only, "after": after,
+                "coded_after": coded_after,
+                "faps": {int(i + 1): round(float(v), FAP_DIGITS) for i, v in enumerate(faps)
+                         if round(float(v), FAP_DIGITS)}}
+
