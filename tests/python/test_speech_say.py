@@ -50,9 +50,12 @@ def test_jaw_opens_more_for_a_than_i(core, tmp):
     assert jaw_a.max() > 1.5 * jaw_i.max() > 0
 
 
-@pytest.mark.parametrize("sentence", SENTENCES)
-def test_viseme_onsets_within_one_frame(core, tmp, sentence):
-    fap, _, report = say(tmp, sentence)
+@pytest.mark.parametrize("sentence, options", [(s, ()) for s in SENTENCES] + [
+    # "by": a 17 ms b between two frames, the vowel after it once held 42 ms
+    ("She sells sea shells by the sea shore, and the shells she sells are surely seashells.",
+     ("--voice", "en-us", "--rate", "240"))])
+def test_viseme_onsets_within_one_frame(core, tmp, sentence, options):
+    fap, _, report = say(tmp, sentence, *options)
     track = core.decode_fap(str(fap))
     t = np.arange(track.frames) / track.fps
     select, frame = track.viseme[:, 0], 1 / track.fps
