@@ -83,7 +83,7 @@ def test_align_recording_keys_the_recording():
     path = Path(tempfile.mkdtemp()) / "line.wav"
     wav.write(path, spoken.utterance.samples, spoken.utterance.rate)
     bpy.context.view_layer.objects.active = obj
-    assert bpy.ops.fapmuscle.align_recording(filepath=str(path), transcript=TEXT,
+    assert bpy.ops.fapmuscle.align_recording(filepath=str(path), transcript=TEXT, voice="en-us",
                                              bake="NONE") == {"FINISHED"}
     strip = bpy.context.scene.sequence_editor.sequences["FAP speech"]
     assert strip.sound.packed_file is not None
@@ -96,6 +96,12 @@ def test_align_recording_keys_the_recording():
         raise AssertionError("a transcript the recording does not hold should be refused")
     except RuntimeError as exc:
         assert "does not match the transcript" in str(exc), exc
+    try:
+        bpy.ops.fapmuscle.align_recording(filepath=str(path), transcript=TEXT, voice="xx-none",
+                                          bake="NONE")
+        raise AssertionError("a missing voice should be refused")
+    except RuntimeError as exc:
+        assert "no voice 'xx-none'" in str(exc), exc
 
 
 def test_the_demo_keeps_the_wav_where_it_asks():
@@ -151,7 +157,7 @@ def test_esc_cancels_a_long_alignment_with_nothing_keyed():
     spoken = say.speak(page)
     wav.write(path, spoken.utterance.samples, spoken.utterance.rate)
     fps = bake_source.scene_fps(bpy.context.scene)
-    run, log, modal = _dialog_run(obj, (speech_keying.prepare_align, str(path), page, fps))
+    run, log, modal = _dialog_run(obj, (speech_keying.prepare_align, str(path), page, "en", fps))
     while run._job.fraction == 0 and not run._job.done:  # until the recogniser's first pass
         assert modal("TIMER") == {"RUNNING_MODAL"}
         time.sleep(0.05)

@@ -145,6 +145,9 @@ class FAPMUSCLE_OT_align_recording(_Speaking, bpy.types.Operator, ImportHelper):
 
     filter_glob: StringProperty(default="*.wav", options={"HIDDEN"})
     transcript: StringProperty(name="Transcript", description="What the recording says")
+    voice: StringProperty(name="Voice", default="en",
+                          description="The espeak-ng voice whose phonemes the transcript is "
+                                      "aligned as (en, en-us, ...)")
     start_frame: IntProperty(name="Start frame", default=1)
     bake: EnumProperty(name="Then bake", default="AUTO", items=_BAKE_ITEMS)
     interactive: BoolProperty(options=_INTERACTIVE)
@@ -157,7 +160,7 @@ class FAPMUSCLE_OT_align_recording(_Speaking, bpy.types.Operator, ImportHelper):
 
     def _work(self, context):
         return speech_keying.prepare_align, (bpy.path.abspath(self.filepath), self.transcript,
-                                             bake_source.scene_fps(context.scene))
+                                             self.voice, bake_source.scene_fps(context.scene))
 
 
 def _draw_speak(self, context):

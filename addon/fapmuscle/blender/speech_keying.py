@@ -1,7 +1,8 @@
 """A spoken line onto a rig in two halves: `prepare_say` / `prepare_align` make the viseme track
 without touching Blender's data (so they may run on a thread of their own), and `key_speech`
 keys it on the rig at the scene's rate and adds the speech as a packed sound strip at the start
-frame (saved in the .blend; playback syncs to the audio). `speak_onto` / `align_onto` do both."""
+frame (saved in the .blend; playback syncs to the audio). `speak_onto` does both for a
+synthesised line (the demo's)."""
 
 import os
 from typing import NamedTuple, Optional, Tuple
@@ -38,11 +39,11 @@ def prepare_say(text, voice, rate, fps, step=_no_step):
                   (spoken.utterance.samples, spoken.utterance.rate))
 
 
-def prepare_align(path, transcript, fps, step=_no_step):
+def prepare_align(path, transcript, voice, fps, step=_no_step):
     from ..core import _core
     from ..speech import align, timeline
 
-    aligned = align.align(path, transcript, step=step)
+    aligned = align.align(path, transcript, voice, step)
     track = timeline.track_from_segments(_core, aligned.segments, aligned.duration, fps,
                                          "speech")
     return Speech(track, aligned.segments, aligned.duration, None, path,
@@ -95,11 +96,3 @@ def speak_onto(obj, scene, text, voice="en", rate=None, start_frame=1, wav_path=
 
     speech = prepare_say(text, voice, rate or espeak.RATE_DEFAULT, scene_fps(scene))
     return key_speech(obj, scene, speech, start_frame, wav_path)
-
-
-def align_onto(obj, scene, wav_path, transcript, start_frame=1):
-    """Align the recording to its transcript and key it, with the recording's sound."""
-    from .bake_source import scene_fps
-
-    speech = prepare_align(bpy.path.abspath(wav_path), transcript, scene_fps(scene))
-    return key_speech(obj, scene, speech, start_frame)
