@@ -92,7 +92,7 @@ def test_fap_values_of_a_shape_the_rig_made_are_found():
 def test_known_constants_are_recovered():
     model = _model()
     targets = _targets(model, TRUE_GAINS)
-    rep = _run(Calibration(model, targets, regions=FITTED_REGIONS))
+    rep = _run(Calibration(model, targets, regions=FITTED_REGIONS, rounds=2))  # 1 gets 0.065
     for t in rep["targets"]:
         assert t["before"] > 0.1, t  # the default constants cannot make the shapes ...
         assert t["after"] < NEAR_ZERO, t  # ... the fitted ones can

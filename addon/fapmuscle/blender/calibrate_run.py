@@ -4,7 +4,7 @@ written back to its region settings. The operator and the `calibrate` job share 
 
 import numpy as np
 
-from ..calibration import Calibration, RigModel
+from ..calibration import RigModel
 from ..core import _core
 from ..errors import FapmuscleError
 from ..fap_names import zeros
@@ -111,9 +111,14 @@ def _stem(path, taken):
     return stem if stem not in names else str(path)
 
 
-def calibration(obj, targets, face_vertices=None, regions=None):
-    model = model_of(obj, face_vertices)
-    return model, Calibration(model, targets(model), regions=regions)
+def region_names(text):
+    """The regions named in 'lips, cheeks' (None for all: an empty text)."""
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    bad = [n for n in names if n not in _core.REGIONS]
+    if bad:
+        raise FapmuscleError(f"regions {', '.join(bad)}: use names from "
+                             f"{', '.join(_core.REGIONS)}")
+    return names or None
 
 
 def apply(obj, regions):

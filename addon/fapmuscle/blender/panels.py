@@ -7,7 +7,7 @@ import textwrap
 
 import bpy
 
-from . import preview, workflow
+from . import ops_calibrate, preview, workflow
 from .properties import (FAP_GROUP, FAP_TABLE, INTENSITY_MAX, LOW_LEVEL_FAPS, PART_NAMES,
                          PIVOT_NAMES, REGION_KEYS, fap_label)
 
@@ -259,12 +259,27 @@ class FAPMUSCLE_PT_tune(_Panel, bpy.types.Panel):
         row = col.row(align=True)
         row.operator_menu_enum("fapmuscle.apply_preset", "preset", text="Presets")
         row.operator("fapmuscle.save_preset", text="", icon="ADD")
+        row = col.row(align=True)
+        row.operator("fapmuscle.fit_shapes", icon="SHAPEKEY_DATA").source = "SHAPE_KEYS"
+        row.operator("fapmuscle.fit_shapes", text="", icon="FILEBROWSER").source = "FILES"
+        _draw_last_fit(col, context)
         col.template_list("FAPMUSCLE_UL_regions", "", rig, "regions", rig, "active_region", rows=4)
         if 0 <= rig.active_region < len(rig.regions):
             r = rig.regions[rig.active_region]
             for p in REGION_KEYS:
                 col.prop(r, p)
             wrapped(col, context, f"Paint vertex group 'FAP {r.name}', then Rebuild Face Rig")
+
+
+def _draw_last_fit(layout, context):
+    """Each target's error before -> after the last Fit to Shapes of this face."""
+    rep = ops_calibrate.last_fit(context, _face(context))
+    if rep is None:
+        return
+    box = layout.box().column(align=True)
+    box.label(text="Last fit: error before -> after", icon="CHECKMARK")
+    for t in rep["targets"]:
+        box.label(text=f"{t['name']}: {t['before']:.3f} -> {t['after']:.3f}")
 
 
 class FAPMUSCLE_PT_preview(_Panel, bpy.types.Panel):
@@ -331,7 +346,7 @@ class FAPMUSCLE_MT_rig(bpy.types.Menu):
         lay = self.layout
         for op in ("check_mesh", "find_parts", "cut_mouth", "detect_points", "refit_points",
                    "set_point", "import_points", "export_points", "build_rig", "update_preview",
-                   "reset_neutral", "save_preset", "remove_rig"):
+                   "reset_neutral", "save_preset", "fit_shapes", "remove_rig"):
             lay.operator(f"fapmuscle.{op}")
         lay.operator_menu_enum("fapmuscle.apply_preset", "preset")
 

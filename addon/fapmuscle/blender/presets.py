@@ -1,6 +1,7 @@
 """Step 4: presets of the per-region settings (k_s, k_d, k_b, rest_scale, muscle_gain).
-Built-in presets scale the core's defaults; user presets are JSON files in Blender's user
-presets folder (presets/fapmuscle/NAME.json: {region: {k_s: .., ...}})."""
+Built-in presets scale the core's defaults, or are fitted to captured shapes (FITTED: the
+numbers in calibration/, written by the script that fits them); user presets are JSON files in
+Blender's user presets folder (presets/fapmuscle/NAME.json: {region: {k_s: .., ...}})."""
 
 import json
 from pathlib import Path
@@ -24,6 +25,11 @@ BUILT_IN = {
                    {r: {"muscle_gain": 1.5} for r in ("lips", "cheeks", "brows", "forehead")}),
     "subtle": ("Weaker muscles everywhere", {ALL: {"muscle_gain": 0.6}}),
 }
+# name -> description; the values are calibration.fitted_presets.values(name)
+FITTED = {
+    "captured": "Fitted by Fit to Shapes on ICT-FaceKit's nine captured dev shapes",
+}
+BUILT_IN_NAMES = set(BUILT_IN) | set(FITTED)
 
 
 def user_dir():
@@ -38,6 +44,10 @@ def user_presets():
 def preset_values(name):
     """{region: {key: value}} for a built-in or user preset."""
     defaults = _core.RigSettings().to_dict().get("regions", {})
+    if name in FITTED:
+        from ..calibration import fitted_presets
+
+        return fitted_presets.values(name)
     if name in BUILT_IN:
         factors = BUILT_IN[name][1]
         out = {}
@@ -78,7 +88,7 @@ def apply_preset(obj, name):
 
 def save_preset(obj, name):
     name = name.strip()
-    if not name or any(c in name for c in "/\\:") or name in BUILT_IN:
+    if not name or any(c in name for c in "/\\:") or name in BUILT_IN_NAMES:
         raise FapmuscleError(f"preset name {name!r}: use a plain name that is not built in")
     data = {r.name: {k: round(getattr(r, k), 6) for k in REGION_KEYS}
             for r in obj.fapmuscle.regions}
@@ -95,6 +105,7 @@ def save_preset(obj, name):
 
 def _items(self, context):
     items = [(k, k.title(), v[0]) for k, v in BUILT_IN.items()]
+    items += [(k, k.title(), v) for k, v in FITTED.items()]
     items += [(n, n, "Your preset") for n in user_presets()]
     _items.keep = items  # Blender needs the strings kept alive
     return items

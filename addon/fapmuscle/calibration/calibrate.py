@@ -17,7 +17,7 @@ from .constants_fit import ConstantsFit
 from .fap_fit import FapFit, coded_start, fitted_numbers
 from .parameters import Parameters
 
-ROUNDS = 2
+ROUNDS = 1  # each round fits the constants and every target's FAPs again: one keeps ICT to minutes
 OBJECTIVES = ("fitted", "coded", "both")
 OBJECTIVE = "fitted"
 FAP_DIGITS = 1  # FAP values in the report, rounded

@@ -106,6 +106,7 @@ class FapFit:
         return faps, r
 
     def run(self, start):
+        """Generator: the FAP values fitted from `start`."""
         faps = effective(self.model, self.rig, start)
         faps, r = yield from self._refine(faps, ITERATIONS)
         faps, r = yield from self._sweep(faps, r)

@@ -18,15 +18,12 @@ def held_out_errors(model, regions, target):
             "fitted": relative_error(model.displacement(rig, faps), target)}
 
 
-def leave_one_out(model, targets, progress=print):
-    """[{name, defaults: {coded, fitted}, fitted: {coded, fitted}, regions}] per target left out."""
-    rows = []
-    for i, (name, target) in enumerate(targets):
-        cal = Calibration(model, targets[:i] + targets[i + 1:])
-        drive(iter(cal.run()))
-        regions = cal.result["regions"]
-        rows.append({"name": name, "defaults": held_out_errors(model, model.regions, target),
-                     "fitted": held_out_errors(model, regions, target), "regions": regions,
-                     "seconds": cal.result["seconds"]})
-        progress(f"{name} left out: {rows[-1]}")
-    return rows
+def fold(model, targets, i):
+    """Target i left out: {name, defaults: {coded, fitted}, fitted: {coded, fitted}, regions}."""
+    name, target = targets[i]
+    cal = Calibration(model, targets[:i] + targets[i + 1:])
+    drive(iter(cal.run()))
+    regions = cal.result["regions"]
+    return {"name": name, "defaults": held_out_errors(model, model.regions, target),
+            "fitted": held_out_errors(model, regions, target), "regions": regions,
+            "seconds": cal.result["seconds"]}

@@ -28,8 +28,7 @@ def _regions(text):
     from ..core import _core
 
     names = [n.strip() for n in text.split(",") if n.strip()]
-    bad = [n for n in names if n not in _core.REGIONS]
-    if bad or not names:
+    if not names or not set(names) <= set(_core.REGIONS):
         raise FapmuscleError(f"--regions {text!r}: use names from {', '.join(_core.REGIONS)}")
     return names
 
