@@ -84,7 +84,7 @@ def test_align_recording_keys_the_recording():
     wav.write(path, spoken.utterance.samples, spoken.utterance.rate)
     bpy.context.view_layer.objects.active = obj
     assert bpy.ops.fapmuscle.align_recording(filepath=str(path), transcript=TEXT, voice="en-us",
-                                             bake="NONE") == {"FINISHED"}
+                                             stops="closure", bake="NONE") == {"FINISHED"}
     strip = bpy.context.scene.sequence_editor.sequences["FAP speech"]
     assert strip.sound.packed_file is not None
     select = next(fc for fc in obj.animation_data.action.fcurves
@@ -157,7 +157,8 @@ def test_esc_cancels_a_long_alignment_with_nothing_keyed():
     spoken = say.speak(page)
     wav.write(path, spoken.utterance.samples, spoken.utterance.rate)
     fps = bake_source.scene_fps(bpy.context.scene)
-    run, log, modal = _dialog_run(obj, (speech_keying.prepare_align, str(path), page, "en", fps))
+    run, log, modal = _dialog_run(obj, (speech_keying.prepare_align, str(path), page, "en",
+                                        "release", fps))
     while run._job.fraction == 0 and not run._job.done:  # until the recogniser's first pass
         assert modal("TIMER") == {"RUNNING_MODAL"}
         time.sleep(0.05)

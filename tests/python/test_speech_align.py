@@ -14,6 +14,8 @@ MEDIAN_ERROR = 0.01
 WITHIN_40MS = 0.96
 WORST_ERROR = 0.08
 SAME_VISEME_FRAMES = 0.8
+CLOSURE_EARLIER = 0.015
+CLOSURE_LONGEST = 0.06
 
 
 @pytest.fixture(scope="module")
@@ -47,6 +49,23 @@ def test_align_recovers_says_timings(core, tmp, sentence):
     b = core.decode_fap(f"{out}.fap").viseme[:, 0]
     near = (b == a) | (b == np.roll(a, 1)) | (b == np.roll(a, -1))
     assert np.mean(near) >= SAME_VISEME_FRAMES, np.mean(near)
+
+
+def test_stops_at_their_closure_start_before_says_release(tmp):
+    import json
+
+    _, wav, said = say(str(tmp), SENTENCES[0])
+    out = tmp / "closure"
+    r = run("align", wav, SENTENCES[0], "--stops", "closure", "--out", f"{out}.fap", "--json",
+            f"{out}.json")
+    assert r.returncode == 0, r.stderr
+    report = json.loads(out.with_suffix(".json").read_text())
+    assert report["alignment"]["stops"] == "closure"
+    pairs = [(a, b) for a, b in zip([p for p in report["phonemes"] if p["viseme"]],
+                                    [p for p in said["phonemes"] if p["viseme"]])]
+    stops = [a["start"] - b["start"] for a, b in pairs if b["symbol"] in ("p", "t", "k")]
+    # espeak-ng times a stop from its burst; its closure (25-50 ms of silence) comes before.
+    assert len(stops) >= 10 and -CLOSURE_LONGEST < np.median(stops) < -CLOSURE_EARLIER, stops
 
 
 def write_wav(path, samples, rate=16000):

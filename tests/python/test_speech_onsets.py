@@ -46,3 +46,10 @@ def test_the_strip_picks_one_frame_per_viseme_change():
     ph = [{"symbol": s, "start": a, "end": b, "viseme": v} for s, a, b, v in
           [("", 0, 0.1, 0), ("m", 0.1, 0.2, 1), ("b", 0.2, 0.3, 1), ("a", 0.3, 0.5, 10)]]
     assert pick(ph, 25, 12) == [(4, "m"), (10, "a")]
+
+
+def test_a_stop_keeps_its_closure_when_asked():
+    audio = signal((0.2, 3000), (0.045, 0), (0.1, 2000))
+    phones = [PhoneTime(0, 0.0, 0.2, 0.0), PhoneTime(1, 0.2, 0.345, 0.0)]
+    out = onsets.refine(phones, ["AA", "P"], audio, RATE, stops_at_release=False)
+    assert out == phones

@@ -148,6 +148,10 @@ class FAPMUSCLE_OT_align_recording(_Speaking, bpy.types.Operator, ImportHelper):
     voice: StringProperty(name="Voice", default="en",
                           description="The espeak-ng voice whose phonemes the transcript is "
                                       "aligned as (en, en-us, ...)")
+    stops: EnumProperty(name="Stops start", default="release", items=[
+        ("release", "At release", "p t k b d g start at their burst, as Speak Text times them"),
+        ("closure", "At closure", "p t k b d g start where they close, as recorded speech is "
+                                  "labelled: the lips close there")])
     start_frame: IntProperty(name="Start frame", default=1)
     bake: EnumProperty(name="Then bake", default="AUTO", items=_BAKE_ITEMS)
     interactive: BoolProperty(options=_INTERACTIVE)
@@ -160,7 +164,8 @@ class FAPMUSCLE_OT_align_recording(_Speaking, bpy.types.Operator, ImportHelper):
 
     def _work(self, context):
         return speech_keying.prepare_align, (bpy.path.abspath(self.filepath), self.transcript,
-                                             self.voice, bake_source.scene_fps(context.scene))
+                                             self.voice, self.stops,
+                                             bake_source.scene_fps(context.scene))
 
 
 def _draw_speak(self, context):

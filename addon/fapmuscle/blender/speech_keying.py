@@ -39,11 +39,11 @@ def prepare_say(text, voice, rate, fps, step=_no_step):
                   (spoken.utterance.samples, spoken.utterance.rate))
 
 
-def prepare_align(path, transcript, voice, fps, step=_no_step):
+def prepare_align(path, transcript, voice, stops, fps, step=_no_step):
     from ..core import _core
     from ..speech import align, timeline
 
-    aligned = align.align(path, transcript, voice, step)
+    aligned = align.align(path, transcript, voice, step, stops)
     track = timeline.track_from_segments(_core, aligned.segments, aligned.duration, fps,
                                          "speech")
     return Speech(track, aligned.segments, aligned.duration, None, path,

@@ -16,6 +16,9 @@ from . import aligner, onsets, phonemes, say, segments as segs, verify, wav
 MIN_SECONDS = 0.2
 SILENT_PEAK = 10 ** (-40 / 20)  # -40 dBFS: nothing louder means no speech to align
 FULL_SCALE = 32768.0  # int16 samples to -1..1
+# Where a stop starts: at its release, as espeak-ng times it (and `say`'s track shows it), or at
+# its closure, as recorded speech is labelled (the lips and tongue close there).
+STOPS = ("release", "closure")
 
 
 class Aligned(NamedTuple):
@@ -56,8 +59,11 @@ def _no_step(fraction):
     pass
 
 
-def align(path, transcript, voice="en", step=_no_step):
-    """`step(fraction)` is told how far the work got (each pass of the recogniser is a step)."""
+def align(path, transcript, voice="en", step=_no_step, stops=STOPS[0]):
+    """`step(fraction)` is told how far the work got (each pass of the recogniser is a step);
+    `stops`: one of STOPS."""
+    if stops not in STOPS:
+        raise FapmuscleError(f"stops '{stops}': give one of {', '.join(STOPS)}")
     say.check_text(transcript, "transcript")
     audio = wav.read(path)
     _check_audio(audio, path)
@@ -79,7 +85,7 @@ def align(path, transcript, voice="en", step=_no_step):
     step(0.4)
     # Verified on the first pass (its thresholds were measured on it), timed by all.
     phones = aligner.averaged(audio16, arpabet, phones, lambda f: step(0.4 + 0.55 * f))
-    phones = onsets.refine(phones, arpabet, audio16, aligner.RATE)
+    phones = onsets.refine(phones, arpabet, audio16, aligner.RATE, stops == "release")
     starts = _timed_starts(spoken, phones, verdict.failed)
     segments = segs.from_starts(starts, audio.duration)
     return Aligned(segs.Segments(segments.items, spoken.segments.unknown), audio.duration,

@@ -96,9 +96,10 @@ def _out_of_padding(phones, arpabet, quiet):
     return phones
 
 
-def refine(phones, arpabet, audio16, rate):
+def refine(phones, arpabet, audio16, rate, stops_at_release=True):
     """aligner.PhoneTime list -> the same with the starts moved to the sound (see above). A phone
-    before a start moved earlier ends there; one just before a stop keeps its closure."""
+    before a start moved earlier ends there; one just before a stop keeps its closure.
+    stops_at_release False keeps a stop's closure in it, as recorded speech is labelled."""
     quiet = silent_windows(audio16, rate)
     out = _out_of_padding(list(phones), arpabet, quiet)
     for i, p in enumerate(out):
@@ -111,7 +112,7 @@ def refine(phones, arpabet, audio16, rate):
         elif arpabet[before.index] == PAUSE or before.end < p.start:
             earliest = before.start if arpabet[before.index] == PAUSE else before.end
             at = onset(quiet, p.start, p.end, earliest)
-        elif phone in VOICELESS_STOPS | VOICED_STOPS:
+        elif stops_at_release and phone in VOICELESS_STOPS | VOICED_STOPS:
             at = release(quiet, p.start, p.end, opening=phone in VOICED_STOPS)
             earliest = before.start
         else:
