@@ -63,8 +63,8 @@ def test_ict_one_object_with_its_reference_points():
         obj, report = rig_face(str(path), fp_file=str(fp))
     before = _mesh_co(obj).copy()
     kinds = Counter(p["kind"] for p in report["parts"].values())
-    assert kinds == {"skin": 1, "gums": 1, "teeth_upper": 16, "teeth_lower": 16, "eyeball_l": 2,
-                     "eyeball_r": 2, "shell": 6, "lashes": 12}, kinds
+    assert kinds == {"skin": 1, "gums": 1, "tongue": 1, "teeth_upper": 16, "teeth_lower": 16,
+                     "eyeball_l": 2, "eyeball_r": 2, "shell": 6, "lashes": 12}, kinds
     assert all(p["object"] == obj.name for p in report["parts"].values())
     face = rig_store.face_rig(obj)
     skin = _pieces(obj, "skin")
@@ -79,6 +79,12 @@ def test_ict_one_object_with_its_reference_points():
         assert lid[_pieces(obj, kind)].max() == 0, f"the {kind} moved with an eyelid"
     gums = lid[_pieces(obj, "gums")].max()  # they ride on the mouth socket, which a lid leaves
     assert gums < 0.01 * lid[skin].max(), f"the gums moved {gums} with an eyelid"
+
+    tip = _pose(obj, {44: 400})[obj.name]  # raise the tongue's tip: the tongue cut out of the gums
+    tongue = _pieces(obj, "tongue")
+    assert tip[tongue].max() > 0.2, "the tongue does not follow its FAPs"
+    assert tip[np.setdiff1d(_pieces(obj, "gums"), tongue)].max() < 1e-9, "the gums moved"
+    assert tip[skin].max() < 1e-9
 
     look = _pose(obj, {23: 50000})[obj.name]  # the left eyeball turns
     assert look[_pieces(obj, "eyeball_l")].min() > 0 and look[_pieces(obj, "eyeball_r")].max() == 0

@@ -12,9 +12,13 @@ from fapmuscle.io.axes import to_blender
 from fapmuscle.io.obj import ObjFile
 
 ICT_SKIN = 14062  # the skin part's vertices come first in the kit's OBJ
-# Measured on the ICT head: median 1.9%, 19 of 24 within 3%, 21 within 5% (README).
-ICT_MEDIAN = 2.5  # % of the head's width
-ICT_WITHIN_5 = 20
+# Measured on the ICT head: median 1.6%, 22 of 24 within 3%, all within 5% (README).
+ICT_MEDIAN = 2.0  # % of the head's width
+ICT_WITHIN_3 = 22
+ICT_WITHIN_5 = 24
+# With its eyeballs given: median 1.4%, the lids and eye corners 0.9-1.6%.
+ICT_MEDIAN_WITH_EYES = 1.6
+ICT_LIDS = 2.0
 
 
 def _obj(path):
@@ -49,9 +53,29 @@ def test_ict_whole_object_against_the_kits_landmarks(ict):
     err = _errors(r["points"], truth, width)
     assert np.median(list(err.values())) <= ICT_MEDIAN, err
     assert sum(e <= 5 for e in err.values()) >= ICT_WITHIN_5, err
+    assert sum(e <= 3 for e in err.values()) >= ICT_WITHIN_3, err
     for p in r["points"].values():  # every skin point is on the skin part, not a lash or tooth
         assert p["vertex"] < ICT_SKIN
     assert r["fit"]["accepted"] > 0.8 and r["fit"]["iterations"] > 0
+
+
+def test_ict_with_its_eyeballs_the_sockets_open_at_the_lids(ict):
+    """Given the eyeball parts (as Build Face Rig gives them), the skin lining their sockets is
+    left out: the lids' margins become eye openings for the fit and the rules."""
+    from fapmuscle.parts import find
+
+    V, polys, truth, width = ict
+    pieces, kinds = find({"ict": (V, polys)})
+    parts = {n: (np.vstack([p.vertices for p, (k, _) in zip(pieces, kinds) if k == n]), [])
+             for n in ("eyeball_l", "eyeball_r")}
+    skin_polys = [p for p in polys if max(p) < ICT_SKIN]
+    r = detect_feature_points(V[:ICT_SKIN], skin_polys, parts=parts)
+    err = _errors(r["points"], truth, width)
+    assert np.median(list(err.values())) <= ICT_MEDIAN_WITH_EYES, err
+    assert sum(e <= 3 for e in err.values()) >= ICT_WITHIN_3, err
+    for k in ("3.1", "3.2", "3.3", "3.4", "3.7", "3.8", "3.11", "3.12"):
+        assert err[k] <= ICT_LIDS, (k, err[k])
+    assert not any("eye openings" in w for w in r["warnings"]), r["warnings"]
 
 
 def test_ict_refit_keeps_fixed_points_and_moves_the_rest(ict):

@@ -1,6 +1,7 @@
 """The face's pieces by geometry (fapmuscle.parts): ICT's one object of 56 loose parts and
 MakeHuman's character of separate objects, their skin, eyeballs, teeth, gums, tongue, lashes and
-eye shells; binding to the skin, the head crop of a full body, and the layout's scatter."""
+eye shells (ICT's tongue cut out of its gums); binding to the skin, the head crop of a full body,
+and the layout's scatter."""
 
 from collections import Counter
 
@@ -14,8 +15,9 @@ from fapmuscle.parts.bind import SurfaceBinding
 from fapmuscle.parts.crop import head_region
 from fapmuscle.parts.layout import Layout
 
-ICT_KINDS = {"skin": 1, "gums": 1, "teeth_upper": 16, "teeth_lower": 16, "eyeball_l": 2,
-             "eyeball_r": 2, "shell": 6, "lashes": 12}
+ICT_KINDS = {"skin": 1, "gums": 1, "tongue": 1, "teeth_upper": 16, "teeth_lower": 16,
+             "eyeball_l": 2, "eyeball_r": 2, "shell": 6, "lashes": 12}
+ICT_PIECES = 57  # its 56 loose parts, the gums and tongue (one part) as two
 MAKEHUMAN_KINDS = {"body": {"skin"}, "eye_l": {"eyeball_l"}, "eye_r": {"eyeball_r"},
                    "teeth_upper": {"teeth_upper"}, "teeth_lower": {"teeth_lower"},
                    "tongue": {"tongue"}, "lashes": {"lashes"}}
@@ -41,7 +43,7 @@ def makehuman(shared_data):
 @pytest.mark.parametrize("scale", [1.0, 0.01])
 def test_ict_loose_parts(ict, scale):
     pieces, kinds = parts.find(_objects(ict, scale=scale))
-    assert len(pieces) == 56
+    assert len(pieces) == ICT_PIECES
     assert Counter(k for k, _ in kinds) == ICT_KINDS
     skin = next(p for p, (k, _) in zip(pieces, kinds) if k == "skin")
     assert len(skin) == 14062
@@ -75,6 +77,27 @@ def test_ict_with_misplaced_points(ict, shared_data, tmp_path):
     lay = Layout(next(iter(objects)), pieces, [k for k, _ in kinds],
                  {n: v for n, (v, _) in objects.items()}, co)
     assert lay.weight is not None and lay.skin_rest[:, 2].min() > -13.0, "no crop under the chin"
+
+
+def test_ict_tongue_is_cut_out_of_its_gums(ict):
+    pieces, kinds = parts.find(_objects(ict))
+    of = {k: [p for p, (kk, _) in zip(pieces, kinds) if kk == k] for k in ICT_KINDS}
+    tongue, gums = of["tongue"][0], of["gums"][0]
+    assert tongue.source == gums.source and tongue.first != gums.first
+    shared = np.intersect1d(tongue.index, gums.index)
+    assert 0 < len(shared) < 0.3 * len(tongue), "they meet along a ring (137 of 576)"
+    assert len(np.union1d(tongue.index, gums.index)) == 2977, "together, the kit's one part"
+    lower = np.vstack([p.vertices for p in of["teeth_lower"]])
+    upper = np.vstack([p.vertices for p in of["teeth_upper"]])
+    T = tongue.vertices
+    # seen from above it lies within the lower arch, its tip behind the front teeth; its top
+    # is below the upper teeth's roots (not the palate)
+    assert lower[:, 0].min() < T[:, 0].min() and T[:, 0].max() < lower[:, 0].max()
+    assert T[:, 1].min() > lower[:, 1].min()
+    assert np.median(T[:, 2]) < upper[:, 2].mean()
+    assert 0.3 * np.ptp(lower[:, 0]) < np.ptp(T[:, 0]) < np.ptp(lower[:, 0])
+    for p in (tongue, gums):  # every polygon uses its own piece's vertices
+        assert all(0 <= v < len(p) for q in p.polygons for v in q)
 
 
 @pytest.mark.parametrize("rename", [False, True])

@@ -50,7 +50,7 @@ def check(obj, forward="AUTO"):
     own = [(p, k) for p, k in zip(pieces, kinds) if p.source == obj.name]
     skin = [p.index for p, k in own if k == "skin"]
     if len(own) > 1 and skin:  # (without a skin check_mesh says how to separate the parts)
-        out.append(_loose_parts([k for _, k in own]))
+        out.append(_loose_parts(own))
     for item in check_mesh(verts, polys, skin=np.sort(np.concatenate(skin)) if skin else None):
         if item["code"] == "orientation" and forward != "AUTO":
             continue  # the user named the axis
@@ -92,15 +92,20 @@ def _lips_apart(obj, verts, polys):
     return lips_apart(verts, polys, points)
 
 
-def _loose_parts(kinds):
-    """One finding naming what the loose parts are; a warning when some are not recognised."""
-    counts = Counter(kinds)
+def _loose_parts(pieces):
+    """One finding naming what the loose parts are (and the pieces cut out of them, such as a
+    tongue modelled with the gums); a warning when some are not recognised."""
+    counts = Counter(k for _, k in pieces)
     listed = ", ".join(f"{n} {KINDS[k][0].lower()}" for k, n in counts.most_common())
+    cut = sorted({KINDS[k][0].lower() for p, k in pieces if p.cut})
+    if cut:
+        listed += f" ({', '.join(cut)} cut out of the part it was modelled with)"
+    loose = sum(not p.cut for p, _ in pieces)
     unknown = counts.get("other", 0)
     if not unknown:
-        return finding("loose_parts", f"{len(kinds)} loose parts, each moved as what it is: "
+        return finding("loose_parts", f"{loose} loose parts, each moved as what it is: "
                        f"{listed}", "", "info")
-    return finding("loose_parts", f"{len(kinds)} loose parts ({listed}): {unknown} not recognised "
+    return finding("loose_parts", f"{loose} loose parts ({listed}): {unknown} not recognised "
                    "follow the nearest skin", "set their kind in the Parts list (Find Face Parts "
                    "lists them)")
 

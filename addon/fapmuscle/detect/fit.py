@@ -9,7 +9,7 @@ tip and the user's fixed points as landmarks -> points snapped to the target's s
 import numpy as np
 
 from ..errors import FapmuscleError
-from . import mesh
+from . import mesh, openings, sockets
 from .frame import Surface, frame_of
 from .template import template
 
@@ -101,15 +101,17 @@ class FitResult:
 
 class Head:
     """The target prepared once for the fits and the rules: the head's skin (the largest part,
-    a body cropped to its head) as a Surface, its face frame and nose tip, and `idx`, its
-    vertices' indices in the input."""
+    a body cropped to its head, without the lining of the eyeballs' sockets) as a Surface, its
+    face frame and nose tip, and `idx`, its vertices' indices in the input. eyeballs:
+    [(centre, radius)] (sockets.eyeballs)."""
 
-    def __init__(self, vertices, polygons, forward=None):
+    def __init__(self, vertices, polygons, forward=None, eyeballs=()):
         V = np.asarray(vertices, dtype=np.float64)
         used = np.zeros(len(V), dtype=bool)
         for p in polygons:
             used[p] = True
         keep = head_region(V, polygons) & used & _largest_part(len(V), polygons)
+        keep &= ~sockets.lining(V, eyeballs)
         Vh, Ph, self.idx = _sub_mesh(V, polygons, keep)
         if len(Ph) == 0:
             raise FapmuscleError("the mesh has no polygons in its head region")
@@ -143,7 +145,7 @@ def fit_template(head, fixed=None, cues=None):
     spacing = _template_spacing(tpl) * estimate
     Vd, Td = dense_target(surf.V, surf.polys, surf.normals, spacing)
     fit = _core.NonrigidFit(_to_target(tpl.vertices, R, estimate, tip_t, tip), tpl.polygons, Vd,
-                            Td.tolist(), tpl.data_mask.tolist())
+                            Td.tolist(), _data_mask(tpl, head).tolist())
     best = None
     for k in _SCALE_TRIES:
         start = _to_target(tpl.vertices, R, k * estimate, tip_t, tip)
@@ -155,6 +157,20 @@ def fit_template(head, fixed=None, cues=None):
     rep = fit.solve(landmarks, start)
     X = np.asarray(rep.pop("vertices"))
     return FitResult(X, rep, head.idx, k * estimate * rep["similarity_scale"])
+
+
+def _data_mask(tpl, head):
+    """The template's vertices that look for a match: its openings' rims only where the head has
+    that opening (a rim finds only rims, so a mouth's rim on a head whose lips touch would be
+    drawn to the eyes' rims)."""
+    Q = (head.surf.V - head.tip) @ head.R.T / float(head.frame["scale"])
+    found = openings.classify(Q, head.surf.loops)
+    mask = tpl.data_mask.copy()
+    if found["mouth"] is None:
+        mask[tpl.rims["mouth"]] = False
+    if found["eye_l"] is None:
+        mask[tpl.rims["eyes"]] = False
+    return mask
 
 
 def _template_spacing(tpl):

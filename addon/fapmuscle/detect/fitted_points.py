@@ -69,12 +69,13 @@ def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
     Nx = mesh.vertex_normals(res.X, tpl.polygons)
     near = _quality(res.X, Vt, width)
     out, warnings = {}, []
-    skin = {fdp: tpl.vertex(fdp) for fdp in tpl.points if tpl.vertex(fdp) >= 0}
-    names = sorted(skin)
-    snapped = snap(res.X[[skin[k] for k in names]], Nx[[skin[k] for k in names]], Vt, Nt, width)
-    for fdp, s in zip(names, snapped):
-        v = skin[fdp]
-        around = np.linalg.norm(res.X - res.X[v], axis=1) < _QUALITY_RADIUS * width
+    names = sorted(fdp for fdp in tpl.points if tpl.vertex(fdp) >= 0)
+    at = np.array([_blend(res.X, tpl.reading(k)) for k in names])
+    normals = np.array([_blend(Nx, tpl.reading(k)) for k in names])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    snapped = snap(at, normals, Vt, Nt, width)
+    for fdp, s, co in zip(names, snapped, at):
+        around = np.linalg.norm(res.X - co, axis=1) < _QUALITY_RADIUS * width
         q = float(np.mean(near[around])) if around.any() else 0.0
         out[fdp] = {"vertex": int(idx[s]), "co": V[idx[s]].tolist(),
                     "confidence": round(_base(fdp) * q, 3), "object": "skin"}
@@ -114,6 +115,11 @@ def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
            "accepted": float(res.report["accepted"]),
            "iterations": int(res.report["iterations"]), "fixed": sorted(fixed or {})}
     return out, warnings, fit
+
+
+def _blend(X, reading):
+    ids, w = reading
+    return np.asarray(w) @ X[list(ids)]
 
 
 def _carried(tpl, res, R, co):

@@ -7,7 +7,13 @@ opening), lower lip (8.2), the mentolabial sulcus, the chin boss (2.10) and the 
 
 import numpy as np
 
+from ..samplehead.surface import MENTON_FACING
 from .view import local_extrema, smooth1d
+
+# The chin's bottom vertex is looked for this close to the midline and to the profile's point
+# (head widths).
+MIDLINE_BAND = 0.015
+CHIN_REACH = 0.05
 
 
 def _argmin_in(zs, ys, lo, hi):
@@ -105,8 +111,8 @@ def profile_landmarks(view, mouth_z=None):
             d2 = np.gradient(np.gradient(ys, zs), zs)
             k = int(m[np.argmin(d2[m])])
             out["chin"] = (zs[k], ys[k], 0.4)
-    bottom = chin_bottom(view, zs, ys, end)
-    out["chin_bottom"] = bottom
+    out["chin_bottom"] = chin_bottom(view, zs, ys, end, out.get("chin"))
+    bottom = _chin_edge(view, zs, ys, end)
     if "sulcus" in out:
         out["chin"] = chin_boss(zs, ys, out["sulcus"], bottom) or out.get("chin")
     elif "chin" in out and len(bottom) > 3:
@@ -134,15 +140,40 @@ def _silhouette_end(zs, ys, z_from):
     return int(below[-1])
 
 
-def chin_bottom(view, zs, ys, end):
-    """2.1, the lowest point of the chin: where the front silhouette ends (profile sample
-    `end`), the midline vertex on the chin's underside just behind that edge; for a mask cut
-    at the chin, the profile's lowest point."""
+def chin_bottom(view, zs, ys, end, chin=None):
+    """2.1, the bottom of the chin: going down the profile from the chin's most forward point
+    (`chin`) to the front silhouette's end (profile sample `end`), where the profile first faces
+    halfway down (MENTON_FACING, as the template places it); the midline vertex nearest that.
+    For a mask cut at the chin, the profile's lowest point."""
+    z0, y0 = zs[end], ys[end]
+    if end == int(np.argmin(zs)):
+        return (z0, y0, 0.5)
+    z, y = z0, y0
+    if chin is not None:
+        k = np.flatnonzero((zs <= chin[0]) & (zs >= z0))[::-1]  # going down
+        for a, b in zip(k[:-1], k[1:]):
+            if np.arctan2(ys[b] - ys[a], zs[a] - zs[b]) >= MENTON_FACING:
+                z, y = zs[b], ys[b]
+                break
+    Q = view.Q
+    m = view.surf.used & (np.abs(Q[:, 0]) < MIDLINE_BAND)
+    m &= (np.abs(Q[:, 2] - z) < CHIN_REACH) & (np.abs(Q[:, 1] - y) < CHIN_REACH)
+    idx = np.flatnonzero(m)
+    if not len(idx):
+        return (z, y, 0.5)
+    v = idx[np.argmin((Q[idx, 1] - y) ** 2 + (Q[idx, 2] - z) ** 2)]
+    return (float(Q[v, 2]), float(Q[v, 1]), 0.6, int(v))
+
+
+def _chin_edge(view, zs, ys, end):
+    """Where the front silhouette ends under the chin (profile sample `end`): the midline vertex
+    on the chin's underside just behind that edge; for a mask cut at the chin, the profile's
+    lowest point. The chin boss's chord ends there."""
     z0, y0 = zs[end], ys[end]
     if end == int(np.argmin(zs)):
         return (z0, y0, 0.5)
     Q = view.Q
-    m = view.surf.used & (np.abs(Q[:, 0]) < 0.015) & (Q[:, 2] > z0 - 0.1) & (Q[:, 2] < z0 + 0.02)
+    m = view.surf.used & (np.abs(Q[:, 0]) < MIDLINE_BAND) & (Q[:, 2] > z0 - 0.1) & (Q[:, 2] < z0 + 0.02)
     m &= (Q[:, 1] > y0 - 0.02) & (Q[:, 1] < y0 + 0.08)
     idx = np.flatnonzero(m)
     if not len(idx):
@@ -153,7 +184,7 @@ def chin_bottom(view, zs, ys, end):
 
 def chin_boss(zs, ys, sulcus, bottom):
     """2.10, the chin boss: half way between the chin's most forward point and its point
-    furthest ahead of the chord from the mentolabial sulcus to the chin bottom (the two agree
+    furthest ahead of the chord from the mentolabial sulcus to the chin's edge (the two agree
     on a pointed chin and bracket the middle of a flat one)."""
     (za, ya), (zb, yb) = sulcus[:2], bottom[:2]
     m = np.flatnonzero((zs < za) & (zs > zb))

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import FapmuscleError
 
-from . import brows, eyes, midline, mouth, nose, openings, sides, tongue
+from . import brows, eyes, midline, mouth, nose, openings, sides, sockets, tongue
 from .frame import Surface, frame_of
 from .symmetric import symmetrize
 from .view import FaceView
@@ -125,6 +125,10 @@ UNCHECKED_FACTOR = 0.9
 # With MIN_CUES points agreed within CUE_AGREEMENT, the fit runs again guided by them.
 MIN_CUES = 4
 CUE_AGREEMENT = 0.03
+# Points the rules mark by another feature than the standard's: the brows' rule finds the brow
+# ridge, below the brow's upper edge where MPEG-4 (and faces' landmarks) put them. Where a fit
+# runs, it alone places them.
+FIT_ONLY = frozenset({"4.1", "4.2", "4.3", "4.4", "4.5", "4.6"})
 
 
 METHODS = ("auto", "rules", "fit")
@@ -162,7 +166,7 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
             for p in rules["points"].values():  # nothing checked them: less sure
                 p["confidence"] = round(p["confidence"] * UNCHECKED_FACTOR, 3)
             return rules
-    head = Head(vertices, polygons, forward)
+    head = Head(vertices, polygons, forward, sockets.eyeballs(parts))
     frame = head.frame
     points, warnings, fit = fitted_points(vertices, head, parts, fixed)
     rules = rule_points(head.surf, frame, head.tip, head.idx, parts)
@@ -181,7 +185,7 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
         near = _agreeing(points, rules, fit, fixed, NEAR_CHECK)
         for fdp, r in rules["points"].items():
             p = points.get(fdp)
-            if p is None or fdp in (fixed or {}) or p["object"] != "skin":
+            if p is None or fdp in (fixed or {}) or fdp in FIT_ONLY or p["object"] != "skin":
                 continue
             surer = fdp in near and r["confidence"] > p["confidence"]
             if fdp in agree or surer or r["confidence"] >= RULE_TRUST:
@@ -197,7 +201,8 @@ def _agreeing(points, rules, fit, fixed, within):
     out = set()
     for fdp, r in rules["points"].items():
         p = points.get(fdp)
-        if p is not None and p["object"] == "skin" and fdp not in (fixed or {}):
+        if p is not None and p["object"] == "skin" and fdp not in (fixed or {}) \
+                and fdp not in FIT_ONLY:
             if np.linalg.norm(np.asarray(r["co"]) - np.asarray(p["co"])) <= within * width:
                 out.add(fdp)
     return out

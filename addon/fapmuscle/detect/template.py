@@ -7,6 +7,8 @@ from functools import lru_cache
 import numpy as np
 
 from ..samplehead import generate
+from ..samplehead.regions import EYELIDS, LIPS
+from . import mesh
 
 # Skin vertices of the template: dense enough for lips and lids, light enough to fit in ~1 s.
 TEMPLATE_VERTICES = 6000
@@ -16,6 +18,8 @@ _VIEW_DEPTH = 0.02
 _VIEWS = ((0, -1, 0), (1, 0, 0), (-1, 0, 0), (0, 0, 1), (0, 1, 0))
 # The neck below the chin that still takes part, as a fraction of the head's height.
 _NECK_KEPT = 0.15
+# A point's exact spot is looked for on the triangles around this many nearest vertices.
+_SPOT_VERTICES = 8
 
 
 class Template:
@@ -28,10 +32,59 @@ class Template:
         chin = self.vertices[self.points["2.1"]["vertex"]][2]
         self.data_mask = _seen_from_outside(self.vertices, self.height) & (
             self.vertices[:, 2] > chin - _NECK_KEPT * self.height)
+        self.exact_points = {k: np.asarray(co, dtype=np.float64) for k, co in head.exact_points.items()
+                             if self.vertex(k) >= 0}
+        self.spots = {k: _on_surface(self.vertices, self.polygons, co)
+                      for k, co in self.exact_points.items()}
+        rim = np.unique(np.concatenate(mesh.boundary_loops(self.polygons)))
+        # the openings' rims: they match the target's rims where it has the same opening
+        self.rims = {"mouth": rim[self.regions[rim] == LIPS], "eyes": rim[self.regions[rim] == EYELIDS]}
 
     def vertex(self, fdp):
         p = self.points[fdp]
         return int(p["vertex"]) if p.get("object", "skin") == "skin" and p["vertex"] >= 0 else -1
+
+    def reading(self, fdp):
+        """(vertex ids, weights) whose blend of (fitted) template vertices is the point: its
+        exact spot on the surface where the sample head knows one, else its vertex."""
+        return self.spots.get(fdp, ((self.vertex(fdp),), (1.0,)))
+
+
+def _on_surface(V, polygons, co):
+    """The template triangle nearest to `co` and co's barycentric weights in it."""
+    co = np.asarray(co, dtype=np.float64)
+    near = set(np.argsort(np.linalg.norm(V - co, axis=1))[:_SPOT_VERTICES].tolist())
+    best = (np.inf, None, None)
+    for p in polygons:
+        if near.isdisjoint(p):
+            continue
+        for k in range(1, len(p) - 1):  # a fan of triangles
+            tri = (p[0], p[k], p[k + 1])
+            w = _closest_weights(V[list(tri)], co)
+            d = float(np.linalg.norm(w @ V[list(tri)] - co))
+            if d < best[0]:
+                best = (d, tri, w)
+    return best[1], tuple(float(x) for x in best[2])
+
+
+def _closest_weights(T, q):
+    """Barycentric weights of the point of triangle T nearest to q (clamped onto the triangle)."""
+    a, b, c = T
+    ab, ac = b - a, c - a
+    G = np.array([[ab @ ab, ab @ ac], [ab @ ac, ac @ ac]])
+    st = np.linalg.lstsq(G, np.array([ab @ (q - a), ac @ (q - a)]), rcond=None)[0]
+    if st.min() >= 0 and st.sum() <= 1:
+        return np.array([1 - st.sum(), st[0], st[1]])
+    best = None
+    for i, j in ((0, 1), (1, 2), (2, 0)):  # outside: the nearest point on an edge
+        e = T[j] - T[i]
+        t = float(np.clip((q - T[i]) @ e / max(e @ e, 1e-30), 0.0, 1.0))
+        w = np.zeros(3)
+        w[i], w[j] = 1 - t, t
+        d = np.linalg.norm(w @ T - q)
+        if best is None or d < best[0]:
+            best = (d, w)
+    return best[1]
 
 
 def _seen_from_outside(V, height):

@@ -6,8 +6,10 @@ the grid vertex nearest to a fixed (alpha, beta). Odd numbers are the face's lef
 
 import numpy as np
 
+from .brows import BROW_POINTS
 from .params import RAD
-from .surface import (CHIN_BETA, CUPID_ALPHA, EAR_ALPHA, EAR_BETA, EAR_HALF, MENTON_BETA, lip_heights,
+from .skin_at import skin_at
+from .surface import (CHIN_BETA, CUPID_ALPHA, EAR_ALPHA, EAR_BETA, EAR_HALF, lip_heights, menton_beta,
                       mouth_corner_alpha, nose_beta)
 
 D = RAD  # degrees -> radians
@@ -53,7 +55,13 @@ def _hole_points(lay, h):
 
 
 def skin_points(P, lay, verts):
-    fp = {}
+    """{fdp: grid vertex} and {fdp: (alpha, beta)}: the exact spot of each point placed by
+    nearness, which a coarse grid only approximates."""
+    fp, spots = {}, {}
+
+    def at(fdp, alpha, beta, exclude_rows=()):
+        spots[fdp] = (float(alpha), float(beta))
+        fp[fdp] = _nearest(lay, alpha, beta, exclude_rows)
     amc = mouth_corner_alpha(P)
     r = lay.mouth_row
     cols = list(lay.slit_cols)
@@ -71,10 +79,13 @@ def skin_points(P, lay, verts):
     fp["2.6"], fp["2.7"] = upper(amc / 2), upper(-amc / 2)
     fp["2.8"], fp["2.9"] = lower(amc / 2), lower(-amc / 2)
     col0 = _col(lay, 0.0)
-    fp["2.10"] = int(lay.ids[_row(lay, CHIN_BETA), col0])
-    fp["2.1"] = int(lay.ids[_row(lay, MENTON_BETA), col0])
-    fp["2.11"], fp["2.12"] = _nearest(lay, 9 * D, -53 * D), _nearest(lay, -9 * D, -53 * D)
-    fp["2.13"], fp["2.14"] = _nearest(lay, 84 * D, -60 * D), _nearest(lay, -84 * D, -60 * D)
+    for fdp, beta in (("2.10", CHIN_BETA), ("2.1", menton_beta(P))):
+        fp[fdp] = int(lay.ids[_row(lay, beta), col0])
+        spots[fdp] = (0.0, beta)
+    at("2.11", 9 * D, -53 * D)
+    at("2.12", -9 * D, -53 * D)
+    at("2.13", 84 * D, -60 * D)
+    at("2.14", -84 * D, -60 * D)
     # group 3: eyelids and eye corners (3.5, 3.6 are on the eyeballs)
     left, right = (_hole_points(lay, h) for h in lay.holes)
     fp["3.1"], fp["3.2"], fp["3.3"], fp["3.4"] = left["top"], right["top"], left["bottom"], right["bottom"]
@@ -84,14 +95,15 @@ def skin_points(P, lay, verts):
     fp["3.13"], fp["3.14"] = left["outer_top"], right["outer_top"]
     # group 4: eyebrows (inner end, top, outer end)
     ea = lay.holes[0].alpha
-    for s, (inner, top, outer) in ((1, ("4.1", "4.3", "4.5")), (-1, ("4.2", "4.4", "4.6"))):
-        fp[inner] = _nearest(lay, s * (ea - 13 * D), 8.5 * D)
-        fp[top] = _nearest(lay, s * (ea + 1 * D), 11.5 * D)
-        fp[outer] = _nearest(lay, s * (ea + 14 * D), 8.5 * D)
+    for s, names in ((1, ("4.1", "4.3", "4.5")), (-1, ("4.2", "4.4", "4.6"))):
+        for name, (da, b) in zip(names, BROW_POINTS):
+            at(name, s * (ea + da * D), b * D)
     # group 5: cheeks, cheekbones
     # cheek centres lateral to the mouth corners, a little above them (as Candide-3 places them)
-    fp["5.1"], fp["5.2"] = _nearest(lay, 30 * D, -31 * D), _nearest(lay, -30 * D, -31 * D)
-    fp["5.3"], fp["5.4"] = _nearest(lay, 42 * D, -11 * D), _nearest(lay, -42 * D, -11 * D)
+    at("5.1", 30 * D, -31 * D)
+    at("5.2", -30 * D, -31 * D)
+    at("5.3", 42 * D, -11 * D)
+    at("5.4", -42 * D, -11 * D)
     # group 8: outer lip contour
     def border_up(alpha):
         return P.mouth_beta + float(lip_heights(np.array(alpha), P)[0])
@@ -100,46 +112,58 @@ def skin_points(P, lay, verts):
         return P.mouth_beta - float(lip_heights(np.array(alpha), P)[1])
 
     ex = (r,)
-    fp["8.1"], fp["8.2"] = _nearest(lay, 0.0, border_up(0.0), ex), _nearest(lay, 0.0, border_lo(0.0), ex)
+    at("8.1", 0.0, border_up(0.0), ex)
+    at("8.2", 0.0, border_lo(0.0), ex)
     fp["8.3"], fp["8.4"] = fp["2.4"], fp["2.5"]
-    fp["8.5"] = _nearest(lay, amc / 2, border_up(amc / 2), ex)
-    fp["8.6"] = _nearest(lay, -amc / 2, border_up(-amc / 2), ex)
-    fp["8.7"] = _nearest(lay, amc / 2, border_lo(amc / 2), ex)
-    fp["8.8"] = _nearest(lay, -amc / 2, border_lo(-amc / 2), ex)
+    at("8.5", amc / 2, border_up(amc / 2), ex)
+    at("8.6", -amc / 2, border_up(-amc / 2), ex)
+    at("8.7", amc / 2, border_lo(amc / 2), ex)
+    at("8.8", -amc / 2, border_lo(-amc / 2), ex)
     cb = border_up(CUPID_ALPHA)
-    fp["8.9"], fp["8.10"] = _nearest(lay, -CUPID_ALPHA, cb, ex), _nearest(lay, CUPID_ALPHA, cb, ex)
+    at("8.9", -CUPID_ALPHA, cb, ex)
+    at("8.10", CUPID_ALPHA, cb, ex)
     # group 9: nose (the tip is the most forward skin point; 9.15 the base between the nostrils)
     fp["9.3"] = int(np.argmin(np.where(np.isfinite(lay.vert_beta), verts[:, 1], np.inf)))
-    fp["9.1"], fp["9.2"] = _nearest(lay, 10 * D, nose_beta(-21.0, P)), _nearest(lay, -10 * D, nose_beta(-21.0, P))
-    fp["9.5"], fp["9.4"] = _nearest(lay, 6 * D, nose_beta(-25.0, P)), _nearest(lay, -6 * D, nose_beta(-25.0, P))
-    fp["9.7"], fp["9.6"] = _nearest(lay, 3.5 * D, nose_beta(-1.5, P)), _nearest(lay, -3.5 * D, nose_beta(-1.5, P))
-    fp["9.12"] = _nearest(lay, 0.0, nose_beta(-8.0, P))
-    fp["9.13"], fp["9.14"] = _nearest(lay, 4.5 * D, nose_beta(-8.0, P)), _nearest(lay, -4.5 * D, nose_beta(-8.0, P))
-    fp["9.15"] = _nearest(lay, 0.0, nose_beta(-27.5, P))
+    at("9.1", 10 * D, nose_beta(-21.0, P))
+    at("9.2", -10 * D, nose_beta(-21.0, P))
+    at("9.5", 6 * D, nose_beta(-25.0, P))
+    at("9.4", -6 * D, nose_beta(-25.0, P))
+    at("9.7", 3.5 * D, nose_beta(-1.5, P))
+    at("9.6", -3.5 * D, nose_beta(-1.5, P))
+    at("9.12", 0.0, nose_beta(-8.0, P))
+    at("9.13", 4.5 * D, nose_beta(-8.0, P))
+    at("9.14", -4.5 * D, nose_beta(-8.0, P))
+    at("9.15", 0.0, nose_beta(-27.5, P))
     # group 10: ears
     ua, ub = EAR_HALF
     for s, ids in ((1, ("10.1", "10.3", "10.5", "10.7", "10.9")), (-1, ("10.2", "10.4", "10.6", "10.8", "10.10"))):
-        fp[ids[0]] = _nearest(lay, s * EAR_ALPHA, EAR_BETA + 0.85 * ub)
-        fp[ids[1]] = _nearest(lay, s * (EAR_ALPHA + 0.85 * ua), EAR_BETA + 2 * D)
-        fp[ids[2]] = _nearest(lay, s * (EAR_ALPHA - 1 * D), EAR_BETA - 0.85 * ub)
-        fp[ids[3]] = _nearest(lay, s * (EAR_ALPHA - 0.75 * ua), EAR_BETA - 0.6 * ub)
-        fp[ids[4]] = _nearest(lay, s * (EAR_ALPHA - 0.75 * ua), EAR_BETA + 0.6 * ub)
+        at(ids[0], s * EAR_ALPHA, EAR_BETA + 0.85 * ub)
+        at(ids[1], s * (EAR_ALPHA + 0.85 * ua), EAR_BETA + 2 * D)
+        at(ids[2], s * (EAR_ALPHA - 1 * D), EAR_BETA - 0.85 * ub)
+        at(ids[3], s * (EAR_ALPHA - 0.75 * ua), EAR_BETA - 0.6 * ub)
+        at(ids[4], s * (EAR_ALPHA - 0.75 * ua), EAR_BETA + 0.6 * ub)
     # group 11: hairline, top and back of the skull
-    fp["11.1"] = _nearest(lay, 0.0, 47 * D)
-    fp["11.2"], fp["11.3"] = _nearest(lay, -38 * D, 41 * D), _nearest(lay, 38 * D, 41 * D)
+    at("11.1", 0.0, 47 * D)
+    at("11.2", -38 * D, 41 * D)
+    at("11.3", 38 * D, 41 * D)
     fp["11.4"] = 0
-    fp["11.6"] = _nearest(lay, np.pi, 10 * D)
-    return fp
+    at("11.6", np.pi, 10 * D)
+    return fp, spots
 
 
 def feature_points(P, lay, verts, part_verts, anchors):
-    """FDP id -> {"object", "vertex", "co"}; off-surface points have vertex -1."""
+    """FDP id -> {"object", "vertex", "co"} (off-surface points have vertex -1), and
+    {fdp: (x, y, z)} the exact spots of the skin points placed by nearness."""
     out = {}
-    for k, v in skin_points(P, lay, verts).items():
+    fp, spots = skin_points(P, lay, verts)
+    for k, v in fp.items():
         out[k] = {"object": "skin", "vertex": int(v), "co": [float(c) for c in verts[v]]}
     for k, (obj, v) in anchors.items():
         out[k] = {"object": obj, "vertex": int(v), "co": [float(c) for c in part_verts[obj][v]]}
     out["7.1"] = {"object": "skin", "vertex": -1, "co": [0.0, 0.012, -0.06]}
     top = verts[0]
     out["11.5"] = {"object": "skin", "vertex": -1, "co": [float(top[0]), float(top[1]), float(top[2] + 0.008)]}
-    return dict(sorted(out.items(), key=lambda kv: tuple(int(x) for x in kv[0].split("."))))
+    names = sorted(spots)
+    at = skin_at(P, lay.holes, [spots[k][0] for k in names], [spots[k][1] for k in names], np.zeros(len(names)))
+    exact = {k: [float(c) for c in co] for k, co in zip(names, at)}
+    return dict(sorted(out.items(), key=lambda kv: tuple(int(x) for x in kv[0].split(".")))), exact

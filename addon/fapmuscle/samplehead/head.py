@@ -5,11 +5,12 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import grid, materials, mouth, parts
-from .eyes import apply_lids, eye_holes, round_rings
+from .eyes import eye_holes
 from .layout import build_layout, faces, ring0, ring_sign, ring_taus
 from .params import proportions
 from .sampling import alpha_breaks, beta_breaks, choose_spacing, metrics, neck_rows
-from .surface import face_points, neck_radius, shape_warp
+from .surface import neck_radius, shape_warp
+from .skin_at import skin_at
 
 REGION_NAMES = ["other", "lips", "cheeks", "forehead", "brows", "eyelids", "nose", "jaw", "chin", "neck"]
 NECK_BOTTOM = -0.19
@@ -28,6 +29,8 @@ class Head:
     shape: dict = field(default_factory=dict)
     face_materials: dict = field(default_factory=dict)  # object name -> material name per polygon
     vertex_colors: dict = field(default_factory=dict)  # object name -> (n, 3) materials.MASKS
+    # fdp -> (x, y, z): where a skin point placed by nearness really lies, between grid vertices
+    exact_points: dict = field(default_factory=dict)
 
 
 def generate(vertices=20000, shape=None):
@@ -53,10 +56,11 @@ def generate(vertices=20000, shape=None):
     verts = _positions(P, lay)
     polys = faces(lay)
     from .features import feature_points
-    from .regions import D, brow_field, hair_field, lip_field, skin_regions
+    from .brows import brow_field
+    from .regions import D, hair_field, lip_field, skin_regions
 
     part_v, part_p, info, anchors = _parts(P, verts, lay, vertices)
-    fps = feature_points(P, lay, verts, part_v, anchors)
+    fps, exact = feature_points(P, lay, verts, part_v, anchors)
     regions = skin_regions(P, lay, verts)
     cavity = np.zeros(len(verts), bool)
     cavity[lay.cavity_ids[1:].ravel()] = True
@@ -72,7 +76,8 @@ def generate(vertices=20000, shape=None):
         mats[k] = materials.part_materials(k, part_p[k], info[k])
     colors = {"skin": materials.skin_colors(hair_field(lay), brows, lips)}
     return Head(verts, polys, {k: (part_v[k], part_p[k]) for k in part_v}, info, fps, regions,
-                shape=dict(shape or {}), face_materials=mats, vertex_colors=colors)
+                shape=dict(shape or {}), face_materials=mats, vertex_colors=colors,
+                exact_points=exact)
 
 
 def _positions(P, lay):
@@ -86,14 +91,7 @@ def _positions(P, lay):
     upper[lay.ids[lay.mouth_row, lay.slit_cols]] = True
     side[upper[idx]] = 1
     side[lay.vert_kind[idx] == 2] = -1
-    a2, b2 = a.copy(), b.copy()
-    for h in lay.holes:
-        ra, rb, ring, _, _ = round_rings(h, a, b)
-        near = ring < 3
-        a2[near], b2[near] = ra[near], rb[near]
-    pts = shape_warp(face_points(a2, b2, side, P), P)
-    centers = [shape_warp(h.center[None], P)[0] for h in lay.holes]
-    verts[idx] = apply_lids(pts, a, b, P, lay.holes, centers)
+    verts[idx] = skin_at(P, lay.holes, a, b, side)
     # neck: loft the lowest head row straight down onto an elliptic cut
     Rh = len(lay.betas)
     top = verts[lay.ids[Rh - 1]]

@@ -3,28 +3,13 @@ decided from where the vertex sits in the (alpha, beta) grid; later rules win.""
 
 import numpy as np
 
+from .brows import brow_band
 from .eyes import round_rings
 from .params import RAD
 from .surface import lip_heights, mouth_corner_alpha, nose, nose_beta
 
 OTHER, LIPS, CHEEKS, FOREHEAD, BROWS, EYELIDS, NOSE, JAW, CHIN, NECK = range(10)
 D = RAD
-
-
-BROW_HALF_LENGTH = 15 * D
-
-
-def brow_field(a, b, ea):
-    """The eyebrow, an arch from above the inner eye corner out past the outer one, as a signed
-    angular distance (radians): > 0 inside, 0 on its edge."""
-    u = (np.abs(a) - ea) / BROW_HALF_LENGTH  # -1 inner end .. +1 outer end
-    centre = 10.3 * D - 2.2 * D * u * u + 0.8 * D * u
-    half = (2.5 - 1.3 * np.abs(u)) * D
-    return np.minimum(half - np.abs(b - centre), (1.05 - np.abs(u)) * BROW_HALF_LENGTH)
-
-
-def brow_band(a, b, ea):
-    return brow_field(a, b, ea) >= 0
 
 
 def lip_field(P, lay):

@@ -5,8 +5,8 @@ import numpy as np
 
 from . import grid, mouth
 from .params import RAD
-from .surface import (CHIN_BETA, CUPID_ALPHA, MENTON_BETA, TIP_DEG, face_points, lip_heights, mouth_corner_alpha,
-                      nose_beta, shape_warp)
+from .surface import (CHIN_BETA, CUPID_ALPHA, TIP_DEG, face_points, lip_heights, menton_beta,
+                      mouth_corner_alpha, nose_beta, shape_warp)
 
 BETA_SWITCH = -70 * RAD  # below this elevation the neck is lofted straight down
 NECK_LENGTH = 0.055  # of the lofted neck, for the count of its rows
@@ -30,7 +30,7 @@ def beta_breaks(P, holes):
     hu, hl = lip_heights(np.array(0.0), P)
     b = [BETA_SWITCH, P.mouth_beta, h.beta, h.beta - h.half_beta, h.beta + h.half_beta, np.pi / 2,
          nose_beta(TIP_DEG, P), nose_beta(-27.5, P), P.mouth_beta + float(hu), P.mouth_beta - float(hl),
-         CHIN_BETA, MENTON_BETA, 10.3 * RAD, 47.0 * RAD]
+         CHIN_BETA, menton_beta(P), 10.3 * RAD, 47.0 * RAD]
     return np.unique(np.round(b, 12))
 
 

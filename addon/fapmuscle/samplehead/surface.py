@@ -88,7 +88,26 @@ def base_radius(alpha, beta):
 NASION_DEG, TIP_DEG = 3.0, -16.5  # nose landmarks in the profile's degrees
 NOSE_SCALE = 0.9  # the profile is drawn 10% long
 CUPID_ALPHA = 4.0 * RAD  # the peaks of the cupid's bow (8.9, 8.10)
-CHIN_BETA, MENTON_BETA = -48.5 * RAD, -56.5 * RAD  # chin boss (2.10), bottom of the chin (2.1)
+CHIN_BETA = -48.5 * RAD  # chin boss (2.10)
+# The bottom of the chin (2.1): where the midline profile, turning under the chin, faces halfway
+# between forward and down (MediaPipe's canonical face: 44 degrees below the horizontal; ICT's
+# landmark: 53). Looked for between the chin boss and the neck.
+MENTON_FACING = 45 * RAD
+_MENTON_SEARCH = (-50 * RAD, -70 * RAD, 801)
+
+
+def menton_beta(P):
+    """Elevation (radians) of the bottom of the chin on the midline (see MENTON_FACING)."""
+    b = np.linspace(*_MENTON_SEARCH)
+    zero = np.zeros_like(b)
+    p = face_points(zero, b, zero, P)  # on the midline, shape_warp (which scales x) does nothing
+    t = np.gradient(p, axis=0)  # downward along the profile
+    facing = np.arctan2(t[:, 1], -t[:, 2])  # the outward normal (0, t_z, -t_y), below horizontal
+    k = int(np.argmax(facing >= MENTON_FACING))
+    if facing[k] < MENTON_FACING:
+        raise ValueError("the sample head's profile never turns under the chin")
+    f0, f1 = facing[k - 1], facing[k]
+    return float(b[k - 1] + (b[k] - b[k - 1]) * (MENTON_FACING - f0) / (f1 - f0))
 
 
 def nose_beta(deg, P):
