@@ -1,13 +1,14 @@
 """Fit the built-in 'captured' preset on ICT-FaceKit's nine dev shapes and write its numbers to
 addon/fapmuscle/calibration/fitted_presets.json, the one place they live; with --loo, check it
 by leave-one-out too (fitted on eight, the ninth scored with the fitted and the default
-constants) and store that table beside it. The fits run in --jobs processes.
+constants) and store that table beside it. The fits run in --jobs processes, and the file is
+written again as each ends.
 
     PYTHONPATH=addon python3 sample_scenes/fit_captured_preset.py [--data DIR] [--loo]"""
 
 import argparse
 import json
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 NAME = "captured"
@@ -37,35 +38,48 @@ def _task(data, left_out):
     return cal.result
 
 
-def main():
+def _entry(rep):
+    regions = {r: _rounded({k: v for k, v in vals.items() if f"{r}.{k}" in rep["fitted"]})
+               for r, vals in rep["regions"].items()}
+    return {"fitted_on": "ICT-FaceKit expressions_dev.npz: "
+                         + ", ".join(t["name"] for t in rep["targets"]),
+            "regions": {r: v for r, v in regions.items() if v},
+            "errors": {t["name"]: _rounded({k: t[k] for k in
+                                            ("before", "faps_fitted", "after", "coded_after")})
+                       for t in rep["targets"]},
+            "seconds": rep["seconds"]}
+
+
+def _write(entry):
+    """The table with this preset's entry, written as each fit ends (folds in their order)."""
     from fapmuscle.calibration.fitted_presets import FILE
 
+    table = json.loads(FILE.read_text()) if FILE.exists() else {}
+    table[NAME] = entry
+    FILE.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
+    return FILE
+
+
+def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--data", type=Path, default=DATA)
     p.add_argument("--loo", action="store_true", help="also run leave-one-out (nine more fits)")
     p.add_argument("--jobs", type=int, default=2)
     args = p.parse_args()
     tasks = [None] + (list(range(9)) if args.loo else [])
+    entry, folds = None, {}
     with ProcessPoolExecutor(args.jobs) as pool:
-        results = list(pool.map(_task, [args.data] * len(tasks), tasks))
-    rep = results[0]
-    entry = {"fitted_on": "ICT-FaceKit expressions_dev.npz: "
-                          + ", ".join(t["name"] for t in rep["targets"]),
-             "regions": {r: _rounded({k: v for k, v in vals.items() if f"{r}.{k}" in rep["fitted"]})
-                         for r, vals in rep["regions"].items()},
-             "errors": {t["name"]: _rounded({k: t[k] for k in
-                                             ("before", "faps_fitted", "after", "coded_after")})
-                        for t in rep["targets"]},
-             "seconds": rep["seconds"]}
-    entry["regions"] = {r: v for r, v in entry["regions"].items() if v}
-    if args.loo:
-        entry["leave_one_out"] = [{"name": row["name"], "defaults": _rounded(row["defaults"]),
-                                   "fitted": _rounded(row["fitted"]), "seconds": row["seconds"]}
-                                  for row in results[1:]]
-    table = json.loads(FILE.read_text()) if FILE.exists() else {}
-    table[NAME] = entry
-    FILE.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
-    print(f"wrote {FILE}")
+        futures = {pool.submit(_task, args.data, t): t for t in tasks}
+        for done in as_completed(futures):
+            t, result = futures[done], done.result()
+            if t is None:
+                entry = {**_entry(result), "leave_one_out": []}
+            else:
+                folds[t] = {"name": result["name"], "defaults": _rounded(result["defaults"]),
+                            "fitted": _rounded(result["fitted"]), "seconds": result["seconds"]}
+            if entry is not None:
+                entry["leave_one_out"] = [folds[i] for i in sorted(folds)]
+                print(f"wrote {_write(entry)}", flush=True)
 
 
 if __name__ == "__main__":

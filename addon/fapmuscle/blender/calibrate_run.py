@@ -29,12 +29,13 @@ def model_of(obj, face_vertices=None):
     points = {fp.fdp: [int(fp.vertex)] for fp in obj.fapmuscle.feature_points
               if fp.object == "skin" and 0 <= fp.vertex < len(face)}
     settings = rig_store.rig_settings(obj)
+    inputs = rig_store.build_inputs(obj)  # the face's pieces and regions: read once
 
     def build(regions):
         s = rig_store.rig_settings(obj)
         for name, values in regions.items():
             s.set_region(name, **values)
-        return rig_store.make_rig(obj, settings=s)
+        return rig_store.make_rig(obj, inputs, settings=s)
 
     return RigModel(rest=rest, face=face, points=points,
                     regions=settings.to_dict()["regions"], build=build)

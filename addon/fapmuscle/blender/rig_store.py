@@ -259,11 +259,12 @@ def build_inputs(obj):
     return kw, layout
 
 
-def make_rig(obj, **overrides):
+def make_rig(obj, inputs=None, **overrides):
     """A new rig from the stored rig (keyword arguments replace FaceRig's arguments), with the
-    user's muscle edits applied: an ObjectRig, answering for every vertex of the objects."""
-    kw, layout = build_inputs(obj)
-    kw.update(overrides)
+    user's muscle edits applied: an ObjectRig, answering for every vertex of the objects.
+    `inputs`: build_inputs(obj) made before, for a caller building many rigs of one face."""
+    kw, layout = inputs or build_inputs(obj)
+    kw = {**kw, **overrides}
     face = ObjectRig(_core.FaceRig(**kw), layout)
     apply_muscle_overrides(face, muscle_overrides(obj))
     pivot = obj.fapmuscle.jaw_pivot
