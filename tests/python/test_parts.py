@@ -12,7 +12,6 @@ import real_heads
 from fapmuscle import parts
 from fapmuscle.io.obj import ObjFile
 from fapmuscle.parts.bind import SurfaceBinding
-from fapmuscle.parts.crop import head_region
 from fapmuscle.parts.layout import Layout
 
 ICT_KINDS = {"skin": 1, "gums": 1, "tongue": 1, "teeth_upper": 16, "teeth_lower": 16,
