@@ -176,3 +176,15 @@ def test_on_ict_fitted_faps_beat_the_coding(ict):
         faps = drive(FapFit(model, rig, target).run(coded))
         after = relative_error(model.displacement(rig, faps), target)
         assert after < before, (name, before, after)
+
+
+def test_the_shipped_fitted_preset_is_complete_and_within_bounds():
+    from fapmuscle.calibration import fitted_presets
+    from fapmuscle.calibration.bounds import check
+
+    values = fitted_presets.values("captured")
+    assert set(values) == set(_defaults())
+    check(values)  # raises naming the region and key outside its bounds
+    assert values != _defaults()
+    with pytest.raises(FapmuscleError, match="no fitted preset"):
+        fitted_presets.values("nonesuch")

@@ -26,8 +26,15 @@ def model_of(obj, face_vertices=None):
     if face_vertices is not None and not 0 < face_vertices <= n:
         raise FapmuscleError(f"face area of {face_vertices} vertices: '{obj.name}' has {n}")
     face = np.arange(face_vertices or n)
-    points = {fp.fdp: [int(fp.vertex)] for fp in obj.fapmuscle.feature_points
-              if fp.object == "skin" and 0 <= fp.vertex < len(face)}
+    points = {}
+    for fp in obj.fapmuscle.feature_points:
+        if fp.object != "skin":  # on a part (a pupil): the targets give no part
+            continue
+        if 0 <= fp.vertex < len(face):
+            points[fp.fdp] = [int(fp.vertex)]
+        elif fp.vertex < 0:  # between vertices (the mean of two lid landmarks): the nearest
+            co = rig_store.local_to_face(obj, [tuple(fp.co)])[0]
+            points[fp.fdp] = [int(np.argmin(np.linalg.norm(rest[face] - co, axis=1)))]
     settings = rig_store.rig_settings(obj)
     inputs = rig_store.build_inputs(obj)  # the face's pieces and regions: read once
 
