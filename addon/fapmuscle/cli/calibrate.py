@@ -4,16 +4,16 @@ bin/fapmuscle calibrate RIG.blend TARGET.obj ... --out RIG2.blend [--json REPORT
 
 RIG.blend is a rigged scene (from `fapmuscle rig`); each TARGET.obj has the rigged mesh's
 vertices in the same order and coordinates (an OBJ exported from the rigged mesh, or like the
-OBJ it was imported from). For each
-target the fit finds the FAP values that reproduce it best (from the standard's coding of its
-feature points' motion, then least squares within the FAP ranges), and for all of them the
-region constants k_s, k_d, k_b, rest_scale, muscle_gain (within physical bounds) that reproduce
-them best. --ict [DIR] adds ICT-FaceKit's dev shapes (../shared/data/faces/ict) as targets, on a
-rig of the kit's head, measured over the realism benchmark's face area. Prints each target's
-relative RMS error over the face area before (its coded FAPs, the rig's constants) and after
-(fitted FAPs and constants); the report also gives the FAP values, the constants and the error
-with fitted FAPs alone. Progress goes to stderr; Ctrl+C stops the fit and writes nothing (exit
-130)."""
+OBJ it was imported from). For each target the fit finds the FAP values that reproduce it best
+(from the standard's coding of its feature points' motion, then least squares within the FAP
+ranges), and for all of them the region constants k_s, k_d, k_b, rest_scale, muscle_gain
+(within physical bounds) that reproduce them best. --ict [DIR] adds ICT-FaceKit's dev shapes
+(../shared/data/faces/ict) as targets, on a rig of the kit's head, measured over the realism
+benchmark's face area (the benchmark rigs the skin alone, so its figures differ). Prints each
+target's relative RMS error over the face area before (its coded FAPs, the rig's constants) and
+after (fitted FAPs and constants); the report also gives the FAP values, the constants and the
+error with fitted FAPs alone. Progress goes to stderr; Ctrl+C stops the fit and writes nothing
+(exit 130)."""
 
 from pathlib import Path
 
