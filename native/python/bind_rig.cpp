@@ -141,6 +141,7 @@ struct Field {
 };
 const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
                          {"max_iterations", nullptr, &RigSettings::max_iterations},
+                         {"anderson_window", nullptr, &RigSettings::anderson_window},
                          {"tolerance", &RigSettings::tolerance},
                          {"free_radius", &RigSettings::free_radius},
                          {"skin_solve", nullptr, nullptr, &RigSettings::skin_solve},
@@ -408,6 +409,9 @@ void bind_rig(py::module_& m) {
                      "pull of muscle-driven skin toward the muscles' target")
       .def_readwrite("max_iterations", &RigSettings::max_iterations,
                      "local/global iterations per frame at most")
+      .def_readwrite("anderson_window", &RigSettings::anderson_window,
+                     "Anderson acceleration: each step extrapolated from the last this many\n"
+                     "(one raising the energy replaced by the plain step); 0: plain iteration")
       .def_readwrite("tolerance", &RigSettings::tolerance,
                      "a frame stops when the largest vertex step falls below this x the\n"
                      "rest bounding-box diagonal")
@@ -564,6 +568,7 @@ void bind_rig(py::module_& m) {
             const SolveReport& rep = last.solve;
             const FoldReport& folds = last.folds;
             return py::dict("iterations"_a = rep.iterations, "energy"_a = rep.energy,
+                            "anderson_rejected"_a = rep.anderson_rejected,
                             "folds_found"_a = folds.found, "folds_left"_a = folds.left,
                             "fold_rounds"_a = folds.rounds, "saturation"_a = folds.saturation,
                             "saturated_faps"_a = last.saturated);

@@ -18,6 +18,7 @@ SkinSettings RigSettings::skin_settings() const {
   for (int i = 0; i < kNumRegions; ++i) s.regions[i] = regions[i];
   s.data_weight = data_weight;
   s.max_iterations = max_iterations;
+  s.anderson_window = anderson_window;
   s.tolerance = tolerance;
   s.free_radius = free_radius;
   return s;
@@ -62,6 +63,8 @@ void RigSettings::validate() const {
   check(dpa.eyelid_reach > 1, "dpa.eyelid_reach must be > 1");
   check(data_weight > 0 && std::isfinite(data_weight), "data_weight must be > 0");
   check(max_iterations >= 1, "max_iterations must be >= 1");
+  check(anderson_window >= 0 && anderson_window <= kMaxAndersonWindow,
+        "anderson_window must be in 0.." + std::to_string(kMaxAndersonWindow));
   check(tolerance > 0, "tolerance must be > 0");
   check(fold_rounds >= 0 && fold_rounds <= 100, "fold_rounds must be in 0..100");
   check(fold_rings >= 0 && fold_rings <= 1000, "fold_rings must be in 0..1000");

@@ -75,6 +75,9 @@ struct RigSettings {
   double data_weight = SkinSettings{}.data_weight;
   /// Local/global iterations per frame at most.
   int max_iterations = SkinSettings{}.max_iterations;
+  /// Anderson acceleration of those iterations: extrapolate from the last this many steps, an
+  /// extrapolation that raises the energy replaced by the plain step (SkinSettings). 0: plain.
+  int anderson_window = SkinSettings{}.anderson_window;
   /// A frame stops when the largest vertex step falls below this x the rest bounding-box diagonal.
   double tolerance = SkinSettings{}.tolerance;
   /// Solve only skin within this surface distance (x the mesh's bounding-box diagonal) of skin a

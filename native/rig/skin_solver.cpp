@@ -8,9 +8,11 @@
 // iterations are needed when the face moves a little between frames.
 #include "rig/skin_solver.h"
 
+#include <Eigen/QR>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
@@ -97,6 +99,8 @@ void check_inputs(const SkinMesh& mesh, const Eigen::VectorXi& region,
   if (!(settings.data_weight >= 0) || !std::isfinite(settings.data_weight))
     fail("skin settings: data_weight must be finite and >= 0");
   if (settings.max_iterations < 1) fail("skin settings: max_iterations must be >= 1");
+  if (settings.anderson_window < 0 || settings.anderson_window > kMaxAndersonWindow)
+    fail("skin settings: anderson_window must be in 0.." + std::to_string(kMaxAndersonWindow));
   if (!(settings.tolerance >= 0)) fail("skin settings: tolerance must be >= 0");
   if (!(settings.free_radius >= 0)) fail("skin settings: free_radius must be >= 0");
 }
@@ -105,6 +109,119 @@ int find_root(std::vector<int>& parent, int v) {
   while (parent[v] != v) v = parent[v] = parent[parent[v]];
   return v;
 }
+
+// Anderson acceleration (type II, Walker & Ni 2011) of the fixed point y = G(y), G = global(local):
+// from the last few plain steps g_k = G(y_k) and residuals f_k = g_k - y_k, the next iterate is
+// g_k - dG gamma, gamma minimising |f_k - dF gamma| over the columns of differences between
+// consecutive steps (dF, dG). The history lives in the workspace (allocated once per size); the
+// window's least-squares system is tiny and solved on the stack.
+class Anderson {
+ public:
+  /// Columns of the normalised Gram matrix dF^T dF this far below its largest pivot are dropped
+  /// (rank-deficient history, e.g. steps along one direction): their coefficients stay 0.
+  static constexpr double kRankThreshold = 1e-10;
+  /// The history is swept in blocks of this many values, so that one block of every column stays
+  /// in the L1 cache while its dot products are taken.
+  static constexpr int kBlock = 512;
+
+  Anderson(int window, int size, SkinSolver::Workspace& ws)
+      : window_(window), size_(size), ws_(ws) {
+    if (window_ == 0) return;
+    ws.g_last.resize(size);
+    ws.f_last.resize(size);
+    ws.dg.resize(static_cast<size_t>(window) * size);
+    ws.df.resize(static_cast<size_t>(window) * size);
+  }
+  /// Forget the differences (keep the last plain step: the next one pairs with it).
+  void restart() { count_ = next_ = 0; }
+  /// The plain step of the last step() call.
+  const double* last_plain() const { return ws_.g_last.data(); }
+
+  /// g = G(y) (size values, the free part) for the iterate y; writes the next iterate into y.
+  /// Returns whether it is extrapolated (false: the plain step g, with too little history).
+  bool step(const double* g, double* y) {
+    double* g_last = ws_.g_last.data();
+    double* f_last = ws_.f_last.data();
+    if (!primed_) {
+      for (int i = 0; i < size_; ++i) f_last[i] = g[i] - y[i], g_last[i] = g[i];
+      std::copy(g, g + size_, y);
+      primed_ = true;
+      return false;
+    }
+    const int slot = next_;
+    next_ = (next_ + 1) % window_;
+    count_ = std::min(count_ + 1, window_);
+    double* df_new = column(ws_.df, slot);
+    double* dg_new = column(ws_.dg, slot);
+    // One sweep: the new differences, the new residual and plain step, and the dot products of
+    // every column with the new difference (Gram row) and with the new residual.
+    double gram_row[kMaxAndersonWindow] = {}, rhs[kMaxAndersonWindow] = {};
+    for (int i0 = 0; i0 < size_; i0 += kBlock) {
+      const int i1 = std::min(size_, i0 + kBlock);
+      for (int i = i0; i < i1; ++i) {
+        const double f = g[i] - y[i];
+        df_new[i] = f - f_last[i];
+        dg_new[i] = g[i] - g_last[i];
+        f_last[i] = f;
+        g_last[i] = g[i];
+      }
+      for (int j = 0; j < count_; ++j) {
+        const double* dfj = column(ws_.df, j);
+        double row = 0, r = 0;
+        for (int i = i0; i < i1; ++i) row += dfj[i] * df_new[i], r += dfj[i] * f_last[i];
+        gram_row[j] += row;
+        rhs[j] += r;
+      }
+    }
+    for (int j = 0; j < count_; ++j) gram_(slot, j) = gram_(j, slot) = gram_row[j];
+
+    // gamma = argmin |f - dF gamma|: the normal equations, scaled to a unit diagonal.
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxAndersonWindow,
+                                kMaxAndersonWindow>;
+    using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxAndersonWindow, 1>;
+    SmallVector scale(count_), b(count_);
+    for (int j = 0; j < count_; ++j) {
+      scale[j] = gram_(j, j) > 0 ? 1.0 / std::sqrt(gram_(j, j)) : 0.0;
+      b[j] = scale[j] * rhs[j];
+    }
+    Small a(count_, count_);
+    for (int j = 0; j < count_; ++j)
+      for (int k = 0; k < count_; ++k) a(j, k) = scale[j] * gram_(j, k) * scale[k];
+    Eigen::CompleteOrthogonalDecomposition<Small> cod(count_, count_);
+    cod.setThreshold(kRankThreshold);
+    cod.compute(a);
+    SmallVector gamma = cod.solve(b);
+    for (int j = 0; j < count_; ++j) gamma[j] *= scale[j];
+    if (!gamma.allFinite()) {
+      std::copy(g, g + size_, y);
+      restart();
+      return false;
+    }
+    // y = g - dG gamma.
+    for (int i0 = 0; i0 < size_; i0 += kBlock) {
+      const int i1 = std::min(size_, i0 + kBlock);
+      std::copy(g + i0, g + i1, y + i0);
+      for (int j = 0; j < count_; ++j) {
+        const double* dgj = column(ws_.dg, j);
+        const double c = gamma[j];
+        for (int i = i0; i < i1; ++i) y[i] -= c * dgj[i];
+      }
+    }
+    return true;
+  }
+
+ private:
+  double* column(std::vector<double>& history, int j) const {
+    return history.data() + static_cast<size_t>(j) * size_;
+  }
+
+  const int window_, size_;
+  SkinSolver::Workspace& ws_;
+  bool primed_ = false;  // g_last / f_last hold a step
+  int count_ = 0;        // valid columns: 0..count_-1
+  int next_ = 0;         // the column the next difference goes to
+  Eigen::Matrix<double, kMaxAndersonWindow, kMaxAndersonWindow> gram_;  // dF^T dF
+};
 
 }  // namespace
 
@@ -134,6 +251,7 @@ struct SkinSolver::Impl {
   std::vector<double> k_diag_inv;          // 1 / diag(K), for the Jacobi convergence test
   std::vector<double> free_mass;           // m_i in system order
   int max_iterations = 10;
+  int anderson_window = 4;
   double tolerance = 1e-4;
   mutable std::mutex workspace_mutex;  // guards workspace, the solver's own scratch
   mutable Workspace workspace;
@@ -159,6 +277,7 @@ void SkinSolver::Impl::build(const SkinMesh& mesh, const Eigen::VectorXi& region
                              const std::vector<Thread>& threads, const SkinSettings& settings) {
   n = static_cast<int>(mesh.rest.rows());
   max_iterations = settings.max_iterations;
+  anderson_window = settings.anderson_window;
   tolerance = settings.tolerance;
   if (n > 0) {
     diagonal = (mesh.rest.colwise().maxCoeff() - mesh.rest.colwise().minCoeff()).norm();
@@ -539,25 +658,44 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
 
   double* rhs = ws.rhs.data();
   const double limit2 = std::pow(m.tolerance * m.diagonal, 2);
-  bool last = false;
+  Anderson anderson(m.anderson_window, 3 * nf, ws);
+  bool last = false, extrapolated = false;
+  double accepted = std::numeric_limits<double>::infinity();  // energy of the last accepted y
   for (;;) {
     double jacobi2 = 0;
     report.energy =
         last ? m.local_step<false>(y, ws, &jacobi2) : m.local_step<true>(y, ws, &jacobi2);
+    if (extrapolated && !(report.energy <= accepted)) {
+      // The extrapolation raised the energy: take the plain step from the last accepted iterate
+      // instead (it cannot raise it) and start the history afresh.
+      const double* plain = anderson.last_plain();
+      std::copy(plain, plain + 3 * nf, y);
+      anderson.restart();
+      ++report.anderson_rejected;
+      report.energy = m.local_step<true>(y, ws, &jacobi2);
+    }
+    extrapolated = false;
+    accepted = report.energy;
     // Converged already? The Jacobi step implied by the gradient is a cheap stand-in for the step
     // a global solve would take (it saves the confirming solve).
     if (last || jacobi2 <= limit2 || report.iterations >= m.max_iterations) break;
 
-    // Global step: y = G(y).
+    // Global step: G(y), into rhs.
     m.factor.solve_in_place(rhs, ws.scratch.data());
     double step2 = 0;
     for (int i = 0; i < 3 * nf; i += 3) {
       const double d0 = rhs[i] - y[i], d1 = rhs[i + 1] - y[i + 1], d2 = rhs[i + 2] - y[i + 2];
       step2 = std::max(step2, d0 * d0 + d1 * d1 + d2 * d2);
     }
-    std::copy(rhs, rhs + 3 * nf, y);
     ++report.iterations;
-    if (step2 <= limit2) last = true;  // one more local step, for the final energy
+    if (step2 <= limit2) {
+      std::copy(rhs, rhs + 3 * nf, y);
+      last = true;  // one more local step, for the final energy
+    } else if (m.anderson_window == 0) {
+      std::copy(rhs, rhs + 3 * nf, y);
+    } else {
+      extrapolated = anderson.step(rhs, y);
+    }
   }
   for (int fi = 0; fi < nf; ++fi)
     x.row(m.free_vertices[fi]) << y[3 * fi], y[3 * fi + 1], y[3 * fi + 2];

@@ -20,6 +20,10 @@ struct RegionSkin {
   double rest_scale = 1.0;  ///< rest length = neutral length * rest_scale
 };
 
+/// The largest SkinSettings::anderson_window: the history's least-squares system is at most this
+/// square, solved on the stack.
+constexpr int kMaxAndersonWindow = 8;
+
 /// The solver's settings; their defaults are the rig's (RigSettings reads them from here).
 struct SkinSettings {
   std::array<RegionSkin, kNumRegions> regions{};
@@ -27,6 +31,14 @@ struct SkinSettings {
   /// stretch spring of its edges.
   double data_weight = 100.0;
   int max_iterations = 10;  ///< local/global iterations per frame
+  /// Anderson acceleration of the local/global iteration (Walker & Ni 2011; Peng et al. 2018,
+  /// "Anderson acceleration for geometry optimization and physics simulation"): each global step's
+  /// result is extrapolated from the last anderson_window steps, the combination of them whose
+  /// fixed-point residuals G(x) - x cancel best. An extrapolated iterate whose energy exceeds the
+  /// last accepted one is replaced by the plain step from that one and the history restarts, so the
+  /// energy never rises. 0: the plain iteration. 0..kMaxAndersonWindow. The stopping rule is the
+  /// same either way (it looks at the plain step).
+  int anderson_window = 4;
   /// Stop when the largest vertex step / mesh scale (rest bounding-box diagonal) falls below
   /// this: the step of the last global solve, or, checked before each solve, the step a Jacobi
   /// sweep would take from the current gradient (a frame that is already converged costs no solve).
@@ -47,6 +59,8 @@ struct SkinMesh {
 struct SolveReport {
   int iterations = 0;   ///< global solves done (0: the warm start was already converged)
   double energy = 0.0;  ///< final skin energy (eq. 4-6 summed, weighted)
+  /// Extrapolated (Anderson) iterates refused because their energy rose (each costs a local step).
+  int anderson_rejected = 0;
 };
 
 class MeshTopology;
@@ -83,6 +97,9 @@ class SkinSolver {
   /// (The overload without one reuses the solver's own while no other thread holds it.)
   struct Workspace {
     std::vector<double> rhs, grad, base, t, scratch, y;
+    /// Anderson history: the last plain step G(y) and its residual G(y) - y, and
+    /// anderson_window columns each of their differences between consecutive steps.
+    std::vector<double> g_last, f_last, dg, df;
   };
   SolveReport solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<MatX3> x,
                     Workspace& workspace) const;

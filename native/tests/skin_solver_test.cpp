@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -140,6 +141,80 @@ TEST(SkinSolver, ConvergesToAStationaryPointAndEnergyDecreases) {
   EXPECT_NEAR(r.energy, e, 1e-12 * (1 + e));
   for (int v = 0; v < x.rows(); ++v)
     if (solver.is_free(v)) EXPECT_LT(g.row(v).norm(), 1e-7) << "vertex " << v;
+}
+
+// A cold frame that takes the plain iteration many steps: every 7th vertex pulled outward, from
+// rest.
+MatX3 bulge_target(const SkinMesh& mesh) {
+  MatX3 target = mesh.rest;
+  for (int v = 0; v < target.rows(); v += 7) target.row(v) *= 1.3;
+  return target;
+}
+
+TEST(SkinSolver, AndersonReachesThePlainAnswerInFewerIterations) {
+  Rig s = sphere_setup();
+  const MatX3 target = bulge_target(s.mesh);
+  s.settings.anderson_window = 0;
+  s.settings.max_iterations = 3000;
+  s.settings.tolerance = 1e-12;
+  MatX3 reference = s.mesh.rest;
+  const SolveReport converged = s.make().solve(target, reference);
+  ASSERT_LT(converged.iterations, 3000);
+
+  s.settings.max_iterations = 500;
+  s.settings.tolerance = 1e-5;
+  MatX3 plain = s.mesh.rest;
+  const SolveReport p = s.make().solve(target, plain);
+  s.settings.anderson_window = 4;
+  MatX3 accelerated = s.mesh.rest;
+  const SolveReport a = s.make().solve(target, accelerated);
+  const double diagonal =
+      (s.mesh.rest.colwise().maxCoeff() - s.mesh.rest.colwise().minCoeff()).norm();
+  const double plain_error = (plain - reference).rowwise().norm().maxCoeff() / diagonal;
+  const double accelerated_error = (accelerated - reference).rowwise().norm().maxCoeff() / diagonal;
+  EXPECT_GT(p.iterations, 20);
+  EXPECT_LT(a.iterations, p.iterations / 2) << "plain " << p.iterations;
+  // Both stop on the same rule; the accelerated answer is no farther from the converged one.
+  EXPECT_LT(plain_error, 1e-2);
+  EXPECT_LT(accelerated_error, plain_error) << "plain " << plain_error;
+  EXPECT_LE(a.energy, p.energy * (1 + 1e-9));
+}
+
+TEST(SkinSolver, AndersonNeverRaisesTheEnergy) {
+  // The energy after k iterations, for each k: an extrapolation that raised it was refused.
+  Rig s = sphere_setup();
+  const MatX3 target = bulge_target(s.mesh);
+  s.settings.tolerance = 0;
+  double previous = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= 30; ++k) {
+    s.settings.max_iterations = k;
+    MatX3 x = s.mesh.rest;
+    const SkinSolver solver = s.make();
+    const SolveReport r = solver.solve(target, x);
+    EXPECT_EQ(r.iterations, k);
+    EXPECT_NEAR(r.energy, solver.energy(target, x), 1e-12 * (1 + r.energy));
+    EXPECT_LE(r.energy, previous) << "after " << k << " iterations";
+    previous = r.energy;
+  }
+}
+
+TEST(SkinSolver, AndersonWorkspaceIsReused) {
+  // Repeated solves with one workspace give the same answer as fresh ones (no stale history).
+  const Rig s = sphere_setup();
+  const SkinSolver solver = s.make();
+  const MatX3 target = bulge_target(s.mesh);
+  SkinSolver::Workspace ws;
+  MatX3 first = s.mesh.rest, again = s.mesh.rest, fresh = s.mesh.rest;
+  solver.solve(target, first, ws);
+  const double* history = ws.df.data();
+  solver.solve(perturbed(s.mesh.rest, 0.2, 9), again, ws);
+  again = s.mesh.rest;
+  solver.solve(target, again, ws);
+  SkinSolver::Workspace other;
+  solver.solve(target, fresh, other);
+  EXPECT_EQ(ws.df.data(), history);
+  EXPECT_EQ(again, fresh);
+  EXPECT_EQ(first, fresh);
 }
 
 TEST(SkinSolver, WarmStartNeedsFewerIterations) {
@@ -302,6 +377,9 @@ TEST(SkinSolver, RejectsBadInputNamingTheElement) {
   bad = s;
   bad.weight[6] = -1;
   throws_with(bad, "vertex 6 has weight");
+  bad = s;
+  bad.settings.anderson_window = kMaxAndersonWindow + 1;
+  throws_with(bad, "anderson_window must be in 0..");
   bad = s;
   bad.mesh.polys[3][1] = n + 1;
   throws_with(bad, "polygon 3 uses vertex " + std::to_string(n + 1));

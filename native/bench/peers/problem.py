@@ -12,7 +12,7 @@ Constants come from the core: settings through RigSettings, the wide share and t
 damping through `_core.wide_blend` and `_core.COUPLING_DAMPING`.
 
 Under `comparison_settings` the core computes exactly this: no anti-bending (its virtual threads
-are not exposed), all skin solved (free_radius 0), no fold relaxation, paired fields equal to the
+are not exposed), all skin solved (free_radius 0), the plain iteration (no Anderson acceleration), no fold relaxation, paired fields equal to the
 one-sided ones, eyelid data weights at their smallest reach; muscle FAPs only (no DPA motion).
 """
 
@@ -32,6 +32,7 @@ def comparison_settings(**overrides):
     for name in _core.REGIONS:
         s.set_region(name, k_b=0.0)
     s.free_radius = 0.0
+    s.anderson_window = 0  # the plain local/global iteration, as the peers do it
     s.fold_rounds = 0  # no fold relaxation; folded polygons are only counted
     # Fields are probed one FAP at a time; with mirrored FAPs active together the core would
     # switch to their paired fields, so those are made the same as the one-sided ones.
