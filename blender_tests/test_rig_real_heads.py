@@ -83,6 +83,8 @@ def test_ict_one_object_with_its_reference_points():
     tip = _pose(obj, {44: 400})[obj.name]  # raise the tongue's tip: the tongue cut out of the gums
     tongue = _pieces(obj, "tongue")
     assert tip[tongue].max() > 0.2, "the tongue does not follow its FAPs"
+    own = np.setdiff1d(tongue, _pieces(obj, "gums"))  # (the ring they meet along is the gums')
+    assert (tip[own] > 1e-6).mean() > 0.9, "part of the tongue stays behind"
     assert tip[np.setdiff1d(_pieces(obj, "gums"), tongue)].max() < 1e-9, "the gums moved"
     assert tip[skin].max() < 1e-9
 

@@ -78,6 +78,47 @@ def test_ict_with_its_eyeballs_the_sockets_open_at_the_lids(ict):
     assert not any("eye openings" in w for w in r["warnings"]), r["warnings"]
 
 
+def test_makehuman_with_its_eyeballs_finds_the_lids(shared_data):
+    """MakeHuman's body runs its lids on into socket bags too: given its eye objects, the lids'
+    margins become openings, and the sockets' backs are not taken for them."""
+    from fapmuscle.detect import sockets
+    from fapmuscle.detect.fit import Head
+
+    path = shared_data / "faces" / "makehuman" / "makehuman_base.obj"
+    if not path.exists():
+        pytest.skip(f"{path} is absent")
+    V, obj = _obj(path)
+    parts = {}
+    for kind, name in (("eyeball_l", "eye_l"), ("eyeball_r", "eye_r")):
+        parts[kind] = (V[sorted({v for p in obj.objects[name] for v in p})], [])
+    balls = sockets.eyeballs(parts)
+    assert len(balls) == 2
+    head = Head(V, obj.objects["body"], None, balls)
+    assert len(head.surf.loops) == 3, "the neck's crop and the two eyes, no socket backs"
+    r = detect_feature_points(V, obj.objects["body"], parts=parts)
+    for fdp, (c, radius) in (("3.1", balls[0]), ("3.3", balls[0]), ("3.2", balls[1]),
+                             ("3.4", balls[1])):
+        q = np.asarray(r["points"][fdp]["co"])
+        assert c[1] - q[1] > 0.8 * radius, fdp  # on the eyeball's front (the face looks -Y)
+        assert np.linalg.norm(q - c) < 1.3 * radius, fdp
+        assert r["points"][fdp]["confidence"] >= 0.8, fdp
+
+
+def test_sockets_need_both_eyeballs_and_real_spheres():
+    from fapmuscle.detect import sockets
+
+    rng = np.random.default_rng(0)
+    d = rng.normal(size=(200, 3))
+    ball = d / np.linalg.norm(d, axis=1, keepdims=True) * 1.2 + [3.0, 0.0, 0.0]
+    c, r = sockets.sphere(ball)
+    assert np.allclose(c, [3, 0, 0]) and r == pytest.approx(1.2)
+    disc = np.c_[rng.uniform(-1, 1, (200, 2)), np.zeros(200)]
+    assert sockets.sphere(disc) is None
+    assert sockets.sphere(ball[:5]) is None
+    assert sockets.eyeballs({"eyeball_l": (ball, [])}) == []  # one eye: no socket is opened
+    assert len(sockets.eyeballs({"eyeball_l": (ball, []), "eyeball_r": (ball - [6, 0, 0], [])})) == 2
+
+
 def test_ict_refit_keeps_fixed_points_and_moves_the_rest(ict):
     V, polys, truth, width = ict
     free = detect_feature_points(V, polys, method="fit")

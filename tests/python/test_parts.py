@@ -10,6 +10,7 @@ import pytest
 
 import real_heads
 from fapmuscle import parts
+from fapmuscle.detect import mesh
 from fapmuscle.io.obj import ObjFile
 from fapmuscle.parts.bind import SurfaceBinding
 from fapmuscle.parts.layout import Layout
@@ -97,6 +98,13 @@ def test_ict_tongue_is_cut_out_of_its_gums(ict):
     assert 0.3 * np.ptp(lower[:, 0]) < np.ptp(T[:, 0]) < np.ptp(lower[:, 0])
     for p in (tongue, gums):  # every polygon uses its own piece's vertices
         assert all(0 <= v < len(p) for q in p.polygons for v in q)
+    # the gums stay one piece (the tongue's tip, resting on the lower teeth, is the tongue's) and
+    # the tongue meets them along one ring
+    assert mesh.components(len(gums), gums.polygons)[1] == 1
+    assert len(mesh.boundary_loops(tongue.polygons)) == 1
+    # each is named by a vertex of its own (the Parts list keys them by it)
+    assert tongue.first in tongue.index and tongue.first not in gums.index
+    assert gums.first == int(np.min(np.union1d(tongue.index, gums.index)))
 
 
 @pytest.mark.parametrize("rename", [False, True])

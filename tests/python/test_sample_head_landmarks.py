@@ -20,7 +20,7 @@ def heads():
     return generate(vertices=1000), generate(vertices=200000)
 
 
-def _eye_frame(exact, points):
+def _eye_frame(points):
     """(origin, lateral unit, up unit, eye separation) from the lids' middles."""
     left = (points["3.1"] + points["3.3"]) / 2
     right = (points["3.2"] + points["3.4"]) / 2
@@ -46,12 +46,12 @@ def test_exact_spots_do_not_depend_on_the_density(heads):
         assert np.allclose(lo.exact_points[k], hi.exact_points[k], atol=1e-9), k
         # the dense grid's vertex lies on the spot, to its spacing
         v = np.asarray(hi.skin_vertices)[hi.feature_points[k]["vertex"]]
-        assert np.linalg.norm(v - hi.exact_points[k]) < 0.003, k
+        assert np.linalg.norm(v - hi.exact_points[k]) < 0.001, k  # measured at most 0.6 mm
 
 
 def test_brows_sit_at_real_faces_heights(heads):
     p = _points(heads[1])
-    o, x, up, es = _eye_frame(heads[1].exact_points, p)
+    o, x, up, es = _eye_frame(p)
     for k, want in BROW_HEIGHTS.items():
         assert abs((p[k] - o) @ up / es - want) < BROW_SLACK, k
     assert ((p["4.3"] - o) @ up > (p["4.1"] - o) @ up > (p["4.5"] - o) @ up), "an arch"

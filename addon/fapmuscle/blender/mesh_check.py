@@ -95,11 +95,11 @@ def _lips_apart(obj, verts, polys):
 def _loose_parts(pieces):
     """One finding naming what the loose parts are (and the pieces cut out of them, such as a
     tongue modelled with the gums); a warning when some are not recognised."""
-    counts = Counter(k for _, k in pieces)
+    counts = Counter(k for p, k in pieces if not p.cut)
     listed = ", ".join(f"{n} {KINDS[k][0].lower()}" for k, n in counts.most_common())
     cut = sorted({KINDS[k][0].lower() for p, k in pieces if p.cut})
     if cut:
-        listed += f" ({', '.join(cut)} cut out of the part it was modelled with)"
+        listed += f"; cut out of them: {', '.join(cut)}"
     loose = sum(not p.cut for p, _ in pieces)
     unknown = counts.get("other", 0)
     if not unknown:

@@ -111,7 +111,11 @@ class Head:
         for p in polygons:
             used[p] = True
         keep = head_region(V, polygons) & used & _largest_part(len(V), polygons)
-        keep &= ~sockets.lining(V, eyeballs)
+        inside = [p for p in polygons if keep[p].all()]
+        lining = sockets.lining(V, inside, eyeballs)
+        if lining.any():  # the sockets' backs come off with the lining: keep the face's part
+            inside = [p for p in inside if not lining[p].any()]
+            keep &= ~lining & _largest_part(len(V), inside)
         Vh, Ph, self.idx = _sub_mesh(V, polygons, keep)
         if len(Ph) == 0:
             raise FapmuscleError("the mesh has no polygons in its head region")

@@ -86,8 +86,7 @@ def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
     forward_dir = -R[1]
     for fdp, name in _EYEBALLS.items():
         if parts and name in parts:
-            pv = np.asarray(parts[name][0] if isinstance(parts[name], (tuple, list)) else parts[name],
-                            dtype=np.float64)
+            pv = np.asarray(mesh.part_vertices(parts[name]), dtype=np.float64)
             k = int(np.argmax(pv @ forward_dir))  # the cornea's apex looks forward
             out[fdp] = {"vertex": -1, "co": pv[k].tolist(), "confidence": ON_PART,
                         "object": name, "part_vertex": k}
@@ -98,7 +97,7 @@ def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
         warnings.append("no eyeball parts given: pupils (3.5, 3.6) are estimated behind the eye "
                         "openings")
     if parts and "tongue" in parts:
-        tv = parts["tongue"][0] if isinstance(parts["tongue"], (tuple, list)) else parts["tongue"]
+        tv = mesh.part_vertices(parts["tongue"])
         view = _PartView(R, out["9.3"]["co"], width)
         for fdp, (qf, k) in tongue.tongue_points(view, tv).items():
             out[fdp] = {"vertex": -1, "co": view.to_input(qf).tolist(), "confidence": TONGUE_ON_PART,

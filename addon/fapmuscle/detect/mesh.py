@@ -41,6 +41,11 @@ def _edge_keys(e):
     return e[:, 0] * n + e[:, 1], n
 
 
+def part_vertices(part):
+    """A part's vertices, given as (vertices, polygons) or as vertices alone."""
+    return part[0] if isinstance(part, (tuple, list)) else part
+
+
 def undirected_edges(polys):
     """Unique undirected edges (E, 2) sorted per row, and the number of polygons using each."""
     he, _ = half_edges(polys)

@@ -151,9 +151,9 @@ def chin_bottom(view, zs, ys, end, chin=None):
     z, y = z0, y0
     if chin is not None:
         k = np.flatnonzero((zs <= chin[0]) & (zs >= z0))[::-1]  # going down
-        for a, b in zip(k[:-1], k[1:]):
+        for a, m, b in zip(k[:-2], k[1:-1], k[2:]):  # over two steps: one step can be noise
             if np.arctan2(ys[b] - ys[a], zs[a] - zs[b]) >= MENTON_FACING:
-                z, y = zs[b], ys[b]
+                z, y = zs[m], ys[m]
                 break
     Q = view.Q
     m = view.surf.used & (np.abs(Q[:, 0]) < MIDLINE_BAND)

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import FapmuscleError
 
-from . import brows, eyes, midline, mouth, nose, openings, sides, sockets, tongue
+from . import brows, eyes, mesh, midline, mouth, nose, openings, sides, sockets, tongue
 from .frame import Surface, frame_of
 from .symmetric import symmetrize
 from .view import FaceView
@@ -80,12 +80,12 @@ def detect_in_view(view, parts=None):
         pts.update(eyes.closed(view, -1, half_mouth, zc))
     for side, fdp, name in ((1, "3.5", "eyeball_l"), (-1, "3.6", "eyeball_r")):
         if parts and name in parts:
-            verts = parts[name][0] if isinstance(parts[name], (tuple, list)) else parts[name]
+            verts = mesh.part_vertices(parts[name])
             q, k = eyes.pupil_from_part(view, verts, side)
             pts[fdp] = (q, -1, 0.9)
             on_part[fdp] = (name, k)
     if parts and "tongue" in parts:
-        tv = parts["tongue"][0] if isinstance(parts["tongue"], (tuple, list)) else parts["tongue"]
+        tv = mesh.part_vertices(parts["tongue"])
         for fdp, (q, k) in tongue.tongue_points(view, tv).items():
             pts[fdp] = (q, -1, 0.8)
             on_part[fdp] = ("tongue", k)

@@ -34,7 +34,11 @@ class Template:
             self.vertices[:, 2] > chin - _NECK_KEPT * self.height)
         self.exact_points = {k: np.asarray(co, dtype=np.float64) for k, co in head.exact_points.items()
                              if self.vertex(k) >= 0}
-        self.spots = {k: _on_surface(self.vertices, self.polygons, co)
+        touching = [[] for _ in range(len(self.vertices))]
+        for p in self.polygons:
+            for v in p:
+                touching[v].append(p)
+        self.spots = {k: _on_surface(self.vertices, touching, co)
                       for k, co in self.exact_points.items()}
         rim = np.unique(np.concatenate(mesh.boundary_loops(self.polygons)))
         # the openings' rims: they match the target's rims where it has the same opening
@@ -50,14 +54,13 @@ class Template:
         return self.spots.get(fdp, ((self.vertex(fdp),), (1.0,)))
 
 
-def _on_surface(V, polygons, co):
-    """The template triangle nearest to `co` and co's barycentric weights in it."""
+def _on_surface(V, touching, co):
+    """The template triangle nearest to `co` and co's barycentric weights in it; touching: the
+    polygons at each vertex."""
     co = np.asarray(co, dtype=np.float64)
-    near = set(np.argsort(np.linalg.norm(V - co, axis=1))[:_SPOT_VERTICES].tolist())
+    near = np.argsort(np.linalg.norm(V - co, axis=1))[:_SPOT_VERTICES]
     best = (np.inf, None, None)
-    for p in polygons:
-        if near.isdisjoint(p):
-            continue
+    for p in {tuple(p) for v in near for p in touching[v]}:
         for k in range(1, len(p) - 1):  # a fan of triangles
             tri = (p[0], p[k], p[k + 1])
             w = _closest_weights(V[list(tri)], co)

@@ -10,12 +10,13 @@ class Piece:
     """One connected piece. `source` names the object it belongs to, `index` (m,) numbers its
     vertices in that object; `vertices` (m,3) face axes, `polygons` numbered within the piece."""
 
-    def __init__(self, source, index, vertices, polygons, cut=False):
+    def __init__(self, source, index, vertices, polygons, cut=False, first=None):
         self.source = source
         self.cut = cut  # cut out of a loose part (split_off), not a loose part of its own
         self.index = np.asarray(index, dtype=np.int64)
         self.vertices = np.asarray(vertices, dtype=np.float64)
         self.polygons = polygons
+        self._first = first
         self._shape = None
 
     def __len__(self):
@@ -23,27 +24,33 @@ class Piece:
 
     @property
     def first(self):
-        """The lowest vertex index in its object: names a loose part across rebuilds."""
-        return int(self.index[0])
+        """The lowest vertex index in its object that names it across rebuilds: a loose part's
+        lowest; a cut piece's lowest of those only it holds."""
+        return int(self.index[0]) if self._first is None else self._first
 
     def split_off(self, mask):
         """(rest, cut) Pieces of one source: `cut` the polygons whose vertices all have `mask`
         set, `rest` the others, each with the vertices its polygons use. The ring of vertices
         where they meet is in both (whichever is written last decides it, so the surface stays
-        closed)."""
+        closed); the rest keeps this piece's name (`first`). None when a side would be empty or
+        the cut would hold no vertex of its own."""
         mask = np.asarray(mask, dtype=bool)
         cut_poly = np.array([bool(mask[np.asarray(q)].all()) for q in self.polygons])
         used = [np.zeros(len(self.index), dtype=bool) for _ in range(2)]
         for q, c in zip(self.polygons, cut_poly):
             used[int(c)][q] = True
+        own = used[1] & ~used[0]
+        if not own.any() or not used[0].any():
+            return None
+        names = (self.first, int(self.index[own][0]))
         return tuple(self._subset(used[c], [q for q, k in zip(self.polygons, cut_poly) if k == c],
-                                  cut=bool(c)) for c in (0, 1))
+                                  cut=bool(c), first=names[c]) for c in (0, 1))
 
-    def _subset(self, keep, polygons, cut):
+    def _subset(self, keep, polygons, cut, first):
         remap = np.full(len(self.index), -1, dtype=np.int64)
         remap[keep] = np.arange(int(keep.sum()))
         return Piece(self.source, self.index[keep], self.vertices[keep],
-                     [remap[np.asarray(q)].tolist() for q in polygons], cut=cut)
+                     [remap[np.asarray(q)].tolist() for q in polygons], cut=cut, first=first)
 
     @property
     def shape(self):

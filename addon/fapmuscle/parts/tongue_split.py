@@ -27,7 +27,7 @@ ROOT = 0.3
 def tongue_mask(vertices, polygons, teeth_upper, teeth_lower, es):
     """(n,) bool: the piece's tongue vertices, or None when it holds no tongue."""
     from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components, dijkstra
+    from scipy.sparse.csgraph import dijkstra
 
     from ..core import _core
 
@@ -49,13 +49,20 @@ def tongue_mask(vertices, polygons, teeth_upper, teeth_lower, es):
     tongue &= _inside_arch(V, np.asarray(teeth_lower, dtype=np.float64), es)
     if tongue.sum() < MIN_SHARE * n:
         return None
-    # the largest connected stretch: stray clear vertices of the floor's folds stay gums
-    keep = edges[tongue[edges[:, 0]] & tongue[edges[:, 1]]]
-    sub = coo_matrix((np.ones(len(keep)), (keep[:, 0], keep[:, 1])), shape=(n, n))
-    _, labels = connected_components(sub, directed=False)
-    sizes = np.bincount(labels[tongue], minlength=labels.max() + 1)
-    tongue &= labels == int(np.argmax(sizes))
+    # the largest connected stretch: stray clear vertices of the floor's folds stay gums; and
+    # what the tongue surrounds (its tip resting on the lower teeth) joins it, so the gums are
+    # one piece
+    tongue = _largest(n, polygons, tongue)
+    tongue |= ~_largest(n, polygons, ~tongue)
     return tongue if tongue.sum() >= MIN_SHARE * n else None
+
+
+def _largest(n, polygons, mask):
+    """`mask` cut down to its largest stretch connected through polygons all inside it."""
+    labels, count = mesh.components(n, [p for p in polygons if mask[p].all()])
+    if count == 0:
+        return np.zeros(n, dtype=bool)
+    return labels == int(np.argmax(np.bincount(labels[labels >= 0])))
 
 
 def _inside_arch(V, teeth, es):
@@ -89,11 +96,11 @@ def separate(pieces, kinds):
     out_p, out_k = [], []
     for p, (k, conf) in zip(pieces, kinds):
         mask = tongue_mask(p.vertices, p.polygons, upper, lower, es) if k == "gums" else None
-        if mask is None:
+        halves = p.split_off(mask) if mask is not None else None
+        if halves is None:
             out_p.append(p)
             out_k.append((k, conf))
             continue
-        gums, tongue = p.split_off(mask)
-        out_p += [gums, tongue]
+        out_p += list(halves)
         out_k += [(k, conf), ("tongue", round(conf * CUT_CONFIDENCE, 3))]
     return out_p, out_k

@@ -18,9 +18,10 @@ BROW_HALF_LENGTH = 16.5 * D
 BROW_POINTS = ((-14.5, 13.0), (1.0, 14.7), (17.0, 10.3))
 # The brow's ends, in BROW_HALF_LENGTH from the eye's alpha, and its half-thickness (degrees) at
 # the middle and how much it thins toward the ends.
-_END = 1.05
+_END = 1.1
 _HALF_MIDDLE, _HALF_THINNING = 2.5, 1.3
-# The points lie this far (degrees) inside the upper edge, so the brows region holds them.
+# The points lie this far (degrees) inside the upper edge, so the brows region holds them where
+# the grid resolves the brow (a coarse grid's nearest vertex may fall on the forehead).
 _POINT_INSET = 0.4
 # The upper edge as beta(u), u = -1 at the inner end .. +1 at the outer: the parabola through the
 # three points.

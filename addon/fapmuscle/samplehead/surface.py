@@ -104,8 +104,8 @@ def menton_beta(P):
     t = np.gradient(p, axis=0)  # downward along the profile
     facing = np.arctan2(t[:, 1], -t[:, 2])  # the outward normal (0, t_z, -t_y), below horizontal
     k = int(np.argmax(facing >= MENTON_FACING))
-    if facing[k] < MENTON_FACING:
-        raise ValueError("the sample head's profile never turns under the chin")
+    if k == 0 or facing[k] < MENTON_FACING:
+        raise ValueError("the sample head's profile does not turn under the chin in the search")
     f0, f1 = facing[k - 1], facing[k]
     return float(b[k - 1] + (b[k] - b[k - 1]) * (MENTON_FACING - f0) / (f1 - f0))
 
