@@ -74,3 +74,15 @@ def test_nothing_picked_is_refused_and_changes_nothing():
     else:
         raise AssertionError("a fit with no target ran")
     assert obj.fapmuscle.regions["lips"].muscle_gain == 1.0
+
+
+def test_the_captured_preset_applies_the_fitted_numbers():
+    from fapmuscle.calibration import fitted_presets
+
+    obj = rigged_head(1200)
+    bpy.context.view_layer.objects.active = obj
+    ok(bpy.ops.fapmuscle.apply_preset(preset="captured"), "apply_preset")
+    want = fitted_presets.values("captured")
+    for r in obj.fapmuscle.regions:
+        for k, v in want[r.name].items():
+            assert np.isclose(getattr(r, k), v, rtol=1e-6), (r.name, k)
