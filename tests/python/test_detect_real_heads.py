@@ -16,8 +16,10 @@ ICT_SKIN = 14062  # the skin part's vertices come first in the kit's OBJ
 ICT_MEDIAN = 2.0  # % of the head's width
 ICT_WITHIN_3 = 22
 ICT_WITHIN_5 = 24
-# With its eyeballs given: median 1.4%, the lids and eye corners 0.9-1.6%.
-ICT_MEDIAN_WITH_EYES = 1.6
+# With its eyeballs given: median 1.55%, all 24 within 3% (the brow ridge, found above the eye
+# openings, guides the fit), the lids and eye corners 0.9-1.6%.
+ICT_MEDIAN_WITH_EYES = 1.7
+ICT_WITHIN_3_WITH_EYES = 24
 ICT_LIDS = 2.0
 
 
@@ -72,7 +74,7 @@ def test_ict_with_its_eyeballs_the_sockets_open_at_the_lids(ict):
     r = detect_feature_points(V[:ICT_SKIN], skin_polys, parts=parts)
     err = _errors(r["points"], truth, width)
     assert np.median(list(err.values())) <= ICT_MEDIAN_WITH_EYES, err
-    assert sum(e <= 3 for e in err.values()) >= ICT_WITHIN_3, err
+    assert sum(e <= 3 for e in err.values()) >= ICT_WITHIN_3_WITH_EYES, err
     for k in ("3.1", "3.2", "3.3", "3.4", "3.7", "3.8", "3.11", "3.12"):
         assert err[k] <= ICT_LIDS, (k, err[k])
     assert not any("eye openings" in w for w in r["warnings"]), r["warnings"]

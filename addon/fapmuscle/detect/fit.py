@@ -129,10 +129,11 @@ class Head:
         self.R = np.asarray(self.frame["R"], dtype=np.float64)
 
 
-def fit_template(head, fixed=None, cues=None):
+def fit_template(head, fixed=None, cues=None, ridges=()):
     """Register the template on the head (a Head). fixed: {fdp: (x, y, z)} the user placed
     (input coordinates), held; cues: {fdp: (x, y, z)} points found otherwise, easing off like
-    the nose. Returns a FitResult."""
+    the nose; ridges: [(template vertex, (x, y, z))] features the rules found on both (the brow
+    ridge), easing off the same way. Returns a FitResult."""
     from ..core import _core
 
     tpl = template()
@@ -143,6 +144,8 @@ def fit_template(head, fixed=None, cues=None):
     for fdp, co in (cues or {}).items():
         if tpl.vertex(fdp) >= 0 and fdp not in (fixed or {}):
             landmarks.append((tpl.vertex(fdp), tuple(map(float, co)), CUE_WEIGHT, False))
+    for v, co in ridges:
+        landmarks.append((int(v), tuple(map(float, co)), CUE_WEIGHT, False))
     for fdp, co in (fixed or {}).items():
         if tpl.vertex(fdp) >= 0:
             landmarks.append((tpl.vertex(fdp), tuple(map(float, co)), FIXED_WEIGHT, True))

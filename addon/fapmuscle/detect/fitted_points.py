@@ -54,13 +54,13 @@ def _quality(X, Vt, width):
     return np.clip(1.0 - dist / reach, 0.0, 1.0)
 
 
-def fitted_points(vertices, head, parts=None, fixed=None, cues=None):
+def fitted_points(vertices, head, parts=None, fixed=None, cues=None, ridges=()):
     """{fdp: {"vertex", "co", "confidence", "object", "part_vertex"?}}, warnings and the fit's
     report, on the input `vertices` prepared as `head` (fit.Head). fixed: {fdp: (x, y, z)}
     points the user placed: kept, the rest follow; cues: points found otherwise that guide the
     fit."""
     V = np.asarray(vertices, dtype=np.float64)
-    res = fit_template(head, fixed, cues)
+    res = fit_template(head, fixed, cues, ridges)
     Vt, Pt, idx, frame = head.surf.V, head.surf.polys, head.idx, head.frame
     tpl = template()
     width = float(res.scale * np.ptp(tpl.vertices[:, 0]))  # the face's width, target units

@@ -5,6 +5,8 @@ nose -> eyes -> brows, cheeks, hairline, ears, head centre; each point keeps a c
 that says how it was found (an opening's vertex ~0.9, a profile extremum ~0.6, a proportion
 ~0.2-0.4). Points go back to the input's coordinates at the end."""
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..errors import FapmuscleError
@@ -129,6 +131,10 @@ CUE_AGREEMENT = 0.03
 # ridge, below the brow's upper edge where MPEG-4 (and faces' landmarks) put them. Where a fit
 # runs, it alone places them.
 FIT_ONLY = frozenset({"4.1", "4.2", "4.3", "4.4", "4.5", "4.6"})
+# The rules found the ridge (rather than falling back on proportions) at this confidence: the
+# ridge then guides the fit, matched to the template's own ridge.
+RIDGE_FOUND = 0.5
+EYE_OPENINGS = ("3.1", "3.2", "3.7", "3.8", "3.11", "3.12")
 
 
 METHODS = ("auto", "rules", "fit")
@@ -173,8 +179,9 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
     if rules is not None:
         agreed = {fdp: rules["points"][fdp]["co"]
                   for fdp in _agreeing(points, rules, fit, fixed, CUE_AGREEMENT)}
-        if len(agreed) >= MIN_CUES:  # fit again, guided by the points both found
-            points, warnings, fit = fitted_points(vertices, head, parts, fixed, agreed)
+        ridges = _ridges(rules, fixed)
+        if len(agreed) >= MIN_CUES or ridges:  # fit again, guided by the points both found
+            points, warnings, fit = fitted_points(vertices, head, parts, fixed, agreed, ridges)
     conf = frame_conf(frame)
     for p in points.values():
         if p["confidence"] < 1.0:
@@ -193,6 +200,33 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
             else:
                 p["confidence"] = round(p["confidence"] * DISAGREE_FACTOR, 3)
     return {"frame": _plain(frame), "points": points, "warnings": warnings, "fit": fit}
+
+
+def _ridges(rules, fixed):
+    """[(template vertex, target point)]: the brow ridge where the rules found it on the face
+    (not a fallback), matched to where the same rules find it on the template. Only on a face
+    whose eyes the rules read off its openings: the ridge is looked for above them."""
+    if any(rules["points"].get(k, {}).get("confidence", 0.0) < RULE_TRUST for k in EYE_OPENINGS):
+        return []
+    on_template = _template_rules()
+    out = []
+    for fdp in FIT_ONLY:
+        r, t = rules["points"].get(fdp), on_template.get(fdp)
+        if r and t and fdp not in (fixed or {}) and r["confidence"] >= RIDGE_FOUND and \
+                t["confidence"] >= RIDGE_FOUND and t["vertex"] >= 0:
+            out.append((t["vertex"], r["co"]))
+    return out
+
+
+@lru_cache(maxsize=1)
+def _template_rules():
+    """The rules' points on the template itself."""
+    from .fit import Head
+    from .template import template
+
+    tpl = template()
+    head = Head(tpl.vertices, tpl.polygons)
+    return rule_points(head.surf, head.frame, head.tip, head.idx)["points"]
 
 
 def _agreeing(points, rules, fit, fixed, within):
