@@ -19,14 +19,9 @@ POSES = {"as-is": np.eye(3), "obj-y-up-x100": rotation("x", -90) * 100.0}
 # - 9.1/9.2 and 2.10 on the coarse full-lipped head: the sample head places the nostril point
 #   at a fixed angle (on the ala's bulge or its side wall depending on the shape) and the chin
 #   point on a flat chin front; measured up to 5.3%, so 6% here.
-# - 4.1-4.6: the sample head's brows are painted, not shaped: where they sit follows the
-#   generator's proportions for each shape, which the fitted template carries from its own
-#   shape; measured up to 8.8% on the alternative shapes (the outer ends, over the temples'
-#   turn, up to 7.9%).
 # - 8.2 on the coarse thick-lipped head (lip thickness 1.4): the template's thinner lower lip
 #   puts its border 5.1% off, just past where the rules' exact profile point would be taken.
-SAMPLE_LOOSE = {"6.2": 8.0, "9.1": 6.0, "9.2": 6.0, "2.10": 6.0, "8.2": 6.0,
-                "4.1": 9.0, "4.2": 9.0, "4.3": 9.0, "4.4": 9.0, "4.5": 9.0, "4.6": 9.0}
+SAMPLE_LOOSE = {"6.2": 8.0, "9.1": 6.0, "9.2": 6.0, "2.10": 6.0, "8.2": 6.0}
 
 
 def fap_fdps(shared_data):
