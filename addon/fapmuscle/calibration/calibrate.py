@@ -52,8 +52,8 @@ class Calibration:
     # ------------------------------------------------------------ progress
     def _plan(self, faps):
         n, p = len(self.targets), len(self.region_names) * len(KEYS)
-        fap_stage = n * (faps + 1) * 2  # about two Jacobians and a sweep per target
-        const_stage = 2 * (p + 4)  # screening Jacobian and one more, and the steps' trials
+        fap_stage = 5 * n * faps  # per target up to five Jacobians and a sweep, most FAPs sent
+        const_stage = 1 + len(KEYS) + p + 8  # the screenings, and the steps' trials
         self._total = 2 * n + fap_stage * (self.rounds + 1) + const_stage * self.rounds
 
     def _run(self, stage, gen):
