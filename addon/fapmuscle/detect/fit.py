@@ -127,6 +127,7 @@ class Head:
             tip = _nose_tip_in(self.surf, self.frame["R"])
         self.tip = np.asarray(tip, dtype=np.float64)
         self.R = np.asarray(self.frame["R"], dtype=np.float64)
+        self.fit, self.start_scale = None, None  # set by the first fit_template
 
 
 def fit_template(head, fixed=None, cues=None, ridges=()):
@@ -149,19 +150,22 @@ def fit_template(head, fixed=None, cues=None, ridges=()):
     for fdp, co in (fixed or {}).items():
         if tpl.vertex(fdp) >= 0:
             landmarks.append((tpl.vertex(fdp), tuple(map(float, co)), FIXED_WEIGHT, True))
-    spacing = _template_spacing(tpl) * estimate
-    Vd, Td = dense_target(surf.V, surf.polys, surf.normals, spacing)
-    fit = _core.NonrigidFit(_to_target(tpl.vertices, R, estimate, tip_t, tip), tpl.polygons, Vd,
-                            Td.tolist(), _data_mask(tpl, head).tolist())
+    if head.fit is None:  # the target's search structures, once for every fit of this head
+        spacing = _template_spacing(tpl) * estimate
+        Vd, Td = dense_target(surf.V, surf.polys, surf.normals, spacing)
+        head.fit = _core.NonrigidFit(_to_target(tpl.vertices, R, estimate, tip_t, tip),
+                                     tpl.polygons, Vd, Td.tolist(), _data_mask(tpl, head).tolist())
     best = None
-    for k in _SCALE_TRIES:
+    # a later fit (guided by cues) starts from the scale the first one chose
+    for k in _SCALE_TRIES if head.start_scale is None else (head.start_scale,):
         start = _to_target(tpl.vertices, R, k * estimate, tip_t, tip)
-        rep = fit.align(landmarks, start)
+        rep = head.fit.align(landmarks, start)
         score = rep["accepted"] * rep["coverage"]  # matched both ways: not too small, nor too big
         if best is None or score > best[0]:
             best = (score, k, start)
     _, k, start = best
-    rep = fit.solve(landmarks, start)
+    head.start_scale = k
+    rep = head.fit.solve(landmarks, start)
     X = np.asarray(rep.pop("vertices"))
     return FitResult(X, rep, head.idx, k * estimate * rep["similarity_scale"])
 
