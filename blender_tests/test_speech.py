@@ -122,14 +122,15 @@ class _Event:
 
 def _dialog_run(obj, work):
     """The state the dialog's execute leaves for modal(): its thread, and a report log."""
-    from fapmuscle.blender import ops_speech
+    from fapmuscle.blender import modal_work, ops_speech
     from fapmuscle.speech import job
 
     log = []
     run = types.SimpleNamespace(
         _job=job.Job(*work), _obj_name=obj.name, bl_label="Speak Text", start_frame=3,
-        bake="NONE", _end=lambda context: log.append("end"),
+        bake="NONE", end_modal=lambda context: log.append("end"),
         report=lambda kind, text: log.append((set(kind).pop(), text)))
+    run.show_progress = lambda *a: modal_work.ModalWork.show_progress(run, *a)
     run._key = lambda context, o, speech: ops_speech._Speaking._key(run, context, o, speech)
     return run, log, lambda kind: ops_speech._Speaking.modal(run, bpy.context, _Event(kind))
 

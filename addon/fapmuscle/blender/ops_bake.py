@@ -7,8 +7,7 @@ import time
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty
 
-from ..errors import FapmuscleError
-from . import bake_run, bake_write, ops_common, rig_store
+from . import bake_run, bake_write, modal_work, ops_common, rig_store
 
 REGISTER_ORDER = 60
 MODE_ITEMS = [
@@ -20,7 +19,6 @@ MODE_ITEMS = [
     ("EXACT", "Exact", "The per-frame solved shapes as a small SVD shape-key basis with keyed "
                        "coefficients, every vertex within the tolerance of the solve"),
 ]
-SLICE_SECONDS = 0.05  # work per timer tick, so the UI stays responsive and Esc is seen
 
 
 class FAPMUSCLE_PG_bake_settings(bpy.types.PropertyGroup):
@@ -73,11 +71,12 @@ def status_text(done, total, seconds_left):
     return bake_run.progress_text(done, total, seconds_left) + " (Esc cancels)"
 
 
-class FAPMUSCLE_OT_bake(bpy.types.Operator):
+class FAPMUSCLE_OT_bake(modal_work.ModalWork, bpy.types.Operator):
     """Bake the keyed FAP values of the rig to shape keys and F-curves (Esc cancels)"""
     bl_idname = "fapmuscle.bake"
     bl_label = "Bake FAP Animation"
     bl_options = ops_common.OPTIONS
+    UNCHANGED = "the scene is as it was"  # what Esc or a failure leaves
 
     mode: EnumProperty(name="Mode", items=MODE_ITEMS + [("SCENE", "Scene setting", "")],
                        default="SCENE")
@@ -118,48 +117,15 @@ class FAPMUSCLE_OT_bake(bpy.types.Operator):
         if "FINISHED" not in status:
             return status
         self._steps = self._bake.run()
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
-        self._timer = wm.event_timer_add(0.01, window=context.window)
-        wm.modal_handler_add(self)
-        return {"RUNNING_MODAL"}
+        return self.begin_modal(context)
 
-    def _end(self, context):
-        wm = context.window_manager
-        wm.event_timer_remove(self._timer)
-        wm.progress_end()
-        context.workspace.status_text_set(None)
 
     def _show_progress(self, context, frac):
-        context.window_manager.progress_update(int(100 * frac))
-        context.workspace.status_text_set(status_text(*self._bake.progress()))
+        self.show_progress(context, frac, status_text(*self._bake.progress()))
 
     def modal(self, context, event):
-        if event.type == "ESC":
-            self._steps.close()
-            self._end(context)
-            self.report({"WARNING"}, "bake cancelled: the scene is as it was")
-            return {"CANCELLED"}
-        if event.type != "TIMER":
-            return {"PASS_THROUGH"}
-        t_end = time.perf_counter() + SLICE_SECONDS
-        try:
-            while True:
-                frac = next(self._steps)
-                if time.perf_counter() >= t_end:
-                    break
-            self._show_progress(context, frac)
-        except StopIteration:
-            self._end(context)
-            status, out = ops_common.run(self, self._finish, context)
-            return out if out is not None else status
-        except Exception as exc:  # noqa: BLE001  the timer and progress bar must not leak
-            self._end(context)
-            self.report({"ERROR"}, f"bake failed, the scene is as it was: {exc}")
-            if not isinstance(exc, (FapmuscleError, ValueError, RuntimeError)):
-                raise
-            return {"CANCELLED"}
-        return {"RUNNING_MODAL"}
+        return self.step_modal(context, event, self._steps, self._show_progress, self._finish,
+                               "bake")
 
 
 class FAPMUSCLE_OT_remove_bake(bpy.types.Operator):

@@ -4,7 +4,6 @@ cancels (nothing changes); at the end the constants go into the region settings 
 and into a user preset, and the panel shows each target's error before and after."""
 
 import json
-import time
 from pathlib import Path
 
 import bpy
@@ -12,10 +11,9 @@ from bpy.props import BoolProperty, CollectionProperty, EnumProperty, StringProp
 
 from ..calibration import Calibration
 from ..errors import FapmuscleError
-from . import calibrate_run, ops_common, presets, rig_store
+from . import calibrate_run, modal_work, ops_common, presets, rig_store
 
 REGISTER_ORDER = 60
-SLICE_SECONDS = 0.05  # work per timer tick, so the UI stays responsive and Esc is seen
 SOURCES = [("SHAPE_KEYS", "Shape keys", "Shape keys of the rigged mesh"),
            ("FILES", "OBJ files", "OBJ files with the rigged mesh's vertices in the same order")]
 
@@ -44,12 +42,13 @@ def last_fit(context, obj):
     return rep if rep and rep.get("object") == obj.name else None
 
 
-class FAPMUSCLE_OT_fit_shapes(bpy.types.Operator):
+class FAPMUSCLE_OT_fit_shapes(modal_work.ModalWork, bpy.types.Operator):
     """Fit the region constants (and each target's FAP values) to target shapes: shape keys of
     this mesh, or OBJ files with its vertex order. Esc cancels"""
     bl_idname = "fapmuscle.fit_shapes"
     bl_label = "Fit to Shapes"
     bl_options = ops_common.OPTIONS
+    UNCHANGED = "the region settings are as they were"  # what Esc or a failure leaves
 
     source: EnumProperty(name="Targets", items=SOURCES, default="SHAPE_KEYS")
     shape_keys: CollectionProperty(type=FAPMUSCLE_PG_fit_target)
@@ -136,46 +135,16 @@ class FAPMUSCLE_OT_fit_shapes(bpy.types.Operator):
                 return self._finish(context)
             status, out = ops_common.run(self, go)
             return out if out is not None else status
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
-        self._timer = wm.event_timer_add(0.01, window=context.window)
-        wm.modal_handler_add(self)
-        return {"RUNNING_MODAL"}
+        return self.begin_modal(context)
 
-    def _end(self, context):
-        wm = context.window_manager
-        wm.event_timer_remove(self._timer)
-        wm.progress_end()
-        context.workspace.status_text_set(None)
+
+    def _show_progress(self, context, item):
+        frac, what = item
+        self.show_progress(context, frac, f"Fit to Shapes: {100 * frac:.0f}%, {what} (Esc cancels)")
 
     def modal(self, context, event):
-        if event.type == "ESC":
-            self._steps.close()
-            self._end(context)
-            self.report({"WARNING"}, "fit cancelled: the region settings are as they were")
-            return {"CANCELLED"}
-        if event.type != "TIMER":
-            return {"PASS_THROUGH"}
-        t_end = time.perf_counter() + SLICE_SECONDS
-        try:
-            while True:
-                frac, what = next(self._steps)
-                if time.perf_counter() >= t_end:
-                    break
-            context.window_manager.progress_update(int(100 * frac))
-            context.workspace.status_text_set(f"Fit to Shapes: {100 * frac:.0f}%, {what} "
-                                              "(Esc cancels)")
-        except StopIteration:
-            self._end(context)
-            status, out = ops_common.run(self, self._finish, context)
-            return out if out is not None else status
-        except Exception as exc:  # noqa: BLE001  the timer and progress bar must not leak
-            self._end(context)
-            self.report({"ERROR"}, f"fit failed, the region settings are as they were: {exc}")
-            if not isinstance(exc, (FapmuscleError, ValueError, RuntimeError)):
-                raise
-            return {"CANCELLED"}
-        return {"RUNNING_MODAL"}
+        return self.step_modal(context, event, self._steps, self._show_progress, self._finish,
+                               "fit")
 
 
 CLASSES = (FAPMUSCLE_PG_fit_target, FAPMUSCLE_OT_fit_shapes)

@@ -9,7 +9,7 @@ from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ImportHelper
 
 from ..speech import job
-from . import bake_source, compat, ops_bake, ops_common, speech_keying
+from . import bake_source, compat, modal_work, ops_bake, ops_common, speech_keying
 from .panel_bake import FAPMUSCLE_PT_animation
 from .panels import FAPMUSCLE_MT_rig
 
@@ -49,7 +49,7 @@ def _poll(cls, context):
     return True
 
 
-class _Speaking:
+class _Speaking(modal_work.ModalWork):
     """Both operators: `_work(context)` names the preparing function and its arguments."""
 
     def execute(self, context):
@@ -61,32 +61,21 @@ class _Speaking:
             return self._key(context, obj, speech) if speech else status
         self._obj_name = obj.name
         self._job = job.Job(fn, *args)
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
-        self._timer = wm.event_timer_add(TICK_SECONDS, window=context.window)
-        wm.modal_handler_add(self)
-        return {"RUNNING_MODAL"}
-
-    def _end(self, context):
-        wm = context.window_manager
-        wm.event_timer_remove(self._timer)
-        wm.progress_end()
-        context.workspace.status_text_set(None)
+        return self.begin_modal(context, TICK_SECONDS)
 
     def modal(self, context, event):
         if event.type == "ESC":
             self._job.cancel()  # its thread stops at its next step; nothing is keyed
-            self._end(context)
+            self.end_modal(context)
             self.report({"WARNING"}, f"{self.bl_label} cancelled: nothing was keyed")
             return {"CANCELLED"}
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
         if not self._job.done:
-            context.window_manager.progress_update(int(100 * self._job.fraction))
-            context.workspace.status_text_set(
-                f"{self.bl_label}: {self._job.fraction:.0%} (Esc cancels)")
+            self.show_progress(context, self._job.fraction,
+                               f"{self.bl_label}: {self._job.fraction:.0%} (Esc cancels)")
             return {"RUNNING_MODAL"}
-        self._end(context)
+        self.end_modal(context)
         status, speech = ops_common.run(self, self._job.result)
         if speech is None:
             return status
