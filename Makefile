@@ -50,6 +50,7 @@ bench: build
 	$(BUILD)/skin_bench
 	$(BUILD)/bake_bench
 	$(PY) native/bench/frame_vs_numpy.py 10000
+	$(PYPATH) $(PY) native/bench/preview_drag.py 200000
 	bin/fapmuscle realism
 	env -u PYENV_VERSION -u PYTHONHOME PYTHONPATH=addon blender -b --factory-startup --python-exit-code 1 \
 	  --python native/bench/long_take_in_blender.py -- 100000 10 | grep BENCH
