@@ -73,14 +73,6 @@ def head_region(V, polygons):
     return np.ones(len(V), dtype=bool)
 
 
-def _largest_part(n, polygons):
-    """Mask of the largest connected part: the skin, not lashes, shells or eyeballs beside it."""
-    labels, count = mesh.components(n, polygons)
-    if count <= 1:
-        return labels >= 0
-    return labels == int(np.argmax(np.bincount(labels[labels >= 0])))
-
-
 def _sub_mesh(V, polys, keep):
     idx = np.flatnonzero(keep)
     remap = np.full(len(V), -1, dtype=np.int64)
@@ -110,12 +102,12 @@ class Head:
         used = np.zeros(len(V), dtype=bool)
         for p in polygons:
             used[p] = True
-        keep = head_region(V, polygons) & used & _largest_part(len(V), polygons)
+        keep = head_region(V, polygons) & used & mesh.largest_part(len(V), polygons)
         inside = [p for p in polygons if keep[p].all()]
         lining = sockets.lining(V, inside, eyeballs)
         if lining.any():  # the sockets' backs come off with the lining: keep the face's part
             inside = [p for p in inside if not lining[p].any()]
-            keep &= ~lining & _largest_part(len(V), inside)
+            keep &= ~lining & mesh.largest_part(len(V), inside)
         Vh, Ph, self.idx = _sub_mesh(V, polygons, keep)
         if len(Ph) == 0:
             raise FapmuscleError("the mesh has no polygons in its head region")

@@ -133,6 +133,15 @@ def components(n, polys):
     return labels, len(roots)
 
 
+def largest_part(n, polys):
+    """(n,) bool: the vertices of the largest connected part of `polys` (a face's skin, not the
+    lashes, shells or eyeballs beside it)."""
+    labels, count = components(n, polys)
+    if count <= 1:
+        return labels >= 0
+    return labels == int(np.argmax(np.bincount(labels[labels >= 0])))
+
+
 def boundary_loops(polys):
     """Closed loops of boundary edges (used by exactly one polygon), each a vertex list in order.
 

@@ -52,17 +52,14 @@ def tongue_mask(vertices, polygons, teeth_upper, teeth_lower, es):
     # the largest connected stretch: stray clear vertices of the floor's folds stay gums; and
     # what the tongue surrounds (its tip resting on the lower teeth) joins it, so the gums are
     # one piece
-    tongue = _largest(n, polygons, tongue)
-    tongue |= ~_largest(n, polygons, ~tongue)
+    tongue = _largest(polygons, tongue)
+    tongue |= ~_largest(polygons, ~tongue)
     return tongue if tongue.sum() >= MIN_SHARE * n else None
 
 
-def _largest(n, polygons, mask):
+def _largest(polygons, mask):
     """`mask` cut down to its largest stretch connected through polygons all inside it."""
-    labels, count = mesh.components(n, [p for p in polygons if mask[p].all()])
-    if count == 0:
-        return np.zeros(n, dtype=bool)
-    return labels == int(np.argmax(np.bincount(labels[labels >= 0])))
+    return mesh.largest_part(len(mask), [p for p in polygons if mask[p].all()])
 
 
 def _inside_arch(V, teeth, es):
