@@ -145,6 +145,7 @@ const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
                          {"tolerance", &RigSettings::tolerance},
                          {"free_radius", &RigSettings::free_radius},
                          {"skin_solve", nullptr, nullptr, &RigSettings::skin_solve},
+                         {"faps_from_neutral", nullptr, nullptr, &RigSettings::faps_from_neutral},
                          {"fold_rounds", nullptr, &RigSettings::fold_rounds},
                          {"fold_rings", nullptr, &RigSettings::fold_rings},
                          {"fold_locality", &RigSettings::fold_locality},
@@ -419,6 +420,10 @@ void bind_rig(py::module_& m) {
                      "solve skin within this surface distance (x bbox diagonal) of driven skin")
       .def_readwrite("skin_solve", &RigSettings::skin_solve,
                      "False: muscle and DPA targets without the skin energy")
+      .def_readwrite("faps_from_neutral", &RigSettings::faps_from_neutral,
+                     "True: a FAP sent gives its point's displacement from the neutral face (the\n"
+                     "standard's definition), the jaw's carry of the lower lip taken off; False:\n"
+                     "FAPs add to the jaw's motion, as Xface's player does")
       .def_readwrite("fold_rounds", &RigSettings::fold_rounds,
                      "fold relaxation rounds per frame (0: only count folded polygons)")
       .def_readwrite("fold_rings", &RigSettings::fold_rings,

@@ -1,5 +1,6 @@
 #include "rig/dpa_jaw.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "rig/smoothstep.h"
@@ -90,6 +91,12 @@ RigidMotion JawDpa::motion(double open, double thrust, double shift) const {
   m.t[th.axis] += th.sign * thrust * marks_->unit(Fapu::MNS);
   m.t[sh.axis] += sh.sign * shift * marks_->unit(Fapu::MW);
   return m;
+}
+
+double JawDpa::weight(int v) const {
+  const auto& vs = weights_.vertex;
+  const auto it = std::find(vs.begin(), vs.end(), v);
+  return it == vs.end() ? 0.0 : weights_.weight[static_cast<size_t>(it - vs.begin())];
 }
 
 void JawDpa::apply(const MatX3& rest, const RigidMotion& m, MatX3& out) const {

@@ -28,6 +28,8 @@ class JawDpa {
   /// Moves the pivot (and recomputes the weights, which fade behind it).
   void set_pivot(const MatX3& rest, const Vec3& pivot);
   const WeightedSet& weights() const { return weights_; }
+  /// The weight of skin vertex v (0 where the jaw does not reach).
+  double weight(int v) const;
 
   /// The mandible's motion for FAP values in FAPU (open >= 0 moves 2.1 down by open * MNS, the
   /// rotation plus a forward glide of the condyle keep 2.1 on the vertical; thrust and shift then

@@ -67,6 +67,7 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
   }
 
   face_dpa_precomputation(rest_, *topology_, marks_, &lips_, parts_, settings_.dpa, dpa_);
+  jaw_carry_precomputation(dpa_.jaw, fields_, rest_, jaw_carry_);
   FapSupport support = fap_support(std::move(muscle_failures), dpa_, marks_);
   unsupported_ = std::move(support.unsupported);
   active_ = support.active;
@@ -175,6 +176,7 @@ void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
   double f[kNumFaps];
   std::copy(faps_in, faps_in + kNumFaps, f);
   fap_value(f, kViseme) = fap_value(f, kExpression) = 0.0;
+  if (settings_.faps_from_neutral) take_off_jaw_carry(f);
   add_high_level(viseme, expression, f);
   bool any = false;
   for (int i = 0; i < kNumFaps; ++i) {
@@ -203,6 +205,17 @@ void FaceRig::evaluate_locked(const double* faps_in, const double* viseme,
       dpa_.head.rotation(fap_value(f, kHeadPitch), fap_value(f, kHeadYaw), fap_value(f, kHeadRoll));
   dpa_.head.apply_skin(head, frame_.skin);
   part_motion_solve(dpa_, parts_, f, head, marks_.unit(Fapu::IRISD), part_out_);
+}
+
+void FaceRig::take_off_jaw_carry(double* f) {
+  if (!dpa_.jaw.ok()) return;
+  // The carry of the jaw as it will move: saturated alone, as the frame's saturation will.
+  double jaw[kNumFaps] = {};
+  for (Fap fap : kJawFaps) fap_value(jaw, fap) = active_[fap - 1] ? fap_value(f, fap) : 0.0;
+  std::array<char, kNumFaps> saturated{};
+  fold_saturation_solve(
+      saturation_, [this](const double* g) { return folds_nothing(g); }, jaw, saturated);
+  jaw_carry_solve(jaw_carry_, jaw_motion(dpa_, jaw), f);
 }
 
 void FaceRig::pose_skin(const double* f, bool unlocked, bool cold, PoseState& st) {
@@ -308,6 +321,7 @@ void FaceRig::set_jaw_pivot(const Vec3& pivot) {
   if (!pivot.allFinite()) fail("jaw_pivot must be finite");
   if (!dpa_.jaw.ok()) fail("this rig has no jaw: " + dpa_.jaw.problem());
   dpa_.jaw.set_pivot(rest_, pivot);
+  jaw_carry_precomputation(dpa_.jaw, fields_, rest_, jaw_carry_);
   solver_dirty_ = true;
 }
 

@@ -31,6 +31,7 @@
 #include "rig/fold_relax.h"
 #include "rig/fold_saturation.h"
 #include "rig/frame_folds.h"
+#include "rig/jaw_carry.h"
 #include "rig/lip_split.h"
 #include "rig/mesh_topology.h"
 #include "rig/muscle_placement.h"
@@ -115,6 +116,8 @@ class FaceRig {
   /// The last frame into skin_out / parts_out (as evaluate_into); the lock is held.
   void copy_frame(double* skin_out, const std::vector<double*>& parts_out, size_t frame) const;
   void check_faps(const double* faps) const;
+  /// The sent values f made relative to the jaw (jaw_carry.h): settings_.faps_from_neutral.
+  void take_off_jaw_carry(double* f);
   /// The skin of low-level values f into `st`: DPA base, muscle targets, skin solve
   /// (warm-started from st, or from the targets when cold), fold relaxation (freeing still skin
   /// when `unlocked`).
@@ -136,6 +139,7 @@ class FaceRig {
   std::map<int, std::string> unsupported_;
   std::array<char, kNumFaps> active_{};  // FAP i+1 is supported
   FaceDpa dpa_;
+  JawCarry jaw_carry_;  ///< the fields' points the jaw carries (settings_.faps_from_neutral)
   std::vector<RigPart> parts_;
   std::unique_ptr<SkinSolver> solver_;
   std::vector<int> pinned_;

@@ -84,6 +84,10 @@ struct RigSettings {
   /// muscle or DPA drives; farther skin is held at its DPA position. 0: solve every vertex.
   double free_radius = SkinSettings{}.free_radius;
   bool skin_solve = true;  ///< false: muscle + DPA targets as they are, no energy minimisation
+  /// A FAP sent gives its feature point's displacement from the neutral face, as ISO/IEC 14496-2
+  /// defines FAP values: where the jaw also carries the point (the lower lip), the carry is taken
+  /// off (jaw_carry.h). false: FAPs add to the jaw's motion, as Xface's player does.
+  bool faps_from_neutral = true;
   /// Fold relaxation (fold_relax.h): rounds per frame (0: only count folded polygons, neither
   /// relax nor saturate) and the rings smoothed around folded polygons in the first round.
   int fold_rounds = 10;

@@ -59,7 +59,7 @@ def _faps(**named):
 POSES = {
     "smile": _faps(raise_l_cornerlip=150, raise_r_cornerlip=150, stretch_l_cornerlip=80,
                    stretch_r_cornerlip=80),
-    "open": _faps(open_jaw=250, raise_b_midlip=-60),
+    "open": _faps(lower_t_midlip=-150, raise_b_midlip=-200),  # the lips parted, no jaw
 }
 
 

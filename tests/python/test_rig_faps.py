@@ -3,6 +3,7 @@ lands, how the skin around it moves, locality, mirror symmetry, no inverted poly
 
 import numpy as np
 import pytest
+from fapmuscle.core import _core
 
 from rig_support import (HEADS, TABLE, commanded, head_for, inverted_polygons, mirror_map, one,
                          point_of, rest_of, rig_for, translation_faps)
@@ -364,3 +365,46 @@ def test_freed_skin_stays_near_the_folds_the_head_stays_put(face):
             far = np.linalg.norm(rest - rest[vi], axis=1) > 4 * before.max()
             if far.any():
                 assert after[far].max() <= before[far].max() + 1e-9 * before.max(), (fap, end)
+
+
+# The lower lip's and the corners' FAPs, whose points the jaw carries.
+JAW_CARRIED = (5, 10, 12, 16, 52, 57, 59)
+JAW_OPEN = 300  # open_jaw, MNS: a third of its range
+
+
+def test_lip_faps_are_measured_from_the_neutral_face(face):
+    """With the jaw open, a lower-lip FAP sent lands its point where the standard says, from the
+    neutral face (the jaw's carry taken off); not sent, the point rides on the jaw."""
+    h, rig = face
+    rest = h.skin_vertices
+    jaw_only = rig.evaluate(one(3, JAW_OPEN), copy=True)["skin"] - rest
+    for fap in JAW_CARRIED:
+        vi = point_of(h, TABLE[fap - 1]["fdp"])[1]
+        axis = TABLE[fap - 1]["axis"]
+        carry = jaw_only[vi, axis]
+        for value in (0.5 * v for v in half_range_values(fap)):  # a quarter of the range
+            f = one(3, JAW_OPEN)
+            f[fap - 1] = value
+            moved = rig.evaluate(f)["skin"][vi] - rest[vi]
+            want = commanded(rig, fap, value)[axis]
+            assert abs(moved[axis] - want) < 0.05 * abs(want), (fap, value, moved[axis], want)
+            assert abs(carry) > 0.1 * abs(want) or fap in (12, 59), (fap, carry)  # the jaw moves it
+    mouth = [point_of(h, p)[1] for p in ("2.2", "2.3")]
+    assert jaw_only[mouth[1], 2] - jaw_only[mouth[0], 2] < -0.5 * JAW_OPEN * rig.fapu["MNS"]
+
+
+def test_faps_added_to_the_jaw_when_asked(face):
+    """faps_from_neutral off: a lower-lip FAP moves its point that far past where the jaw put it
+    (Xface's player)."""
+    h, _ = face
+    rig = _core.FaceRig(h.skin_vertices, h.skin_polygons, h.feature_points, regions=h.regions,
+                        parts=h.parts,
+                        settings=_core.RigSettings.from_dict({"faps_from_neutral": False}))
+    rest = h.skin_vertices
+    vi = point_of(h, "2.3")[1]
+    jaw_only = rig.evaluate(one(3, JAW_OPEN), copy=True)["skin"][vi] - rest[vi]
+    f = one(3, JAW_OPEN)
+    f[4] = -200  # raise_b_midlip
+    moved = rig.evaluate(f)["skin"][vi] - rest[vi]
+    want = jaw_only[2] + commanded(rig, 5, -200)[2]
+    assert moved[2] == pytest.approx(want, rel=0.05)

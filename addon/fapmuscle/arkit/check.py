@@ -9,9 +9,9 @@ import statistics
 import numpy as np
 
 from ..errors import FapmuscleError
-from ..realism.benchmark import relative_error, rig_points
-from ..realism.capture import FACE_VERTICES, load_capture
-from ..realism.coding import coded_faps, fap_values
+from ..realism.benchmark import model_displacement, relative_error, rigged_capture
+from ..realism.capture import FACE_VERTICES
+from ..realism.coding import fap_values
 from . import table
 
 KIT_SIDES = {"Left": "_L", "Right": "_R"}  # the kit's suffixes; its _L is the face's left
@@ -41,15 +41,8 @@ class Checker:
     capture of `shape` (an ARKit name in `sources`)."""
 
     def __init__(self, data_dir):
-        from ..core import _core
-        from ..rigging import build_rig
-
-        self.capture = cap = load_capture(data_dir)
-        points = rig_points(cap)
-        positions = {k: cap.vertices[v] if isinstance(v, int) else v for k, v in points.items()}
-        self.fapu = dict(_core.fapu_from_points(positions))
-        self.rig = build_rig(cap.vertices, cap.polygons, points)
-        self.coded = coded_faps(_core.fap_table(), cap.points)
+        self.capture, self.rig, self.coded, self.fapu = rigged_capture(data_dir)
+        cap = self.capture
         index = {n: i for i, n in enumerate(cap.names)}
         self.sources = captured(cap.names)
         if not self.sources:
@@ -59,9 +52,7 @@ class Checker:
                        for a, kit in self.sources.items()}
 
     def error(self, shape, faps):
-        V = self.capture.vertices[:FACE_VERTICES]
-        self.rig.evaluate(np.zeros(len(faps)))  # every shape is solved from the neutral face
-        model = self.rig.evaluate(np.asarray(faps, float))["skin"][:FACE_VERTICES] - V
+        model = model_displacement(self.rig, self.capture, np.asarray(faps, float))
         return relative_error(model, self.target[shape][:FACE_VERTICES])
 
     def coded_values(self, shape):

@@ -37,12 +37,18 @@ def rig_points(capture):
     return points
 
 
+def model_displacement(rig, capture, values):
+    """(FACE_VERTICES, 3): the face area's displacement posed by `values` from the neutral."""
+    V = capture.vertices
+    rig.evaluate(np.zeros(len(values)))  # every shape is solved from the neutral face
+    return rig.evaluate(values, copy=True)["skin"][:FACE_VERTICES] - V[:FACE_VERTICES]
+
+
 def _score_shape(rig, capture, faps, fapu, anchors, displacement):
     V = capture.vertices
     captured = displacement[:FACE_VERTICES]
     values = fap_values(faps, capture.point_positions(displacement), fapu)
-    rig.evaluate(np.zeros(len(values)))  # every shape is solved from the neutral face
-    model = rig.evaluate(values)["skin"][:FACE_VERTICES] - V[:FACE_VERTICES]
+    model = model_displacement(rig, capture, values)
     moved = point_displacements(faps, values, fapu)
     sources = capture.point_positions(V)
     warp = thin_plate_warp(np.array([sources[p] for p in moved]), np.array(list(moved.values())),
@@ -51,8 +57,8 @@ def _score_shape(rig, capture, faps, fapu, anchors, displacement):
             "faps": {int(i + 1): round(float(v), 1) for i, v in enumerate(values) if v}}
 
 
-def run_benchmark(data_dir):
-    """The report: per-shape and median relative errors of the model and the baseline."""
+def rigged_capture(data_dir):
+    """(capture, rig, coded FAPs, FAPU): ICT's head rigged with its true feature points."""
     from ..core import _core
     from ..rigging import build_rig
 
@@ -61,7 +67,12 @@ def run_benchmark(data_dir):
     positions = {k: capture.vertices[v] if isinstance(v, int) else v for k, v in points.items()}
     fapu = dict(_core.fapu_from_points(positions))
     faps = coded_faps(_core.fap_table(), capture.points)
-    rig = build_rig(capture.vertices, capture.polygons, points)
+    return capture, build_rig(capture.vertices, capture.polygons, points), faps, fapu
+
+
+def run_benchmark(data_dir):
+    """The report: per-shape and median relative errors of the model and the baseline."""
+    capture, rig, faps, fapu = rigged_capture(data_dir)
     anchors = back_anchors(capture.vertices)
     shapes = []
     for name, disp in zip(capture.names, capture.displacements):
