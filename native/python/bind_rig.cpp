@@ -562,6 +562,25 @@ void bind_rig(py::module_& m) {
           "the value (FAPU) past which this FAP saturates on the positive or negative side of\n"
           "its range: where it alone would start to fold the skin, at most the range end;\n"
           "None if it never does (found on first use: a few solves)")
+      .def(
+          "jaw_relative",
+          [](FaceRig& r, const py::array_t<double, py::array::c_style | py::array::forcecast>& f) {
+            if (f.ndim() != 2 || f.shape(1) != kNumFaps)
+              throw std::invalid_argument("jaw_relative: values must be (frames, 68)");
+            py::array_t<double> out({f.shape(0), static_cast<py::ssize_t>(kNumFaps)});
+            const double* in = f.data();
+            double* o = out.mutable_data();
+            {
+              py::gil_scoped_release release;
+              for (py::ssize_t i = 0; i < f.shape(0); ++i)
+                r.jaw_relative(in + i * kNumFaps, o + i * kNumFaps);
+            }
+            return out;
+          },
+          "values"_a,
+          "(frames, 68) low-level values as the muscle fields get them: each FAP sent on skin\n"
+          "the jaw carries less the jaw's carry (faps_from_neutral); a linear mix of one-FAP\n"
+          "shapes is weighted by these")
       .def_property_readonly(
           "last_report",
           [](const FaceRig& r) {

@@ -266,6 +266,14 @@ bool FaceRig::folds_nothing(const double* f) {
   return trial_.folds.left == 0;
 }
 
+void FaceRig::jaw_relative(const double* f, double* out) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  check_faps(f);
+  std::copy(f, f + kNumFaps, out);
+  if (solver_dirty_) build_solver();
+  if (settings_.faps_from_neutral) take_off_jaw_carry(out);
+}
+
 double FaceRig::fold_limit(int fap, bool positive) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (fap < kFirstLowLevel || fap > kNumFaps)

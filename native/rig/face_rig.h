@@ -88,6 +88,10 @@ class FaceRig {
   /// of its range (at most the range end), infinity if it never does (it moves no skin, that
   /// side has no range, or saturation is off); found on first use (the FAP alone, bisection).
   double fold_limit(int fap, bool positive);
+  /// The low-level values f (68, index i = FAP i+1) as the muscle fields get them: each FAP sent
+  /// on skin the jaw carries less the jaw's carry (jaw_carry.h; as is when faps_from_neutral is
+  /// off), into out. What a linear mix of one-FAP shapes must be weighted by.
+  void jaw_relative(const double* f, double* out);
   const Eigen::VectorXi& regions() const { return region_; }
 
   /// All muscle vectors, FAP by FAP.

@@ -408,3 +408,17 @@ def test_faps_added_to_the_jaw_when_asked(face):
     moved = rig.evaluate(f)["skin"][vi] - rest[vi]
     want = jaw_only[2] + commanded(rig, 5, -200)[2]
     assert moved[2] == pytest.approx(want, rel=0.05)
+
+
+def test_jaw_relative_values_are_what_the_muscles_get(face):
+    """rig.jaw_relative: a lower-lip FAP sent with the jaw less the jaw's carry in its FAPU (the
+    weight a linear mix of one-FAP shapes needs); FAPs not sent, and without the jaw, as given."""
+    h, rig = face
+    vi = point_of(h, "2.3")[1]
+    carry = (rig.evaluate(one(3, JAW_OPEN), copy=True)["skin"][vi] - h.skin_vertices[vi])[2]
+    f = np.stack([one(3, JAW_OPEN), one(5, -200), one(3, JAW_OPEN)])
+    f[2, 4] = -200
+    out = rig.jaw_relative(f)
+    assert np.array_equal(out[:2], f[:2])
+    want = -200 - TABLE[4]["sign"] * carry / rig.fapu["MNS"]
+    assert out[2, 4] == pytest.approx(want, rel=1e-6) and out[2, 2] == JAW_OPEN

@@ -48,10 +48,12 @@ def _expression_weights(expression):
     return w
 
 
-def plan(values, mask, viseme, expression):
+def plan(rig, values, mask, viseme, expression):
     """What the basis holds: [(key name, faps (NUM_FAPS,), viseme (3,), expression (4,), weights (F,))]
-    one entry per FAP / viseme / expression the track uses."""
+    one entry per FAP / viseme / expression the track uses. Each FAP's shape is solved alone, so
+    it is weighted by the value its muscles get in the frame: the jaw's carry taken off."""
     n = len(values)
+    values = rig.jaw_relative(values)
     zero_v, zero_e = np.zeros(3), np.zeros(4)
     out = []
     for i in range(FIRST_LOW_LEVEL - 1, NUM_FAPS):

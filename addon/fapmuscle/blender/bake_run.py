@@ -95,7 +95,7 @@ class Bake:
         n = self.frames_total = len(frames)
         src = bake_source.sample_faps(obj, frames)
         values, viseme, expression = src["values"], src["viseme"], src["expression"]
-        rows = bake_basis.plan(values, src["mask"], viseme, expression)
+        rows = bake_basis.plan(rig, values, src["mask"], viseme, expression)
         neutral = rig_store.local_to_face(obj, rig_store.neutral_positions(obj))
         diag = float(np.linalg.norm(neutral.max(axis=0) - neutral.min(axis=0)))
         bound = s["tolerance"] * diag
