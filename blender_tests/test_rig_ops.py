@@ -390,3 +390,31 @@ def test_moving_the_pivot_empties_moves_the_rig():
         bpy.context.view_layer.update()
         after = rig_store.face_rig(obj).eye_centers["eyeball_l"]
         assert abs((after[2] - before[2]) - 0.003) < 1e-6, (before, after)
+
+
+def test_lips_from_neutral_is_a_rig_setting_in_the_panel():
+    """The FAP Animation panel's switch: on (the default), a lower-lip FAP sent with the jaw
+    puts the lip where it says; off, the lip moves that far past where the jaw took it. It is
+    kept in the .blend's rig settings and rebuilds the rig."""
+    with tempfile.TemporaryDirectory() as tmp:
+        obj, parts, fp = _sample_with_points(tmp)
+        ok(bpy.ops.fapmuscle.find_parts(), "find_parts")
+        ok(bpy.ops.fapmuscle.import_points(filepath=str(fp)), "import_points")
+        ok(bpy.ops.fapmuscle.build_rig(), "build_rig")
+        assert obj.fapmuscle.faps_from_neutral and rig_store.rig_settings(obj).faps_from_neutral
+        vi = obj.fapmuscle.feature_points["2.3"].vertex
+        f = np.zeros(68)
+        f[2], f[4] = 400, -300  # open_jaw, raise_b_midlip
+
+        def lip_height():
+            rig = rig_store.face_rig(obj)
+            rig.evaluate(np.zeros(68))
+            return rig.evaluate(f)["skin"][vi][2], rig.fapu["MNS"]
+
+        on, mns = lip_height()
+        obj.fapmuscle.faps_from_neutral = False
+        assert not rig_store.rig_settings(obj).faps_from_neutral
+        off, _ = lip_height()
+        assert off < on - 0.1 * 300 * mns, (on, off)  # the jaw's carry on top
+        obj.fapmuscle.faps_from_neutral = True
+        assert lip_height()[0] == on

@@ -162,7 +162,9 @@ const Field kFields[] = {{"data_weight", &RigSettings::data_weight},
   X(nose_radius)            \
   X(ear_radius)             \
   X(midline_band) X(paired_band) X(region_fade) X(wide_scale) X(lip_split) X(paired_reach)
-#define FM_DPA_FIELDS(X) X(jaw_cheek_falloff) X(jaw_neck_falloff) X(eyelid_reach) X(neck_falloff)
+#define FM_DPA_FIELDS(X) \
+  X(jaw_cheek_falloff)   \
+  X(jaw_neck_falloff) X(eyelid_reach) X(upper_lid_crease) X(lower_lid_crease) X(neck_falloff)
 
 py::dict settings_to_dict(const RigSettings& s) {
   py::dict d, regions, muscles, dpa;

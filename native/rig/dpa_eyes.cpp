@@ -88,9 +88,9 @@ EyeDpa::EyeDpa(int side, const MatX3& rest, const MeshTopology& topology,
     const double w_rad = 1.0 - smoothstep(1.1 * radius_, reach, dist);
     double w_vert;
     if (is_top)
-      w_vert = 1.0 - smoothstep(e_top, e_top + 70 * kDeg, e);
+      w_vert = 1.0 - smoothstep(e_top, e_top + settings.upper_lid_crease * kDeg, e);
     else
-      w_vert = smoothstep(e_bottom - 70 * kDeg, e_bottom, e);
+      w_vert = smoothstep(e_bottom - settings.lower_lid_crease * kDeg, e_bottom, e);
     double w = w_lat * w_rad * w_vert;
     if (v == top_fp_ || v == bottom_fp_) w = 1.0;
     (is_top ? upper_ : lower_).add(v, w);

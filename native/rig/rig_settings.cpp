@@ -61,6 +61,10 @@ void RigSettings::validate() const {
   check(dpa.jaw_cheek_falloff > 0 && dpa.jaw_neck_falloff > 0 && dpa.neck_falloff > 0,
         "dpa falloffs must be > 0");
   check(dpa.eyelid_reach > 1, "dpa.eyelid_reach must be > 1");
+  check(dpa.upper_lid_crease > 0 && dpa.upper_lid_crease <= 180,
+        "dpa.upper_lid_crease must be in (0, 180] degrees");
+  check(dpa.lower_lid_crease > 0 && dpa.lower_lid_crease <= 180,
+        "dpa.lower_lid_crease must be in (0, 180] degrees");
   check(data_weight > 0 && std::isfinite(data_weight), "data_weight must be > 0");
   check(max_iterations >= 1, "max_iterations must be >= 1");
   check(anderson_window >= 0 && anderson_window <= kMaxAndersonWindow,

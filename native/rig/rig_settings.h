@@ -61,7 +61,12 @@ struct DpaSettings {
   double jaw_cheek_falloff = 0.6;  ///< past the mouth corners the jaw weight fades over this, MW0
   double jaw_neck_falloff = 1.0;   ///< below the chin the jaw weight fades over this, in MNS0
   double eyelid_reach = 2.2;       ///< lid skin within reach * eyeball radius follows the lid
-  double neck_falloff = 1.5;       ///< head rotation fades to 0 over this below 7.1's chin, MNS0
+  /// Above the upper lid's margin lid skin stops following the lid over this many degrees of
+  /// elevation about the eye centre: the lid's crease ...
+  double upper_lid_crease = 15.0;
+  /// ... and below the lower lid's margin over this many.
+  double lower_lid_crease = 70.0;
+  double neck_falloff = 1.5;  ///< head rotation fades to 0 over this below 7.1's chin, MNS0
 };
 
 struct RigSettings {

@@ -33,6 +33,7 @@ class FAPMUSCLE_PT_animation(bpy.types.Panel):
         row.operator("fapmuscle.import_fap", text="Import .fap", icon="IMPORT")
         row.operator("fapmuscle.export_fap", text="Export .fap", icon="EXPORT")
         ops_arkit.draw_row(col)
+        col.prop(obj.fapmuscle, "faps_from_neutral")
         col.separator()
         col.prop(s, "mode", expand=True)
         sub = col.column(align=True)

@@ -274,6 +274,12 @@ def _rig_annotations():
         "active_region": IntProperty(default=0),
         "solver_json": StringProperty(default="", update=_touch,
                                       description="RigSettings.to_dict() without the regions"),
+        "faps_from_neutral": BoolProperty(
+            name="Lips from Neutral", default=_core.RigSettings().faps_from_neutral,
+            update=_touch,
+            description="A lip FAP sent with the jaw gives the lip's displacement from the neutral "
+                        "face, as the standard defines FAP values (off: lip FAPs add to the jaw's "
+                        "motion, as Xface's player does)"),
         "muscles": CollectionProperty(type=FAPMUSCLE_PG_muscle),
         "active_muscle": IntProperty(default=-1, min=-1),
         "faps": PointerProperty(type=FAPMUSCLE_PG_faps),

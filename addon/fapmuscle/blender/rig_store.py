@@ -217,6 +217,7 @@ def rig_settings(obj):
     for r in rig.regions:
         if r.name in _core.REGIONS:
             settings.set_region(r.name, **{k: getattr(r, k) for k in REGION_KEYS})
+    settings.faps_from_neutral = rig.faps_from_neutral  # the panel's switch, not the JSON's
     return settings
 
 
@@ -237,6 +238,7 @@ def store_settings(obj, settings):
     rig = obj.fapmuscle
     d = settings.to_dict()
     regions = d.pop("regions", {})
+    rig.faps_from_neutral = d.pop("faps_from_neutral")
     rig.solver_json = json.dumps(d, sort_keys=True)
     rig.regions.clear()
     for name in _core.REGIONS:
