@@ -59,7 +59,7 @@ struct DpaSettings {
                                   std::numeric_limits<double>::quiet_NaN(),
                                   std::numeric_limits<double>::quiet_NaN()};
   double jaw_cheek_falloff = 0.6;  ///< past the mouth corners the jaw weight fades over this, MW0
-  double jaw_neck_falloff = 1.0;   ///< below the chin the jaw weight fades over this, in MNS0
+  double jaw_neck_falloff = 1.5;   ///< below the chin the jaw weight fades over this, in MNS0
   double eyelid_reach = 2.2;       ///< lid skin within reach * eyeball radius follows the lid
   /// Above the upper lid's margin lid skin stops following the lid over this many degrees of
   /// elevation about the eye centre: the lid's crease ...
