@@ -320,6 +320,7 @@ void bind_frame_constants(py::module_& m) {
   m.def("wide_blend", &wide_blend, "amount"_a, "radius"_a,
         "Share (0..1) of a FAP's wide field at a displacement `amount` for a field of radius R");
   m.attr("COUPLING_DAMPING") = FapCoupling{}.damping;
+  m.attr("COUPLING_MAX_SCALE") = FapCoupling{}.max_scale;
 }
 
 }  // namespace

@@ -63,18 +63,24 @@ void FapCoupling::scales(const double* value, const double* wide, const double* 
   }
   const int m = static_cast<int>(act.size());
   if (m < 2 || !any_coupled) return;
-  // Rows: the active feature points (3 each); columns: the active fields at their values.
-  Eigen::MatrixXd A(3 * m, m);
+  // Rows: the axes of each active feature point that its active FAPs command (an axis no FAP of
+  // the point speaks for is free: the outer upper lip 8.1 has no push FAP, and holding it still
+  // in depth would hold back push_t_lip at 2.2); columns: the active fields at their values.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * m, m);
   Eigen::VectorXd c = Eigen::VectorXd::Zero(3 * m);
   for (int r = 0; r < m; ++r) {
     const int i = act[r];
+    Vec3 commanded = Vec3::Zero();
+    for (int j : act)
+      if (point_[j] == point_[i]) commanded += own_[j].cwiseAbs();
+    const Vec3 rows = (commanded.array() > 0).cast<double>().matrix();
     for (int k = 0; k < m; ++k) {
       const int j = act[k];
       const size_t ij = static_cast<size_t>(i) * n_ + j;
       const Vec3 n = (1.0 - pair[j]) * narrow_[ij] + pair[j] * narrow_paired_[ij];
       const Vec3 w = (1.0 - pair[j]) * wide_[ij] + pair[j] * wide_paired_[ij];
       const Vec3 a = value[j] * ((1.0 - wide[j]) * n + wide[j] * w);
-      A.block<3, 1>(3 * r, k) = a;
+      A.block<3, 1>(3 * r, k) = rows.cwiseProduct(a);
       if (point_[j] == point_[i]) c.segment<3>(3 * r) += value[j] * own_[j];  // they add
     }
   }
@@ -87,7 +93,7 @@ void FapCoupling::scales(const double* value, const double* wide, const double* 
   }
   const Eigen::VectorXd s = M.ldlt().solve(rhs);
   for (int k = 0; k < m; ++k)
-    scale[act[k]] = std::isfinite(s(k)) ? std::clamp(s(k), 0.0, 2.0) : 1.0;
+    scale[act[k]] = std::isfinite(s(k)) ? std::clamp(s(k), 0.0, max_scale) : 1.0;
 }
 
 }  // namespace fapmuscle

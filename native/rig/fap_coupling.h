@@ -24,6 +24,10 @@ class FapCoupling {
   /// Regularisation toward scale 1 relative to each field's own motion: nearly coincident
   /// feature points share the motion evenly instead of cancelling large opposite scales.
   double damping = 0.05;
+  /// Each scale is clamped to [0, max_scale]: nearly coincident points commanded on one axis
+  /// only (2.2 and 8.1 in z) leave a pair of fields free to trade, which the damping bounds but
+  /// may still tip past 0.
+  double max_scale = 2.0;
 
  private:
   int n_ = 0;

@@ -9,7 +9,8 @@ What the core computes per frame, the peers compute from this too:
      local/global with the core's stopping rule (`solve`); the peers differ only in the global
      step they pass in.
 Constants come from the core: settings through RigSettings, the wide share and the coupling's
-damping through `_core.wide_blend` and `_core.COUPLING_DAMPING`.
+damping and clamp through `_core.wide_blend`, `_core.COUPLING_DAMPING` and
+`_core.COUPLING_MAX_SCALE`.
 
 Under `comparison_settings` the core computes exactly this: no anti-bending (its virtual threads
 are not exposed), all skin solved (free_radius 0), the plain iteration (no Anderson acceleration), no fold relaxation, paired fields equal to the
@@ -166,12 +167,15 @@ class FrameProblem:
         A = v[None, :, None] * ((1 - b)[None, :, None] * self.cross[0][sub]
                                 + b[None, :, None] * self.cross[1][sub])  # [i, j, xyz]
         c = (self.same_point[sub][:, :, None] * (v[:, None] * self.own[act])[None]).sum(axis=1)
+        # Only the axes each point's own active FAPs command are rows (an axis none speaks for
+        # is free).
+        commanded = (self.same_point[sub][:, :, None] * np.abs(self.own[act])[None]).sum(axis=1)
+        A = A * (commanded > 0)[:, None, :]
         A = A.transpose(0, 2, 1).reshape(3 * len(act), len(act))
         d = _core.COUPLING_DAMPING * ((v[:, None] * self.own[act]) ** 2).sum(axis=1)
         M = A.T @ A + np.diag(d)
-        # The core clamps the scales to [0, 2]; on the benchmark's frames they stay inside,
-        # which the agreement's target_max_diff checks.
-        scale[act] = np.linalg.solve(M, A.T @ c.ravel() + d)
+        scale[act] = np.clip(np.linalg.solve(M, A.T @ c.ravel() + d), 0.0,
+                              _core.COUPLING_MAX_SCALE)
         return scale
 
     def targets(self, faps):
