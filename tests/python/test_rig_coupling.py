@@ -40,3 +40,16 @@ def test_faps_of_one_point_still_add(rig_and_points):
     d = moved(rig, fp, h, {6: 150, 12: 150}, "2.4")  # stretch (+x) and raise (+z) at 2.4
     assert d[0] == pytest.approx(150 * rig.fapu["MW"], rel=0.05)
     assert d[2] == pytest.approx(150 * rig.fapu["MNS"], rel=0.05)
+
+
+@pytest.mark.parametrize("push,outer,point", [(17, 51, "2.2"), (16, 52, "2.3")])
+def test_an_axis_no_fap_of_a_point_commands_is_free(rig_and_points, push, outer, point):
+    """A lip pushed forward while the outer lip beside it is raised or lowered (a pucker): the
+    outer point has no push FAP, so its depth follows the push's field and does not hold the
+    push back."""
+    rig, fp, h = rig_and_points
+    info = _core.fap_table()[push - 1]
+    value = 0.3 * info["range"][1]
+    d = moved(rig, fp, h, {push: value, outer: -0.3 * info["range"][1]}, point)
+    along = info["sign"] * d[info["axis"]]
+    assert along == pytest.approx(value * rig.fapu["MNS"], rel=0.05), (along, value)
