@@ -122,21 +122,26 @@ std::array<double, kNumFaps> all_faps(double fraction) {
   return f;
 }
 
-void BM_RigFrame(benchmark::State& state) {
-  const Head* h;
+// The head of state.range(0) vertices, or null with the benchmark skipped (no dump).
+const Head* head_or_skip(benchmark::State& state) {
   try {
-    h = &head(static_cast<int>(state.range(0)));
+    return &head(static_cast<int>(state.range(0)));
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
-    return;
+    return nullptr;
   }
+}
+
+void BM_RigFrame(benchmark::State& state) {
+  const Head* h = head_or_skip(state);
+  if (!h) return;
   FaceRig rig = build(*h, state.range(1) != 0);
   // Frames alternate between p% and 0.9 p% of every FAP's range maximum (range(2) = p): 10% is
   // what the shared tracks reach; at 50% the lips are driven through each other and fold
   // relaxation spends its budget on folds no face can undo.
   const double p = 0.01 * static_cast<double>(state.range(2));
   const auto a = all_faps(p), b = all_faps(0.9 * p);
-  const double viseme[3] = {4, 9, 40}, expression[4] = {2, 40, 0, 0};  // blend of two, joy
+  const double viseme[3] = {4, 9, 40}, expression[4] = {1, 40, 0, 0};  // blend of two, joy
   // Not timed: the jump from neutral, and the limits of FAPs past half their range, found
   // once per rig (face_rig.h, fold_limit).
   rig.evaluate(a.data(), viseme, expression);
@@ -167,14 +172,41 @@ BENCHMARK(BM_RigFrame)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime();
 
-void BM_RigBuild(benchmark::State& state) {
-  const Head* h;
-  try {
-    h = &head(static_cast<int>(state.range(0)));
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
+// A realistic expression solved cold, as `bench`'s expression_ms: the rig back at neutral, then
+// joy with viseme 10 at full weight (range(1) = 0) or surprise (1). The neutral frame costs a copy.
+void BM_ColdExpression(benchmark::State& state) {
+  const Head* h = head_or_skip(state);
+  if (!h) return;
+  FaceRig rig = build(*h);
+  constexpr double kFullWeight = 63, kVisemeA = 10, kJoy = 1, kSurprise = 6;
+  const bool surprise = state.range(1) != 0;
+  const double viseme_a[3] = {kVisemeA, kVisemeA, kFullWeight};
+  const double* viseme = surprise ? nullptr : viseme_a;
+  const double expression[4] = {surprise ? kSurprise : kJoy, kFullWeight, 0, 0};
+  const std::array<double, kNumFaps> neutral{};
+  long frames = 0, iterations = 0;
+  for (auto _ : state) {
+    rig.evaluate(neutral.data());
+    rig.evaluate(neutral.data(), viseme, expression);
+    iterations += rig.last_frame().solve.iterations;
+    ++frames;
+    benchmark::DoNotOptimize(rig.skin().data());
   }
+  state.counters["vertices"] = rig.vertex_count();
+  state.counters["solves_per_frame"] = static_cast<double>(iterations) / frames;
+}
+BENCHMARK(BM_ColdExpression)
+    ->ArgNames({"vertices", "surprise"})
+    ->Args({10000, 0})
+    ->Args({10000, 1})
+    ->Args({100000, 0})
+    ->Args({100000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+void BM_RigBuild(benchmark::State& state) {
+  const Head* h = head_or_skip(state);
+  if (!h) return;
   for (auto _ : state) {
     FaceRig rig = build(*h);
     benchmark::DoNotOptimize(rig.skin().data());

@@ -124,6 +124,21 @@ void BM_SkinIteration(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(p.mesh.rest.rows());
 }
 
+// A frame that is already converged: one local step and the Jacobi test, no solve (as most
+// frames of a slow track, and the benchmark's full frame).
+void BM_SkinConverged(benchmark::State& state) {
+  const Problem p = make_problem(static_cast<int>(state.range(0)), 0.5);
+  const SkinSettings settings = settings_for(state.range(1) / 100.0);
+  const SkinSolver solver(p.mesh, p.region, p.weight, p.pinned, p.threads, settings);
+  SkinSolver::Workspace ws;
+  MatX3 x = p.mesh.rest;
+  solver.solve(p.target, x, ws);
+  double iterations = 0;
+  for (auto _ : state) iterations += solver.solve(p.target, x, ws).iterations;
+  state.counters["vertices"] = static_cast<double>(p.mesh.rest.rows());
+  state.counters["iterations"] = iterations / std::max<double>(1, state.iterations());
+}
+
 // Arguments: grid side (100 -> 10k vertices, 316 -> 100k), free_radius in percent (0 = all free).
 BENCHMARK(BM_SkinBuild)
     ->Args({100, 0})
@@ -138,6 +153,7 @@ BENCHMARK(BM_SkinSolveFrame)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SkinSolvePose)->Args({100, 0})->Args({316, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SkinIteration)->Args({100, 0})->Args({316, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SkinConverged)->Args({100, 0})->Args({316, 0})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace fapmuscle
