@@ -179,6 +179,7 @@ py::dict settings_to_dict(const RigSettings& s) {
   FM_MUSCLE_FIELDS(X)
 #undef X
   muscles["ring"] = s.muscles.ring;
+  muscles["push_insertions"] = s.muscles.push_insertions;
 #define X(n) dpa[#n] = s.dpa.n;
   FM_DPA_FIELDS(X)
 #undef X
@@ -210,6 +211,7 @@ RigSettings settings_from_dict(const py::dict& d) {
         FM_MUSCLE_FIELDS(X)
 #undef X
         if (n == "ring") s.muscles.ring = py::cast<int>(mv), found = true;
+        if (n == "push_insertions") s.muscles.push_insertions = py::cast<int>(mv), found = true;
         if (!found) throw std::invalid_argument("RigSettings: unknown muscles setting '" + n + "'");
       }
       continue;
@@ -363,7 +365,8 @@ void bind_rig(py::module_& m) {
 #define X(n) .def_readwrite(#n, &MuscleSettings::n)
           FM_MUSCLE_FIELDS(X)
 #undef X
-      .def_readwrite("ring", &MuscleSettings::ring);
+      .def_readwrite("ring", &MuscleSettings::ring)
+      .def_readwrite("push_insertions", &MuscleSettings::push_insertions);
 
   py::class_<DpaSettings>(m, "DpaSettings", "Jaw, eyelid and head settings of the DPA.")
       .def(py::init<>())

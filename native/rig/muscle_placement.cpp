@@ -174,6 +174,12 @@ FapField place_fap_muscles(const PlacementInput& in, int fap) {
     const double a = 2.0 * M_PI * j / ms.ring;
     add(p0 + ms.spread * radius * (std::cos(a) * t1 + std::sin(a) * t2));
   }
+  if (fap == kPushBLip || fap == kPushTLip) {
+    const Vec3 x = Vec3::UnitX();
+    const Vec3 along = (x - x.dot(n) * n).normalized();  // along the lip, in the skin's plane
+    for (int j = 1; j <= ms.push_insertions; ++j)
+      for (double s : {-1.0, 1.0}) add(p0 + s * j * radius * along);
+  }
   compute_fap_field(in, f);
   return f;
 }

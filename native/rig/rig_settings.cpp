@@ -45,6 +45,8 @@ void RigSettings::validate() const {
   check(m.lever > 0, "muscles.lever must be > 0");
   check(m.spread >= 0 && m.spread < 1, "muscles.spread must be in [0, 1)");
   check(m.ring >= 0 && m.ring <= 16, "muscles.ring must be in 0..16");
+  check(m.push_insertions >= 0 && m.push_insertions <= 8,
+        "muscles.push_insertions must be in 0..8");
   for (double r :
        {m.lip_radius, m.chin_radius, m.brow_radius, m.cheek_radius, m.nose_radius, m.ear_radius})
     check(r > 0 && std::isfinite(r), "muscle radii must be > 0");

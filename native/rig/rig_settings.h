@@ -21,9 +21,12 @@ struct RegionSettings : RegionSkin {
 /// Radii are fractions of the FAPU distance named (MW0 = mouth width, ES0 = eye separation, ...).
 struct MuscleSettings {
   double zone_angle = 1.5707963267948966;  ///< phi (eq. 3), the whole cone angle, radians
-  double lever = 2.0;         ///< |v1 - v2| = lever * R: a longer lever pulls more in parallel
-  double spread = 0.4;        ///< the surrounding vectors' insertions sit spread * R from the point
-  int ring = 4;               ///< surrounding vectors per FAP (0: one vector at the point only)
+  double lever = 2.0;   ///< |v1 - v2| = lever * R: a longer lever pulls more in parallel
+  double spread = 0.4;  ///< the surrounding vectors' insertions sit spread * R from the point
+  int ring = 4;         ///< surrounding vectors per FAP (0: one vector at the point only)
+  /// The lip-pushing FAPs' muscles also insert along the lip, this many each way, one R apart:
+  /// the orbicularis pushes the whole lip forward, not a patch at its middle (0: none).
+  int push_insertions = 2;
   double lip_radius = 0.3;    ///< R of lip and lip-corner FAPs, in MW0
   double chin_radius = 0.45;  ///< R of depress_chin, in MW0
   double brow_radius = 0.3;   ///< R of eyebrow FAPs, in ES0

@@ -10,8 +10,8 @@ import pytest
 from fapmuscle.arkit.check import captured
 
 BIN = Path(__file__).resolve().parents[2] / "bin" / "fapmuscle"
-MAX_ERROR = 0.75  # every checked shape (measured 0.487 eyeBlink to 0.610 mouthSmile)
-MAX_MEDIAN = 0.63  # measured 0.587; the untuned table scored 0.805
+MAX_ERROR = 0.75  # every checked shape (measured 0.487 eyeBlink to 0.611 jawOpen)
+MAX_MEDIAN = 0.63  # measured 0.567; the untuned table scored 0.805
 DEV_SHAPES = ["jawOpen", "mouthSmileLeft", "mouthSmileRight", "mouthPucker", "mouthFunnel",
               "eyeBlinkLeft", "eyeBlinkRight", "browInnerUp"]  # in the table's order
 
