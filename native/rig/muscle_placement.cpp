@@ -13,6 +13,10 @@ namespace fapmuscle {
 
 namespace {
 
+// A direction whose part in the skin's tangent plane is shorter than this (of 1) is taken as
+// normal to the skin: it gives the tangent frame no orientation.
+constexpr double kMinTangent = 0.3;
+
 unsigned bits(std::initializer_list<int> regions) {
   unsigned m = 0;
   for (int r : regions) m |= 1u << r;
@@ -153,7 +157,7 @@ FapField place_fap_muscles(const PlacementInput& in, int fap) {
   const Vec3 p0 = in.rest->row(fp.vertex).transpose();
   const Vec3 n = in.normals->row(fp.vertex).transpose();
   Vec3 t1 = f.direction - f.direction.dot(n) * n;
-  if (t1.norm() < 0.3) t1 = n.unitOrthogonal();
+  if (t1.norm() < kMinTangent) t1 = n.unitOrthogonal();
   t1.normalize();
   const Vec3 t2 = n.cross(t1).normalized();
 
@@ -174,11 +178,10 @@ FapField place_fap_muscles(const PlacementInput& in, int fap) {
     const double a = 2.0 * M_PI * j / ms.ring;
     add(p0 + ms.spread * radius * (std::cos(a) * t1 + std::sin(a) * t2));
   }
-  if (fap == kPushBLip || fap == kPushTLip) {
-    const Vec3 x = Vec3::UnitX();
-    const Vec3 along = (x - x.dot(n) * n).normalized();  // along the lip, in the skin's plane
+  const Vec3 across = Vec3::UnitX() - n.x() * n;  // along the lip, in the skin's plane
+  if ((fap == kPushBLip || fap == kPushTLip) && across.norm() > kMinTangent) {
     for (int j = 1; j <= ms.push_insertions; ++j)
-      for (double s : {-1.0, 1.0}) add(p0 + s * j * radius * along);
+      for (double s : {-1.0, 1.0}) add(p0 + s * j * radius * across.normalized());
   }
   compute_fap_field(in, f);
   return f;
