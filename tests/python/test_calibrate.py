@@ -9,8 +9,9 @@ import pytest
 
 from fapmuscle.calibration import BOUNDS, Calibration, RigModel
 from fapmuscle.calibration.fap_fit import FapFit, coded_start
-from fapmuscle.calibration.least_squares import drive, minimise
+from fapmuscle.calibration.least_squares import agreed_step, bounded_step, drive, minimise
 from fapmuscle.calibration.parameters import Parameters
+from fapmuscle.calibration.target_guard import agreed
 from fapmuscle.errors import FapmuscleError
 from fapmuscle.fap_names import NUMBER, zeros
 from fapmuscle.realism import relative_error
@@ -108,7 +109,9 @@ def test_constants_stay_within_their_bounds():
     model = _model()
     lo, hi = BOUNDS["muscle_gain"]
     targets = _targets(model, {"lips": 2 * hi})  # a face only a gain past the bound makes
-    rep = _run(Calibration(model, targets, regions=["lips"], rounds=1))
+    # the fitted FAPs alone, unguarded: the smile's coded FAPs fit this face worse at the bound
+    rep = _run(Calibration(model, targets, regions=["lips"], objective="fitted", rounds=1,
+                           guard=False))
     for region, vals in rep["regions"].items():
         for k, v in vals.items():
             assert BOUNDS[k][0] - 1e-9 <= v <= BOUNDS[k][1] + 1e-9, (region, k, v)
@@ -188,3 +191,60 @@ def test_the_shipped_fitted_preset_is_complete_and_within_bounds():
     assert values != _defaults()
     with pytest.raises(FapmuscleError, match="no fitted preset"):
         fitted_presets.values("nonesuch")
+
+
+A_TRADE = np.array([[1.0, 0.0], [0.0, 1.0], [0.2, 1.0]])  # rows 0-1: group 0; row 2: group 1
+R_TRADE = np.array([-1.0, -1.0, 0.1])
+GROUPS = [slice(0, 2), slice(2, 3)]
+
+
+def _group_costs(d):
+    r = R_TRADE + A_TRADE @ d
+    return [float(r[g] @ r[g]) for g in GROUPS]
+
+
+def test_a_step_raises_no_groups_cost():
+    JtJ, Jtr, x = A_TRADE.T @ A_TRADE, A_TRADE.T @ R_TRADE, np.zeros(2)
+    lo, hi = np.full(2, -5.0), np.full(2, 5.0)
+    start = _group_costs(x)
+    free = bounded_step(JtJ, Jtr, x, lo, hi, 0.0)
+    agreed = agreed_step(JtJ, Jtr, A_TRADE, R_TRADE, GROUPS, x, lo, hi, 0.0)
+    assert _group_costs(free)[1] > start[1]  # the free step trades group 1 for group 0
+    assert all(c <= c0 + 1e-9 for c, c0 in zip(_group_costs(agreed), start))
+    assert sum(_group_costs(agreed)) < sum(start) - 0.3  # and still lowers the total
+
+
+@pytest.mark.parametrize("agree", [True, False])
+def test_a_fit_with_groups_raises_no_groups_cost(agree):
+    def cost(x):
+        yield
+        return R_TRADE + A_TRADE @ x
+
+    def jacobian(x, r):
+        yield
+        return A_TRADE
+
+    x, _ = drive(minimise(cost, jacobian, np.zeros(2), np.full(2, -5.0), np.full(2, 5.0), 20,
+                          1e-12, GROUPS if agree else None))
+    raised = _group_costs(x)[1] > _group_costs(np.zeros(2))[1] + 1e-9
+    assert raised != agree  # with groups none rises; without, the fit trades
+
+
+def test_the_guard_takes_the_largest_share_every_target_agrees_to():
+    base = {"lips": {"muscle_gain": 1.0}}
+    params = Parameters([("lips", "muscle_gain")], base)
+
+    class Model:
+        def build(self, regions):
+            return regions["lips"]["muscle_gain"]
+
+    def accept(gain):  # a target that gets worse past a gain of 2.1 (in logs: 4 ** 0.5 = 2)
+        yield
+        return "ok" if gain <= 2.1 else None
+
+    proposed = params.vector({"lips": {"muscle_gain": 4.0}})
+    regions, rig, share, found = drive(agreed(Model(), params, proposed, accept))
+    assert share == 0.5 and found == "ok" and rig == pytest.approx(2.0)
+    _, rig, share, found = drive(agreed(Model(), params, params.vector(
+        {"lips": {"muscle_gain": 1e3}}), accept))
+    assert (rig, share, found) == (None, 0.0, None)  # no share agreed: no change

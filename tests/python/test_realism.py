@@ -15,6 +15,7 @@ from fapmuscle.realism.coding import coded_faps, fap_values, point_displacements
 ROOT = Path(__file__).resolve().parents[2]
 BIN = ROOT / "bin" / "fapmuscle"
 SHAPES = 9  # expressions_dev.npz
+MODEL_BETTER_ELSEWHERE = 7  # of the nine shapes on another identity
 MAX_BASELINE = 2.0  # the warp overshoots between close points (measured up to 1.73: the blinks)
 
 
@@ -29,10 +30,10 @@ def ict(shared_data):
 @pytest.fixture(scope="module")
 def report(ict, tmp_path_factory):
     out = tmp_path_factory.mktemp("realism") / "report.json"
-    run = subprocess.run([str(BIN), "realism", "--data", str(ict), "--json", str(out)],
-                         capture_output=True, text=True, timeout=600)
+    run = subprocess.run([str(BIN), "realism", "--data", str(ict), "--identities", "1", "--json",
+                          str(out)], capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr
-    assert "median" in run.stdout
+    assert "median" in run.stdout and "identity" in run.stdout
     return json.loads(out.read_text())
 
 
@@ -70,6 +71,29 @@ def test_every_shape_is_scored_with_sane_figures(report):
     for key in ("model", "baseline"):
         assert report["median"][key] == pytest.approx(
             float(np.median([s[key] for s in report["shapes"]])))
+
+
+def test_another_identity_is_scored_on_the_same_shapes(report):
+    (other,) = report["identities"]
+    assert other["identity"] == 1 and len(other["shapes"]) == SHAPES
+    assert [s["faps"] != k["faps"] for s, k in zip(other["shapes"], report["shapes"])].count(True)
+    assert other["model_better"] >= MODEL_BETTER_ELSEWHERE, other  # 9 of 9 measured
+
+
+def test_an_identity_is_a_smooth_mirror_symmetric_warp():
+    from fapmuscle.realism.capture import FACE_VERTICES, Capture
+    from fapmuscle.realism.identities import warped
+
+    half = np.random.default_rng(1).normal(size=(FACE_VERTICES, 3)) * [5.0, 8.0, 10.0]
+    half[:, 0] = np.abs(half[:, 0])
+    V = np.vstack([half, half * [-1, 1, 1]])  # a point cloud symmetric about x = 0
+    cap = Capture(V, [], {}, ["shape"], np.zeros((1, len(V), 3)))
+    assert warped(cap, 0) is cap
+    W = warped(cap, 3).vertices
+    assert np.allclose(W[FACE_VERTICES:], W[:FACE_VERTICES] * [-1, 1, 1])
+    moved = np.linalg.norm(W - V, axis=1)
+    assert 0 < np.median(moved) < 0.2 * np.ptp(V, axis=0).max()  # another face, not a blob
+    assert not np.allclose(warped(cap, 4).vertices, W)
 
 
 def test_the_codes_follow_the_capture(report):

@@ -25,8 +25,9 @@ class ConstantsFit:
     """model: RigModel; targets: [(F, 3) displacements]; faps: [(NUM_FAPS,)] per target;
     free: per target None (its FAPs held) or the Jacobian of its residual in its FAPs."""
 
-    def __init__(self, model, targets, faps, free=None):
+    def __init__(self, model, targets, faps, free=None, agree=False):
         self.model, self.targets, self.faps = model, targets, faps
+        self.agree = agree  # steps no target's cost rises along (least_squares' groups)
         self.Q = [None if J is None else np.linalg.qr(J)[0] for J in free or [None] * len(faps)]
         self.builds = 0
 
@@ -42,6 +43,11 @@ class ConstantsFit:
             parts.append(r if Q is None else r - Q @ (Q.T @ r))
         parts.append(PRIOR_WEIGHT * (x - params.vector()))
         return np.concatenate(parts)
+
+    def _groups(self):
+        """The residual's rows of each target (the prior's rows, last, are no target's)."""
+        ends = np.cumsum([0] + [3 * len(d) for d in self.targets])
+        return [slice(a, b) for a, b in zip(ends[:-1], ends[1:])]
 
     def _steps(self, params, x):
         """(P,) each entry's finite-difference step, away from the bound it is at."""
@@ -110,5 +116,5 @@ class ConstantsFit:
             return (yield from self.jacobian(params, x, r))
 
         x, _ = yield from minimise(cost, jacobian, params.vector(), *params.bounds(),
-                                   ITERATIONS, REL_TOL)
+                                   ITERATIONS, REL_TOL, self._groups() if self.agree else None)
         return params.regions(x), params.entries

@@ -1,13 +1,16 @@
 """Score the rig's deformation against captured expression shapes (ICT-FaceKit), beside a
 thin-plate warp of the same feature-point motion.
 
-bin/fapmuscle realism [--data DIR] [--json REPORT]
+bin/fapmuscle realism [--data DIR] [--identities N] [--json REPORT]
 
 For each captured shape: FAP values from its feature points' motion (along each FAP's axis over
 its FAPU), the rig (ICT's head, the kit's feature points) posed with them, and the relative RMS
 error ||model - capture|| / ||capture|| of the face area's displacement; the baseline is a
 thin-plate RBF warp of the FAP-coded point displacements, anchored on the back of the head.
-Prints a table per shape and the medians; the report gives the same in JSON."""
+Prints a table per shape and the medians; the report gives the same in JSON. --identities N
+also scores N other identities (the kit's neutral warped, realism/identities.py) and prints each
+one's median and count of shapes the model is better on; the report lists them under
+"identities"."""
 
 import json
 from pathlib import Path
@@ -25,13 +28,44 @@ def _default_data():
 def add_arguments(p):
     p.add_argument("--data", type=Path, default=None,
                    help="the ICT folder (default: ../shared/data/faces/ict beside the checkout)")
+    p.add_argument("--identities", type=_count, default=0, metavar="N",
+                   help="also score N other identities of the kit's head (warped neutrals)")
     p.add_argument("--json", type=Path, help="write the per-shape and median figures here")
+
+
+def _count(text):
+    import argparse
+
+    try:
+        n = int(text)
+    except ValueError:
+        n = -1
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a count, 0 or more")
+    return n
+
+
+def _identities(data, n):
+    """Each other identity's medians and count of shapes the model is better on, printed."""
+    from ..realism import run_benchmark
+
+    rows = []
+    if n:
+        print(f"\n{'identity':<16}{'model':>8}{'baseline':>10}{'better':>8}")
+    for i in range(1, n + 1):
+        rep = run_benchmark(data, identity=i)
+        med = rep["median"]
+        print(f"{i:<16}{med['model']:>8.3f}{med['baseline']:>10.3f}"
+              f"{rep['model_better']:>5} of {len(rep['shapes'])}", flush=True)
+        rows.append({k: rep[k] for k in ("identity", "median", "model_better", "shapes")})
+    return rows
 
 
 def run(args):
     from ..realism import run_benchmark
 
-    report = run_benchmark(args.data or _default_data())
+    data = args.data or _default_data()
+    report = run_benchmark(data)
     print(f"{'shape':<16}{'model':>8}{'baseline':>10}")
     for s in report["shapes"]:
         print(f"{s['name']:<16}{s['model']:>8.3f}{s['baseline']:>10.3f}")
@@ -39,6 +73,7 @@ def run(args):
     print(f"{'median':<16}{med['model']:>8.3f}{med['baseline']:>10.3f}")
     print(f"relative RMS error over the face area ({report['face_vertices']} vertices); the model "
           f"is better on {report['model_better']} of {len(report['shapes'])} shapes")
+    report["identities"] = _identities(data, args.identities)
     if args.json:
         try:
             args.json.write_text(json.dumps(report, indent=1))

@@ -9,6 +9,7 @@ from ..errors import FapmuscleError
 from .baseline import back_anchors, thin_plate_warp
 from .capture import FACE_VERTICES, load_capture
 from .coding import coded_faps, fap_values, point_displacements
+from .identities import warped
 
 
 def relative_error(model, capture):
@@ -57,12 +58,13 @@ def _score_shape(rig, capture, faps, fapu, anchors, displacement):
             "faps": {int(i + 1): round(float(v), 1) for i, v in enumerate(values) if v}}
 
 
-def rigged_capture(data_dir):
-    """(capture, rig, coded FAPs, FAPU): ICT's head rigged with its true feature points."""
+def rigged_capture(data_dir, identity=0):
+    """(capture, rig, coded FAPs, FAPU): ICT's head (warped to another identity, identities.py)
+    rigged with its true feature points."""
     from ..core import _core
     from ..rigging import build_rig
 
-    capture = load_capture(data_dir)
+    capture = warped(load_capture(data_dir), identity)
     points = rig_points(capture)
     positions = {k: capture.vertices[v] if isinstance(v, int) else v for k, v in points.items()}
     fapu = dict(_core.fapu_from_points(positions))
@@ -70,9 +72,10 @@ def rigged_capture(data_dir):
     return capture, build_rig(capture.vertices, capture.polygons, points), faps, fapu
 
 
-def run_benchmark(data_dir):
-    """The report: per-shape and median relative errors of the model and the baseline."""
-    capture, rig, faps, fapu = rigged_capture(data_dir)
+def run_benchmark(data_dir, identity=0):
+    """The report: per-shape and median relative errors of the model and the baseline, on the
+    kit's head (identity 0) or another identity of it."""
+    capture, rig, faps, fapu = rigged_capture(data_dir, identity)
     anchors = back_anchors(capture.vertices)
     shapes = []
     for name, disp in zip(capture.names, capture.displacements):
@@ -81,6 +84,7 @@ def run_benchmark(data_dir):
     baseline = [s["baseline"] for s in shapes]
     return {
         "data": str(data_dir),
+        "identity": identity,
         "face_vertices": FACE_VERTICES,
         "feature_points": sorted(capture.points),
         "coded_faps": [f[0] for f in faps],
