@@ -37,6 +37,21 @@ def from_loop(view, loop, side):
     return pts
 
 
+_ACROSS, _UP = 0, 2  # the head frame's axes (its R's rows): across the face, depth, up
+
+
+def pupil_between_lids(R, pupil, upper, lower):
+    """A pupil with no eyeball part, moved across the face and in height to midway between its
+    lids' mid points (the fit and the openings land those on the eye itself; a pupil carried
+    with the template, or placed by proportions, can miss the eye by a tenth of its width on
+    another face); its depth is kept. Points in the input's axes, R the head frame's."""
+    R = np.asarray(R, dtype=np.float64)
+    mid = R @ (0.5 * (np.asarray(upper, dtype=np.float64) + np.asarray(lower, dtype=np.float64)))
+    q = R @ np.asarray(pupil, dtype=np.float64)
+    q[[_ACROSS, _UP]] = mid[[_ACROSS, _UP]]
+    return (R.T @ q).tolist()
+
+
 def _crease_height(view, x_e):
     """Height of the strongest horizontal (eyelid) crease near x_e in the eye band, or None:
     the sum over columns around x_e of the profile's concave curvature, per height."""

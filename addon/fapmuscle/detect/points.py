@@ -135,6 +135,7 @@ FIT_ONLY = frozenset({"4.1", "4.2", "4.3", "4.4", "4.5", "4.6"})
 # ridge then guides the fit, matched to the template's own ridge.
 RIDGE_FOUND = 0.5
 EYE_OPENINGS = ("3.1", "3.2", "3.7", "3.8", "3.11", "3.12")
+PUPIL_LIDS = {"3.5": ("3.1", "3.3"), "3.6": ("3.2", "3.4")}  # pupil: its upper, lower lid
 
 
 METHODS = ("auto", "rules", "fit")
@@ -171,6 +172,7 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
                 raise FapmuscleError("the rules could not read this face: try the fit")
             for p in rules["points"].values():  # nothing checked them: less sure
                 p["confidence"] = round(p["confidence"] * UNCHECKED_FACTOR, 3)
+            _pupils_between_lids(rules["points"], rules["frame"]["R"], fixed)
             return rules
     head = Head(vertices, polygons, forward, sockets.eyeballs(parts))
     frame = head.frame
@@ -199,7 +201,17 @@ def detect_feature_points(vertices, polygons, forward=None, parts=None, fixed=No
                 points[fdp] = dict(r, confidence=max(r["confidence"], p["confidence"]))
             else:
                 p["confidence"] = round(p["confidence"] * DISAGREE_FACTOR, 3)
+    _pupils_between_lids(points, frame["R"], fixed)
     return {"frame": _plain(frame), "points": points, "warnings": warnings, "fit": fit}
+
+
+def _pupils_between_lids(points, R, fixed):
+    """Each pupil on no eyeball part and not fixed, midway between its lids (eyes.py)."""
+    for fdp, (up, lo) in PUPIL_LIDS.items():
+        p = points.get(fdp)
+        if p and p["object"] == "skin" and fdp not in (fixed or {}) and up in points \
+                and lo in points:
+            p["co"] = eyes.pupil_between_lids(R, p["co"], points[up]["co"], points[lo]["co"])
 
 
 def _ridges(rules, fixed):

@@ -13,7 +13,7 @@ import numpy as np
 from .capture import FACE_VERTICES
 
 BUMPS = 12  # Gaussian bumps per side of the face
-BUMP_SIZE = 0.03  # standard deviation of a bump's displacement, of the head's extent per axis
+BUMP_SIZE = 0.01  # standard deviation of a bump's displacement, of the head's extent per axis
 BUMP_WIDTH = 0.35  # a bump's width, of the head's largest extent
 SCALE = 0.08  # the scale per axis is drawn from 1 +- this
 MIRROR = np.array([-1.0, 1.0, 1.0])  # x is across the face (Blender axes)
