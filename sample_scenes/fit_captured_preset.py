@@ -20,7 +20,7 @@ def _rounded(d):
     return {k: _rounded(v) if isinstance(v, dict) else round(v, DIGITS) for k, v in d.items()}
 
 
-def _task(data, left_out):
+def _task(data, left_out, guard):
     """The fit on all shapes (left_out None), or one leave-one-out fold."""
     from fapmuscle.calibration import Calibration, ict_model
     from fapmuscle.calibration.held_out import fold
@@ -28,11 +28,11 @@ def _task(data, left_out):
 
     model, targets = ict_model(data)
     if left_out is not None:
-        row = fold(model, targets, left_out)
+        row = fold(model, targets, left_out, guard)
         print(f"{row['name']} left out ({row['seconds']:.0f} s): defaults {row['defaults']}, "
               f"fitted {row['fitted']}", flush=True)
         return row
-    cal = Calibration(model, targets)
+    cal = Calibration(model, targets, guard=guard)
     drive(iter(cal.run()))
     print(f"fitted on all nine ({cal.result['seconds']:.0f} s)", flush=True)
     return cal.result
@@ -47,7 +47,7 @@ def _entry(rep):
             "errors": {t["name"]: _rounded({k: t[k] for k in
                                             ("before", "faps_fitted", "after", "coded_after")})
                        for t in rep["targets"]},
-            "seconds": rep["seconds"]}
+            "seconds": rep["seconds"], "guard": rep["guard"]}
 
 
 def _write(entry):
@@ -65,11 +65,13 @@ def main():
     p.add_argument("--data", type=Path, default=DATA)
     p.add_argument("--loo", action="store_true", help="also run leave-one-out (nine more fits)")
     p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--allow-trade", action="store_true",
+                   help="fit the total, letting some shapes get worse (Calibration guard off)")
     args = p.parse_args()
     tasks = [None] + (list(range(9)) if args.loo else [])
     entry, folds = None, {}
     with ProcessPoolExecutor(args.jobs) as pool:
-        futures = {pool.submit(_task, args.data, t): t for t in tasks}
+        futures = {pool.submit(_task, args.data, t, not args.allow_trade): t for t in tasks}
         for done in as_completed(futures):
             t, result = futures[done], done.result()
             if t is None:

@@ -71,7 +71,13 @@ def test_a_shape_the_rig_made_is_fitted_and_reported(rigged, tmp_path):
     (t,) = rep["targets"]
     assert t["name"] == "smile" and t["after"] < 0.5 * t["before"], t
     assert rep["regions"]["lips"]["muscle_gain"] > 1.0
+    assert rep["guard"] is True  # by default no target may get worse
     assert out.is_file()
+    traded = tmp_path / "traded.json"
+    r = fapmuscle("calibrate", d / "rig.blend", target, "--out", tmp_path / "traded.blend",
+                  "--json", traded, "--regions", "lips", "--allow-trade")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert json.loads(traded.read_text())["guard"] is False
 
 
 def test_a_target_with_other_vertices_exits_2_naming_it(rigged, tmp_path):

@@ -145,4 +145,7 @@ def summary_lines(report):
     lines = [f"{t['name']}: {t['before']:.3f} -> {t['after']:.3f}" for t in report["targets"]]
     lines.append(f"relative RMS error over the face area, before -> after "
                  f"({report['seconds']:.0f} s)")
+    if report.get("guard") and not report["fitted"]:
+        lines.append("no change of the constants made every target better: they stay (allow "
+                     "trade-offs to fit the total instead)")
     return lines

@@ -60,6 +60,10 @@ class FAPMUSCLE_OT_fit_shapes(modal_work.ModalWork, bpy.types.Operator):
                            description="The fitted constants are saved as this user preset")
     regions: StringProperty(name="Regions", default="",
                             description="Fit only these regions, comma separated (empty: all)")
+    allow_trade: BoolProperty(name="Allow Trade-offs", default=False,
+                              description="Let the constants make some targets worse to fit the "
+                                          "rest better (off: only as far as no target gets "
+                                          "worse)")
 
     @classmethod
     def poll(cls, context):
@@ -90,6 +94,7 @@ class FAPMUSCLE_OT_fit_shapes(modal_work.ModalWork, bpy.types.Operator):
             for item in self.shape_keys:
                 col.prop(item, "use", text=item.name)
         col.prop(self, "regions")
+        col.prop(self, "allow_trade")
         col.prop(self, "preset")
 
     # ------------------------------------------------------------ the fit
@@ -111,7 +116,8 @@ class FAPMUSCLE_OT_fit_shapes(modal_work.ModalWork, bpy.types.Operator):
                                  "built in")
         model = calibrate_run.model_of(self._obj)
         self._job = Calibration(model, self._targets(self._obj)(model),
-                                regions=calibrate_run.region_names(self.regions))
+                                regions=calibrate_run.region_names(self.regions),
+                                guard=not self.allow_trade)
         self._steps = self._job.run()
 
     def _finish(self, context):

@@ -18,10 +18,10 @@ def held_out_errors(model, regions, target):
             "fitted": relative_error(model.displacement(rig, faps), target)}
 
 
-def fold(model, targets, i):
+def fold(model, targets, i, guard=True):
     """Target i left out: {name, defaults: {coded, fitted}, fitted: {coded, fitted}, regions}."""
     name, target = targets[i]
-    cal = Calibration(model, targets[:i] + targets[i + 1:])
+    cal = Calibration(model, targets[:i] + targets[i + 1:], guard=guard)
     drive(iter(cal.run()))
     regions = cal.result["regions"]
     return {"name": name, "defaults": held_out_errors(model, model.regions, target),

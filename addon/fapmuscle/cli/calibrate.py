@@ -46,6 +46,9 @@ def add_arguments(p):
     p.add_argument("--face-vertices", type=int, metavar="N", help="the face area the error is "
                    "measured over: the first N vertices (default all; ICT's 9409 with --ict)")
     p.add_argument("--regions", metavar="NAMES", help="fit only these regions (a,b,...)")
+    p.add_argument("--allow-trade", action="store_true",
+                   help="let the constants make some targets worse to fit the rest better "
+                        "(default: only as far as no target gets worse)")
 
 
 def run(args):
@@ -79,4 +82,5 @@ def run(args):
                    ict=str(ict.resolve()) if ict else None,
                    shapes=[s.strip() for s in args.shapes.split(",")] if args.shapes else None,
                    face_vertices=args.face_vertices,
-                   regions=_regions(args.regions) if args.regions else None)
+                   regions=_regions(args.regions) if args.regions else None,
+                   allow_trade=args.allow_trade)

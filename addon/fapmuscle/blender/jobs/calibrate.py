@@ -21,7 +21,7 @@ def _rigged(path):
 
 
 def main(rig, targets, out, json_out=None, ict=None, shapes=None, face_vertices=None,
-         regions=None):
+         regions=None, allow_trade=False):
     obj = _rigged(rig)
     if ict and face_vertices is None:
         from ...realism.capture import FACE_VERTICES
@@ -33,7 +33,7 @@ def main(rig, targets, out, json_out=None, ict=None, shapes=None, face_vertices=
         found += calibrate_run.ict_targets(obj, model, ict, shapes)
     from ...calibration import Calibration
 
-    job = Calibration(model, found, regions=regions)
+    job = Calibration(model, found, regions=regions, guard=not allow_trade)
     shown = time.perf_counter()
     for frac, what in job.run():
         if time.perf_counter() - shown >= PROGRESS_SECONDS:
