@@ -51,7 +51,7 @@ bench: build
 	$(BUILD)/bake_bench
 	$(PY) native/bench/frame_vs_numpy.py 10000
 	$(PYPATH) $(PY) native/bench/preview_drag.py 200000
-	bin/fapmuscle realism
+	bin/fapmuscle realism --identities 8
 	env -u PYENV_VERSION -u PYTHONHOME PYTHONPATH=addon blender -b --factory-startup --python-exit-code 1 \
 	  --python native/bench/long_take_in_blender.py -- 100000 10 | grep BENCH
 
