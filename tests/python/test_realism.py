@@ -15,6 +15,7 @@ from fapmuscle.realism.coding import coded_faps, fap_values, point_displacements
 ROOT = Path(__file__).resolve().parents[2]
 BIN = ROOT / "bin" / "fapmuscle"
 SHAPES = 9  # expressions_dev.npz
+KIT_POINTS = 24  # fp_reference.json
 MODEL_BETTER_ELSEWHERE = 7  # of the nine shapes on another identity
 MAX_BASELINE = 2.0  # the warp overshoots between close points (measured up to 1.73: the blinks)
 
@@ -78,6 +79,17 @@ def test_another_identity_is_scored_on_the_same_shapes(report):
     assert other["identity"] == 1 and len(other["shapes"]) == SHAPES
     assert [s["faps"] != k["faps"] for s, k in zip(other["shapes"], report["shapes"])].count(True)
     assert other["model_better"] >= MODEL_BETTER_ELSEWHERE, other  # 9 of 9 measured
+
+
+def test_the_kits_points_alone_code_fewer_faps(ict, report):
+    from fapmuscle.realism import run_benchmark
+
+    given = run_benchmark(ict, coding="given")
+    assert report["coding"] == "rig" and given["coding"] == "given"
+    assert len(given["feature_points"]) == KIT_POINTS < len(report["feature_points"])
+    assert set(given["coded_faps"]) < set(report["coded_faps"])
+    assert not {"2.7", "8.5"} & set(report["feature_points"])  # the lips' sides are not used
+    assert given["model_better"] == SHAPES
 
 
 def test_an_identity_is_a_smooth_mirror_symmetric_warp():

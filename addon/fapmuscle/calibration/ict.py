@@ -4,7 +4,7 @@ the same face area, so a fit's "before" is the benchmark's figure."""
 
 import numpy as np
 
-from ..realism.benchmark import rig_points
+from ..realism.benchmark import coding_points, rig_points
 from ..realism.capture import FACE_VERTICES, load_capture
 from ..rigging import build_rig
 from .rig_model import RigModel
@@ -25,7 +25,7 @@ def ict_model(data_dir, regions=None):
     def build(regs):
         return build_rig(V, polys, points, settings={"regions": regs})
 
-    model = RigModel(rest=V, face=np.arange(FACE_VERTICES), points=capture.points,
+    model = RigModel(rest=V, face=np.arange(FACE_VERTICES), points=coding_points(capture, points),
                      regions=regions or default_regions(), build=build)
     targets = [(name, d[:FACE_VERTICES]) for name, d in zip(capture.names, capture.displacements)]
     return model, targets

@@ -1,6 +1,7 @@
 """The benchmark's run: rig ICT's head with its true feature points, pose it with the FAP values
 coded from each captured shape, and score it and the thin-plate baseline over the face area."""
 
+import dataclasses
 import statistics
 
 import numpy as np
@@ -10,6 +11,10 @@ from .baseline import back_anchors, thin_plate_warp
 from .capture import FACE_VERTICES, load_capture
 from .coding import coded_faps, fap_values, point_displacements
 from .identities import warped
+
+CODINGS = ("rig", "given")  # the FAPs coded from all the rig's skin points, or the kit's only
+CODING = "rig"
+LIP_SIDES = frozenset({"2.6", "2.7", "2.8", "2.9", "8.5", "8.6", "8.7", "8.8"})
 
 
 def relative_error(model, capture):
@@ -38,6 +43,21 @@ def rig_points(capture):
     return points
 
 
+def coding_points(capture, points, coding=CODING):
+    """FDP id -> [skin vertices] the FAPs are coded from: with "given" the kit's own points;
+    with "rig" also every point the rig found on a skin vertex (cheeks, nose, lids' sides, chin,
+    ears...), but the lips' sides, which the fit cannot place reliably where the lips touch in
+    the neutral (coded from them, jawOpen and the pucker got worse on every identity)."""
+    if coding not in CODINGS:
+        raise FapmuscleError(f"coding {coding!r}: use one of {', '.join(CODINGS)}")
+    out = {fdp: list(ids) for fdp, ids in capture.points.items()}
+    if coding == "rig":
+        for fdp, v in points.items():
+            if fdp not in out and isinstance(v, int) and fdp not in LIP_SIDES:
+                out[fdp] = [v]
+    return out
+
+
 def model_displacement(rig, capture, values):
     """(FACE_VERTICES, 3): the face area's displacement posed by `values` from the neutral."""
     V = capture.vertices
@@ -58,9 +78,10 @@ def _score_shape(rig, capture, faps, fapu, anchors, displacement):
             "faps": {int(i + 1): round(float(v), 1) for i, v in enumerate(values) if v}}
 
 
-def rigged_capture(data_dir, identity=0):
+def rigged_capture(data_dir, identity=0, coding=CODING):
     """(capture, rig, coded FAPs, FAPU): ICT's head (warped to another identity, identities.py)
-    rigged with its true feature points."""
+    rigged with its true feature points; the capture's points are those the FAPs are coded
+    from (coding_points)."""
     from ..core import _core
     from ..rigging import build_rig
 
@@ -68,14 +89,16 @@ def rigged_capture(data_dir, identity=0):
     points = rig_points(capture)
     positions = {k: capture.vertices[v] if isinstance(v, int) else v for k, v in points.items()}
     fapu = dict(_core.fapu_from_points(positions))
+    rig = build_rig(capture.vertices, capture.polygons, points)
+    capture = dataclasses.replace(capture, points=coding_points(capture, points, coding))
     faps = coded_faps(_core.fap_table(), capture.points)
-    return capture, build_rig(capture.vertices, capture.polygons, points), faps, fapu
+    return capture, rig, faps, fapu
 
 
-def run_benchmark(data_dir, identity=0):
+def run_benchmark(data_dir, identity=0, coding=CODING):
     """The report: per-shape and median relative errors of the model and the baseline, on the
     kit's head (identity 0) or another identity of it."""
-    capture, rig, faps, fapu = rigged_capture(data_dir, identity)
+    capture, rig, faps, fapu = rigged_capture(data_dir, identity, coding)
     anchors = back_anchors(capture.vertices)
     shapes = []
     for name, disp in zip(capture.names, capture.displacements):
@@ -85,6 +108,7 @@ def run_benchmark(data_dir, identity=0):
     return {
         "data": str(data_dir),
         "identity": identity,
+        "coding": coding,
         "face_vertices": FACE_VERTICES,
         "feature_points": sorted(capture.points),
         "coded_faps": [f[0] for f in faps],
