@@ -11,6 +11,7 @@
 #include "rig/muscle_edit.h"
 #include "rig/part_motion.h"
 #include "rig/virtual_threads.h"
+#include "rig/warm_start.h"
 
 namespace fapmuscle {
 
@@ -91,7 +92,7 @@ FaceRig::FaceRig(const MatX3& vertices, std::vector<std::vector<int>> polygons,
   }
   fold_ = FoldRelax(*topology_, rest_, polys_);
 
-  base_ = target_ = rest_;
+  target_ = rest_;
   frame_.x = frame_.prev_target = frame_.skin = rest_;
   trial_ = frame_;
   for (const RigPart& p : parts_) part_out_.push_back(p.rest);
@@ -104,6 +105,7 @@ void FaceRig::build_solver() {
   coupling_.build(fields_);
   if (!settings_.skin_solve) {
     solver_.reset();
+    moving_ = moving_skin(vertex_count(), fields_, dpa_, nullptr, moving_);
     return;
   }
   const int n = vertex_count();
@@ -138,6 +140,7 @@ void FaceRig::build_solver() {
   const std::vector<Thread> threads = virtual_threads(*topology_, rest_, direction);
   solver_ = std::make_unique<SkinSolver>(topology_, SkinMesh{rest_, polys_}, region_, reach,
                                          pinned_, threads, settings_.skin_settings());
+  moving_ = moving_skin(n, fields_, dpa_, solver_.get(), moving_);
 }
 
 void FaceRig::check_faps(const double* faps) const {
@@ -219,12 +222,11 @@ void FaceRig::take_off_jaw_carry(double* f) {
 }
 
 void FaceRig::pose_skin(const double* f, bool unlocked, bool cold, PoseState& st) {
-  base_ = rest_;
-  dpa_.jaw.apply(rest_, jaw_motion(dpa_, f), base_);
+  copy_rows(rest_, moving_, target_);  // then the DPA base, then the muscles' targets on it
+  dpa_.jaw.apply(rest_, jaw_motion(dpa_, f), target_);
   for (int s = 0; s < 2; ++s)
     dpa_.eye[s].apply_lids(fap_value(f, sided(kCloseTLEyelid, s)),
-                           fap_value(f, sided(kCloseBLEyelid, s)), rest_, base_);
-  target_ = base_;
+                           fap_value(f, sided(kCloseBLEyelid, s)), rest_, target_);
   muscle_targets_solve(fields_, coupling_, f, muscle_scratch_, target_);
 
   bool skin_moves = (dpa_.jaw.ok() && any_set(f, kJawFaps)) || any_set(f, kLidFaps);
@@ -238,19 +240,9 @@ void FaceRig::pose_skin(const double* f, bool unlocked, bool cold, PoseState& st
     // kWarmStartStep of the previous frame's own motion, as between frames of a track), start from
     // the previous solution moved by how the targets moved; after a jump, start from the targets,
     // so that a pose does not carry the previous pose's skin correction.
-    double step = 0, motion = 0;
-    const double* t = target_.data();
-    const double* tp = st.prev_target.data();
-    const double* r0 = rest_.data();
-    for (Eigen::Index i = 0; i < target_.size(); ++i) {
-      step = std::max(step, std::abs(t[i] - tp[i]));
-      motion = std::max(motion, std::abs(tp[i] - r0[i]));
-    }
-    if (!cold && step <= kWarmStartStep * motion)
-      st.x += target_ - st.prev_target;
-    else
-      st.x = target_;
-    st.prev_target = target_;
+    const TargetSteps moved = target_steps(target_, st.prev_target, rest_, moving_);
+    warm_start(target_, !cold && moved.step <= kWarmStartStep * moved.motion, moving_, st.x,
+               st.prev_target);
     st.report = solver_->solve(target_, st.x);
   } else {
     st.x = target_;

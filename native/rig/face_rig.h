@@ -34,6 +34,7 @@
 #include "rig/jaw_carry.h"
 #include "rig/lip_split.h"
 #include "rig/mesh_topology.h"
+#include "rig/moving_skin.h"
 #include "rig/muscle_placement.h"
 #include "rig/muscle_targets.h"
 #include "rig/rig_inputs.h"
@@ -155,7 +156,8 @@ class FaceRig {
   // Per-frame state and buffers (no allocation while evaluating a frame without folds).
   PoseState frame_;  ///< the last frame's
   PoseState trial_;  ///< saturation trials'
-  MatX3 base_, target_;
+  MatX3 target_;     ///< off rest only on moving_
+  RowRuns moving_;   ///< the skin a frame can move (moving_skin.h); it never shrinks
   std::vector<MatX3> part_out_;
   MuscleTargetsScratch muscle_scratch_;
   FrameFoldsScratch fold_scratch_;

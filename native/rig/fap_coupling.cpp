@@ -50,9 +50,10 @@ void FapCoupling::build(const std::vector<FapField>& fields) {
   }
 }
 
-void FapCoupling::scales(const double* value, const double* wide, const double* pair,
-                         double* scale) const {
-  std::vector<int> act;
+void FapCoupling::scales(const double* value, const double* wide, const double* pair, double* scale,
+                         FapCouplingScratch& scratch) const {
+  std::vector<int>& act = scratch.active;
+  act.clear();
   bool any_coupled = false;
   for (int j = 0; j < n_; ++j) {
     scale[j] = 1.0;
@@ -66,8 +67,10 @@ void FapCoupling::scales(const double* value, const double* wide, const double* 
   // Rows: the axes of each active feature point that its active FAPs command (an axis no FAP of
   // the point speaks for is free: the outer upper lip 8.1 has no push FAP, and holding it still
   // in depth would hold back push_t_lip at 2.2); columns: the active fields at their values.
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * m, m);
-  Eigen::VectorXd c = Eigen::VectorXd::Zero(3 * m);
+  Eigen::MatrixXd& A = scratch.a;
+  Eigen::VectorXd& c = scratch.c;
+  A.setZero(3 * m, m);
+  c.setZero(3 * m);
   for (int r = 0; r < m; ++r) {
     const int i = act[r];
     Vec3 commanded = Vec3::Zero();
@@ -84,14 +87,17 @@ void FapCoupling::scales(const double* value, const double* wide, const double* 
       if (point_[j] == point_[i]) c.segment<3>(3 * r) += value[j] * own_[j];  // they add
     }
   }
-  Eigen::MatrixXd M = A.transpose() * A;
-  Eigen::VectorXd rhs = A.transpose() * c;
+  Eigen::MatrixXd& M = scratch.normal;
+  Eigen::VectorXd& rhs = scratch.rhs;
+  M.noalias() = A.transpose() * A;
+  rhs.noalias() = A.transpose() * c;
   for (int k = 0; k < m; ++k) {
     const double d = damping * (value[act[k]] * own_[act[k]]).squaredNorm();
     M(k, k) += d;
     rhs(k) += d;
   }
-  const Eigen::VectorXd s = M.ldlt().solve(rhs);
+  scratch.s = scratch.ldlt.compute(M).solve(rhs);
+  const Eigen::VectorXd& s = scratch.s;
   for (int k = 0; k < m; ++k)
     scale[act[k]] = std::isfinite(s(k)) ? std::clamp(s(k), 0.0, max_scale) : 1.0;
 }

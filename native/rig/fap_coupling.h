@@ -5,11 +5,21 @@
 // alone does - while FAPs of the same feature point still add (FAP 6 and 12 at 2.4).
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <vector>
 
 #include "rig/muscle_placement.h"
 
 namespace fapmuscle {
+
+/// scales()' buffers, kept between frames: a frame with as many active fields as the last one
+/// allocates nothing.
+struct FapCouplingScratch {
+  std::vector<int> active;
+  Eigen::MatrixXd a, normal;
+  Eigen::VectorXd c, rhs, s;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+};
 
 class FapCoupling {
  public:
@@ -19,7 +29,8 @@ class FapCoupling {
   /// value: per field its value (FAPU; 0 = inactive); wide: per field the wide blend (0..1);
   /// pair: per field the blend into its paired fields (0..1).
   /// scale: out, per field the factor to apply to value (1 where nothing couples).
-  void scales(const double* value, const double* wide, const double* pair, double* scale) const;
+  void scales(const double* value, const double* wide, const double* pair, double* scale,
+              FapCouplingScratch& scratch) const;
 
   /// Regularisation toward scale 1 relative to each field's own motion: nearly coincident
   /// feature points share the motion evenly instead of cancelling large opposite scales.

@@ -1,6 +1,5 @@
 #include "rig/fold_relax.h"
 
-#include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -22,8 +21,6 @@ constexpr int kMaxUnknowns = 20000;
 constexpr double kDamping = 1e-6;
 // Below this the pull no longer keeps a whole free piece definite (the Laplacian's diagonal is 1).
 constexpr double kMinDamping = 1e-10;
-// Polygons whose rest area is below this times their longest edge squared are slivers.
-constexpr double kSliver = 0.01;
 
 /// Which positions lie within `radius` of some of the given vertices: a uniform grid of cells
 /// `radius` wide, so a query looks at the 27 cells around it.
@@ -63,28 +60,11 @@ class PointGrid {
   std::unordered_map<long long, std::vector<int>> cells_;
 };
 
-Eigen::RowVector3d newell(const MatX3& x, const std::vector<int>& poly) {
-  Eigen::RowVector3d a = Eigen::RowVector3d::Zero();
-  for (size_t i = 0; i < poly.size(); ++i)
-    a += x.row(poly[i]).cross(x.row(poly[(i + 1) % poly.size()]));
-  return a;
-}
-
 }  // namespace
 
 FoldRelax::FoldRelax(const MeshTopology& topology, const MatX3& rest,
                      const std::vector<std::vector<int>>& polys)
-    : topology_(&topology), rest_(&rest), polys_(&polys), rest_normal_(polys.size(), 3) {
-  for (size_t p = 0; p < polys.size(); ++p) {
-    rest_normal_.row(p) = newell(rest, polys[p]);
-    // A sliver (Candide-3 has some) has no meaningful normal: a tiny motion flips it unseen.
-    double longest = 0;
-    for (size_t i = 0; i < polys[p].size(); ++i)
-      longest = std::max(
-          longest,
-          (rest.row(polys[p][i]) - rest.row(polys[p][(i + 1) % polys[p].size()])).squaredNorm());
-    if (0.5 * rest_normal_.row(p).norm() < kSliver * longest) rest_normal_.row(p).setZero();
-  }
+    : topology_(&topology), rest_(&rest), polys_(&polys), check_(rest, polys) {
   double sum = 0;
   for (const auto& e : topology.edges()) sum += (rest.row(e[0]) - rest.row(e[1])).norm();
   edge_ = topology.edges().empty() ? 1.0 : sum / topology.edges().size();
@@ -92,10 +72,8 @@ FoldRelax::FoldRelax(const MeshTopology& topology, const MatX3& rest,
 
 std::vector<int> FoldRelax::folded(const MatX3& x) const {
   std::vector<int> out;
-  if (!polys_) return out;
-  for (size_t p = 0; p < polys_->size(); ++p)
-    if (!(newell(x, (*polys_)[p]).dot(rest_normal_.row(p)) >= 0))  // NaN skin counts as folded
-      out.push_back(static_cast<int>(p));
+  std::vector<double> moved2;
+  check_.folded(x, out, moved2);
   return out;
 }
 

@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "rig/fold_check.h"
 #include "rig/skin_solver.h"
 
 namespace fapmuscle {
@@ -32,6 +33,11 @@ class FoldRelax {
   /// Folded polygons of x: those whose normal turned by more than 90 degrees from the neutral
   /// (slivers, whose area is under 1% of their longest edge squared, are never counted).
   std::vector<int> folded(const MatX3& x) const;
+  /// The same into out, with scratch moved2 (FoldCheck::folded): no allocation once they are big
+  /// enough.
+  void folded(const MatX3& x, std::vector<int>& out, std::vector<double>& moved2) const {
+    check_.folded(x, out, moved2);
+  }
   /// Skin of x the frame leaves still: displaced by under 1% of its largest displacement (the
   /// other half of the face, the other lip), flags per vertex.
   std::vector<char> still(const MatX3& x) const;
@@ -51,7 +57,7 @@ class FoldRelax {
   const MeshTopology* topology_ = nullptr;
   const MatX3* rest_ = nullptr;
   const std::vector<std::vector<int>>* polys_ = nullptr;
-  MatX3 rest_normal_;  ///< per polygon (Newell, not normalised)
+  FoldCheck check_;
   double edge_ = 1.0;  ///< mean rest edge length
 };
 

@@ -16,7 +16,8 @@ constexpr double kFreeReach = 2.0;
 FoldReport relax_frame_folds(const FoldRelax& fold, const double* f,
                              const std::array<int, kNumFaps>& fap_vertex, int rounds, int rings,
                              bool unlocked, MatX3& skin, FrameFoldsScratch& scratch) {
-  std::vector<int> bad = fold.folded(skin);
+  std::vector<int>& bad = scratch.bad;
+  fold.folded(skin, bad, scratch.moved2);
   FoldReport report;
   report.found = report.left = static_cast<int>(bad.size());
   if (bad.empty() || rounds == 0) return report;
@@ -26,7 +27,7 @@ FoldReport relax_frame_folds(const FoldRelax& fold, const double* f,
     if (f[i] != 0.0 && fap_vertex[i] >= 0) scratch.fixed[fap_vertex[i]] = 1;
   // Still skin is judged once, on the frame as the skin solve left it.
   scratch.still = fold.still(skin);
-  report = fold.relax(skin, std::move(bad), scratch.fixed, scratch.still, rounds, rings);
+  report = fold.relax(skin, bad, scratch.fixed, scratch.still, rounds, rings);
   if (report.left == 0 || !unlocked) return report;
   // Past fold_locality of a FAP's range, skin the frame leaves still may move too: a point
   // driven through a neighbour that must stay (a lower lip raised through the upper one) folds

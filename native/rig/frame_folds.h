@@ -14,6 +14,8 @@ namespace fapmuscle {
 /// Per-frame buffers, kept between frames.
 struct FrameFoldsScratch {
   std::vector<char> fixed, still;
+  std::vector<int> bad;
+  std::vector<double> moved2;
 };
 
 /// Inputs: fold (the rig's FoldRelax), f the 68 low-level values, fap_vertex[i] the skin vertex

@@ -48,7 +48,7 @@ void muscle_targets_solve(const std::vector<FapField>& fields, const FapCoupling
                     : wide_blend(s.value[k] * field.unit, field.radius);
     s.pair[k] = pair_weight(field, f);
   }
-  coupling.scales(s.value.data(), s.wide.data(), s.pair.data(), s.scale.data());
+  coupling.scales(s.value.data(), s.wide.data(), s.pair.data(), s.scale.data(), s.coupling);
   for (size_t k = 0; k < nf; ++k) {
     const double value = s.value[k] * s.scale[k];
     if (value == 0.0) continue;

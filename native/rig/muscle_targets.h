@@ -13,6 +13,7 @@ namespace fapmuscle {
 /// Per-field buffers, kept between frames (no allocation per frame).
 struct MuscleTargetsScratch {
   std::vector<double> value, wide, scale, pair;
+  FapCouplingScratch coupling;
 };
 
 /// Inputs: fields, coupling (built from them), f the 68 low-level values (index i = FAP i+1).

@@ -105,6 +105,51 @@ void check_inputs(const SkinMesh& mesh, const Eigen::VectorXi& region,
   if (!(settings.free_radius >= 0)) fail("skin settings: free_radius must be >= 0");
 }
 
+// One vertex's share of the local step's right-hand side and gradient, held in registers while
+// consecutive terms touch it (springs are sorted by their first vertex, bends by their middle
+// one) and written back when the run ends: the same sums in the same order, without a store and
+// a reload per term.
+struct RunShare {
+  int v = -1;
+  double r0 = 0, r1 = 0, r2 = 0, g0 = 0, g1 = 0, g2 = 0;
+  void start(int u, double* rhs, double* grad) {
+    if (u == v) return;
+    finish(rhs, grad);
+    v = u;
+    const double *r = rhs + 3 * v, *g = grad + 3 * v;
+    r0 = r[0], r1 = r[1], r2 = r[2], g0 = g[0], g1 = g[1], g2 = g[2];
+  }
+  void finish(double* rhs, double* grad) {
+    if (v < 0) return;
+    double *r = rhs + 3 * v, *g = grad + 3 * v;
+    r[0] = r0, r[1] = r1, r[2] = r2, g[0] = g0, g[1] = g1, g[2] = g2;
+    v = -1;
+  }
+};
+
+// Below this length a term's direction is its rest one (the projection of a zero vector).
+constexpr double kTinyLength = 1e-300;
+
+// |(d0, d1, d2)| summed in the order Eigen's Vector3d::norm() sums it, so results do not change.
+inline double norm3(double d0, double d1, double d2) {
+  return std::sqrt((d0 * d0 + d1 * d1) + d2 * d2);
+}
+
+// A term's share of the local step at A p = d, |d| = len: w q (w r along d, or along the term's
+// rest direction where d vanishes) and its gradient w d - w q.
+struct TermShare {
+  double q0, q1, q2, g0, g1, g2;
+  TermShare(double w, double wr, double len, double d0, double d1, double d2, const Vec3& dir) {
+    if (len > kTinyLength) {
+      const double f = wr / len;
+      q0 = f * d0, q1 = f * d1, q2 = f * d2;
+    } else {
+      q0 = wr * dir[0], q1 = wr * dir[1], q2 = wr * dir[2];
+    }
+    g0 = w * d0 - q0, g1 = w * d1 - q1, g2 = w * d2 - q2;
+  }
+};
+
 int find_root(std::vector<int>& parent, int v) {
   while (parent[v] != v) v = parent[v] = parent[parent[v]];
   return v;
@@ -541,34 +586,39 @@ double SkinSolver::Impl::local_step(const double* y, Workspace& ws, double* jaco
     std::fill(ws.grad.begin(), ws.grad.end(), 0.0);
   }
   double energy = 0;
+  RunShare run;
   for (size_t k = 0; k < compact_springs.size(); ++k) {
     const CompactSpring& s = compact_springs[k];
     const double *ya = y + 3 * s.a, *yb = y + 3 * s.b;
-    const Vec3 d(ya[0] - yb[0], ya[1] - yb[1], ya[2] - yb[2]);
-    const double len = d.norm();
+    const double d0 = ya[0] - yb[0], d1 = ya[1] - yb[1], d2 = ya[2] - yb[2];
+    const double len = norm3(d0, d1, d2);
     energy += 0.5 * s.w * (len - s.r) * (len - s.r);
     if (!kFull) continue;
-    const Vec3 wq = len > 1e-300 ? Vec3((s.wr / len) * d) : Vec3(s.wr * spring_dir[k]);
-    const Vec3 g = s.w * d - wq;
-    double *ra = rhs + 3 * s.a, *rb = rhs + 3 * s.b, *ga = grad + 3 * s.a, *gb = grad + 3 * s.b;
-    for (int c = 0; c < 3; ++c) ra[c] += wq[c], rb[c] -= wq[c], ga[c] += g[c], gb[c] -= g[c];
+    const TermShare t(s.w, s.wr, len, d0, d1, d2, spring_dir[k]);
+    run.start(s.a, rhs, grad);
+    run.r0 += t.q0, run.r1 += t.q1, run.r2 += t.q2, run.g0 += t.g0, run.g1 += t.g1, run.g2 += t.g2;
+    double *rb = rhs + 3 * s.b, *gb = grad + 3 * s.b;
+    rb[0] -= t.q0, rb[1] -= t.q1, rb[2] -= t.q2, gb[0] -= t.g0, gb[1] -= t.g1, gb[2] -= t.g2;
   }
+  if (kFull) run.finish(rhs, grad);
   for (size_t k = 0; k < compact_bends.size(); ++k) {
     const CompactBend& b = compact_bends[k];
     const double *ya = y + 3 * b.a, *yb = y + 3 * b.b, *yc = y + 3 * b.c;
-    const Vec3 d(ya[0] - 2 * yb[0] + yc[0], ya[1] - 2 * yb[1] + yc[1], ya[2] - 2 * yb[2] + yc[2]);
-    const double len = d.norm();
+    const double d0 = ya[0] - 2 * yb[0] + yc[0], d1 = ya[1] - 2 * yb[1] + yc[1],
+                 d2 = ya[2] - 2 * yb[2] + yc[2];
+    const double len = norm3(d0, d1, d2);
     energy += 0.5 * b.w * (len - b.r) * (len - b.r);
     if (!kFull) continue;
-    const Vec3 wq = len > 1e-300 ? Vec3((b.wr / len) * d) : Vec3(b.wr * bend_dir[k]);
-    const Vec3 g = b.w * d - wq;
-    double *ra = rhs + 3 * b.a, *rb = rhs + 3 * b.b, *rc = rhs + 3 * b.c;
-    double *ga = grad + 3 * b.a, *gb = grad + 3 * b.b, *gc = grad + 3 * b.c;
-    for (int c = 0; c < 3; ++c) {
-      ra[c] += wq[c], rb[c] -= 2 * wq[c], rc[c] += wq[c];
-      ga[c] += g[c], gb[c] -= 2 * g[c], gc[c] += g[c];
-    }
+    const TermShare t(b.w, b.wr, len, d0, d1, d2, bend_dir[k]);
+    run.start(b.b, rhs, grad);
+    run.r0 -= 2 * t.q0, run.r1 -= 2 * t.q1, run.r2 -= 2 * t.q2;
+    run.g0 -= 2 * t.g0, run.g1 -= 2 * t.g1, run.g2 -= 2 * t.g2;
+    double *ra = rhs + 3 * b.a, *rc = rhs + 3 * b.c;
+    double *ga = grad + 3 * b.a, *gc = grad + 3 * b.c;
+    ra[0] += t.q0, ra[1] += t.q1, ra[2] += t.q2, rc[0] += t.q0, rc[1] += t.q1, rc[2] += t.q2;
+    ga[0] += t.g0, ga[1] += t.g1, ga[2] += t.g2, gc[0] += t.g0, gc[1] += t.g1, gc[2] += t.g2;
   }
+  if (kFull) run.finish(rhs, grad);
   // Data terms (pinned and held vertices sit at their targets: theirs are zero).
   double worst = 0;
   for (int i = 0; i < nf; ++i) {
