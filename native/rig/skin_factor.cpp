@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace fapmuscle::skin {
@@ -88,18 +89,115 @@ void Ldlt3::init(const Factor& ldlt) {
   for (int i = 0; i < n; ++i) perm_[i] = perm.size() == n ? perm[i] : i;
 
   const Eigen::SparseMatrix<double>& l = ldlt.matrixL().nestedExpression();
-  col_start_.assign(n + 1, 0);
-  row_.reserve(l.nonZeros());
-  value_.reserve(l.nonZeros());
+  // Column j's strictly lower rows, from Eigen's factor (rows ascending, the unit diagonal
+  // skipped).
+  std::vector<int> start(n + 1, 0), rows;
+  std::vector<double> values;
+  rows.reserve(l.nonZeros());
+  values.reserve(l.nonZeros());
   for (int j = 0; j < n; ++j) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
-      if (it.row() > j) {  // the unit diagonal is implicit
-        row_.push_back(static_cast<int>(it.row()));
-        value_.push_back(it.value());
+      if (it.row() > j) {
+        rows.push_back(static_cast<int>(it.row()));
+        values.push_back(it.value());
       }
-    col_start_[j + 1] = static_cast<int>(row_.size());
+    start[j + 1] = static_cast<int>(rows.size());
+  }
+  // Column j + 1 continues j's run when j's first row is j + 1 and j has one row more: then the
+  // rest of j's pattern is j + 1's (the elimination tree makes it a subset).
+  auto count = [&](int j) { return start[j + 1] - start[j]; };
+  super_col_.assign(1, 0);
+  for (int j = 0; j < n; ++j) {
+    const bool ends = j + 1 == n || count(j) == 0 || rows[start[j]] != j + 1 ||
+                      count(j) != count(j + 1) + 1 || j + 1 - super_col_.back() >= kMaxWidth;
+    if (ends) super_col_.push_back(j + 1);
+  }
+  const int ns = supernodes();
+  super_row_.assign(1, 0);
+  super_value_.assign(1, 0);
+  row_.clear();
+  value_.clear();
+  value_.reserve(values.size());
+  for (int s = 0; s < ns; ++s) {
+    const int c0 = super_col_[s], w = super_col_[s + 1] - c0;
+    for (int i = 0; i < w; ++i)  // the triangle: column c0 + i's rows c0 + i + 1 .. c0 + w - 1
+      for (int k = start[c0 + i]; k < start[c0 + i] + (w - 1 - i); ++k) value_.push_back(values[k]);
+    const int below = count(c0 + w - 1);  // rows below the run, shared by its columns
+    for (int r = 0; r < below; ++r) {
+      row_.push_back(rows[start[c0 + w - 1] + r]);
+      for (int i = 0; i < w; ++i) value_.push_back(values[start[c0 + i] + (w - 1 - i) + r]);
+    }
+    super_row_.push_back(static_cast<int>(row_.size()));
+    super_value_.push_back(static_cast<long>(value_.size()));
   }
 }
+
+namespace {
+
+constexpr int kDynamic = 0;  // a run width known at run time only
+
+// Forward substitution through one supernode of width W (kDynamic: w): its triangle, then each
+// row below it minus the run's share. v: the run's values; yc: its unknowns; [row, end): the
+// rows below it.
+template <int W>
+void forward_run(int w, const double* v, double* yc, double* y, const int* row, const int* end) {
+  if (W != kDynamic) w = W;
+  for (int i = 0; i < w; ++i) {
+    const double y0 = yc[3 * i], y1 = yc[3 * i + 1], y2 = yc[3 * i + 2];
+    for (int k = i + 1; k < w; ++k, ++v)
+      yc[3 * k] -= *v * y0, yc[3 * k + 1] -= *v * y1, yc[3 * k + 2] -= *v * y2;
+  }
+  for (; row < end; ++row, v += w) {
+    double s0 = 0, s1 = 0, s2 = 0;
+    for (int i = 0; i < w; ++i)
+      s0 += v[i] * yc[3 * i], s1 += v[i] * yc[3 * i + 1], s2 += v[i] * yc[3 * i + 2];
+    double* yr = y + 3 * *row;
+    yr[0] -= s0, yr[1] -= s1, yr[2] -= s2;
+  }
+}
+
+// Backward substitution through one supernode: the rows below it first (they are final), then
+// its triangle bottom up. sum: 3 w doubles of scratch.
+template <int W>
+void backward_run(int w, const double* tri, double* yc, const double* y, const int* row,
+                  const int* end, double* sum) {
+  if (W != kDynamic) w = W;
+  std::fill(sum, sum + 3 * w, 0.0);
+  for (const double* v = tri + w * (w - 1) / 2; row < end; ++row, v += w) {
+    const double* yr = y + 3 * *row;
+    const double r0 = yr[0], r1 = yr[1], r2 = yr[2];
+    for (int i = 0; i < w; ++i)
+      sum[3 * i] += v[i] * r0, sum[3 * i + 1] += v[i] * r1, sum[3 * i + 2] += v[i] * r2;
+  }
+  for (int i = w - 1; i >= 0; --i) {
+    const double* t = tri + i * (w - 1) - i * (i - 1) / 2;  // column i's rows i + 1 .. w - 1
+    double s0 = yc[3 * i] - sum[3 * i], s1 = yc[3 * i + 1] - sum[3 * i + 1],
+           s2 = yc[3 * i + 2] - sum[3 * i + 2];
+    for (int k = i + 1; k < w; ++k, ++t)
+      s0 -= *t * yc[3 * k], s1 -= *t * yc[3 * k + 1], s2 -= *t * yc[3 * k + 2];
+    yc[3 * i] = s0, yc[3 * i + 1] = s1, yc[3 * i + 2] = s2;
+  }
+}
+
+// Calls run(std::integral_constant<int, W>) with W = w for runs 1-4 columns wide (most are: their
+// loops get unrolled), else W = kDynamic.
+template <typename Run>
+void by_width(int w, Run&& run) {
+  switch (w) {
+    case 1:
+      return run(std::integral_constant<int, 1>{});
+    case 2:
+      return run(std::integral_constant<int, 2>{});
+    case 3:
+      return run(std::integral_constant<int, 3>{});
+    case 4:
+      return run(std::integral_constant<int, 4>{});
+    default:
+      return run(std::integral_constant<int, kDynamic>{});
+  }
+}
+
+}  // namespace
 
 void Ldlt3::solve_in_place(double* b, double* y) const {
   const int n = size();
@@ -108,36 +206,28 @@ void Ldlt3::solve_in_place(double* b, double* y) const {
     double* yi = y + 3 * perm_[i];
     yi[0] = b[3 * i], yi[1] = b[3 * i + 1], yi[2] = b[3 * i + 2];
   }
-  // L y' = y (column-oriented forward substitution)
-  for (int j = 0; j < n; ++j) {
-    const double y0 = y[3 * j], y1 = y[3 * j + 1], y2 = y[3 * j + 2];
-    for (int k = col_start_[j]; k < col_start_[j + 1]; ++k) {
-      double* yr = y + 3 * row_[k];
-      const double v = value_[k];
-      yr[0] -= v * y0, yr[1] -= v * y1, yr[2] -= v * y2;
-    }
+  // L y' = y.
+  const int ns = supernodes();
+  for (int s = 0; s < ns; ++s) {
+    const int c0 = super_col_[s], w = super_col_[s + 1] - c0;
+    const double* v = value_.data() + super_value_[s];
+    const int *row = row_.data() + super_row_[s], *end = row_.data() + super_row_[s + 1];
+    double* yc = y + 3 * c0;
+    by_width(w, [&](auto width) { forward_run<decltype(width)::value>(w, v, yc, y, row, end); });
   }
   for (int j = 0; j < n; ++j) {
-    const double s = diag_inv_[j];
-    y[3 * j] *= s, y[3 * j + 1] *= s, y[3 * j + 2] *= s;
+    const double d = diag_inv_[j];
+    y[3 * j] *= d, y[3 * j + 1] *= d, y[3 * j + 2] *= d;
   }
-  // L^T z = y (backward, dot products down each column; two sets of sums halve the add chain)
-  for (int j = n - 1; j >= 0; --j) {
-    double s0 = y[3 * j], s1 = y[3 * j + 1], s2 = y[3 * j + 2], t0 = 0, t1 = 0, t2 = 0;
-    int k = col_start_[j];
-    const int end = col_start_[j + 1];
-    for (; k + 1 < end; k += 2) {
-      const double *ya = y + 3 * row_[k], *yb = y + 3 * row_[k + 1];
-      const double va = value_[k], vb = value_[k + 1];
-      s0 -= va * ya[0], s1 -= va * ya[1], s2 -= va * ya[2];
-      t0 -= vb * yb[0], t1 -= vb * yb[1], t2 -= vb * yb[2];
-    }
-    if (k < end) {
-      const double* yr = y + 3 * row_[k];
-      const double v = value_[k];
-      s0 -= v * yr[0], s1 -= v * yr[1], s2 -= v * yr[2];
-    }
-    y[3 * j] = s0 + t0, y[3 * j + 1] = s1 + t1, y[3 * j + 2] = s2 + t2;
+  // L^T z = y, the runs in reverse.
+  double sum[3 * kMaxWidth];
+  for (int s = ns - 1; s >= 0; --s) {
+    const int c0 = super_col_[s], w = super_col_[s + 1] - c0;
+    const double* tri = value_.data() + super_value_[s];
+    const int *row = row_.data() + super_row_[s], *end = row_.data() + super_row_[s + 1];
+    double* yc = y + 3 * c0;
+    by_width(
+        w, [&](auto width) { backward_run<decltype(width)::value>(w, tri, yc, y, row, end, sum); });
   }
   // x = P^-1 z
   for (int i = 0; i < n; ++i) {

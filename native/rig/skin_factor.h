@@ -1,4 +1,5 @@
-// A sparse LDL^T factorisation (Eigen's simplicial one) solved for 3 interleaved right-hand sides.
+// A sparse LDL^T factorisation (Eigen's simplicial one) solved for 3 interleaved right-hand sides,
+// its factor stored by supernodes.
 #pragma once
 
 #include <Eigen/SparseCore>
@@ -8,6 +9,12 @@ namespace fapmuscle::skin {
 
 /// Factors a sparse SPD matrix once; solve_in_place() then solves K X = B for a #n by 3 row-major
 /// B in one pass over the factor (Eigen's own solve walks the factor once per column).
+///
+/// The factor is kept by fundamental supernodes: runs of consecutive columns whose patterns below
+/// the run are the same (the separators of a mesh, where most of the nonzeros are). A run's rows
+/// are stored once and its values as a dense block, so a solve reads 8 bytes and a fraction of an
+/// index per nonzero instead of 12, and each row's unknowns once per run instead of once per
+/// column: the solve is memory-bound on big meshes.
 class Ldlt3 {
  public:
   Ldlt3() = default;
@@ -23,6 +30,13 @@ class Ldlt3 {
 
   int size() const { return static_cast<int>(diag_inv_.size()); }
   long factor_nonzeros() const { return static_cast<long>(value_.size()); }
+  /// Columns per supernode at most: a longer run is split (its parts are runs too), so a run's
+  /// sums fit on the stack.
+  static constexpr int kMaxWidth = 32;
+  /// Supernodes (runs of columns) the factor is stored in.
+  int supernodes() const {
+    return super_col_.empty() ? 0 : static_cast<int>(super_col_.size()) - 1;
+  }
 
   /// b: size() x 3 row-major values in, solution out. scratch: at least 3 * size() doubles.
   void solve_in_place(double* b, double* scratch) const;
@@ -31,8 +45,13 @@ class Ldlt3 {
   template <typename Factor>
   void init(const Factor& ldlt);
 
-  std::vector<int> perm_;       // row i of K is row perm_[i] of the permuted system
-  std::vector<int> col_start_;  // strictly lower factor L, compressed columns
+  std::vector<int> perm_;  // row i of K is row perm_[i] of the permuted system
+  // The strictly lower factor L by supernodes s: columns [super_col_[s], super_col_[s + 1]), w of
+  // them; rows below the run row_[super_row_[s] .. super_row_[s + 1]); values from
+  // super_value_[s]: the run's own strictly lower triangle column by column, then the rows below
+  // it, w values each (row-major).
+  std::vector<int> super_col_, super_row_;
+  std::vector<long> super_value_;
   std::vector<int> row_;
   std::vector<double> value_;
   std::vector<double> diag_inv_;  // 1 / D

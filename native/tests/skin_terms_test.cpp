@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
+#include <cstdlib>
 #include <functional>
 #include <random>
 
@@ -102,6 +104,19 @@ TEST(SkinTerms, ProjectionIsTheNearestZeroEnergyPoint) {
   EXPECT_EQ(project_to_length(Vec3::Zero(), 2.0, Vec3::UnitY()), Vec3(0, 2, 0));
 }
 
+// f's solve of K X = b, b #n by 3.
+Eigen::MatrixXd solve3(const Ldlt3& f, const Eigen::MatrixXd& b) {
+  const int n = static_cast<int>(b.rows());
+  std::vector<double> x(3 * n), scratch(3 * n);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) x[3 * i + c] = b(i, c);
+  f.solve_in_place(x.data(), scratch.data());
+  Eigen::MatrixXd out(n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) out(i, c) = x[3 * i + c];
+  return out;
+}
+
 TEST(SkinFactor, ThreeColumnSolveMatchesEigen) {
   // A random sparse SPD matrix: a path Laplacian plus random couplings and a diagonal shift.
   const int n = 300;
@@ -122,17 +137,26 @@ TEST(SkinFactor, ThreeColumnSolveMatchesEigen) {
   Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 3);
   const Eigen::MatrixXd expected = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(k).solve(b);
   for (Ldlt3::Order order : {Ldlt3::Order::kAmd, Ldlt3::Order::kAsGiven, Ldlt3::Order::kSparser}) {
-    const Ldlt3 f(k, order);
-    std::vector<double> x(3 * n), scratch(3 * n);
-    for (int i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) x[3 * i + c] = b(i, c);
-    f.solve_in_place(x.data(), scratch.data());
-    for (int i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) EXPECT_NEAR(x[3 * i + c], expected(i, c), 1e-9) << i;
+    EXPECT_LT((solve3(Ldlt3(k, order), b) - expected).cwiseAbs().maxCoeff(), 1e-9);
   }
   Eigen::SparseMatrix<double> indefinite = k;
   indefinite.coeffRef(7, 7) = -50;
   EXPECT_THROW(Ldlt3{indefinite}, std::runtime_error);
+}
+
+TEST(SkinFactor, DenseFactorIsSplitIntoRunsOfAtMostMaxWidth) {
+  // A dense SPD matrix: its factor is one run of n columns, stored as runs of kMaxWidth and a rest.
+  const int n = 2 * Ldlt3::kMaxWidth + 6;
+  std::srand(3);
+  const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd dense = a.transpose() * a + n * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::SparseMatrix<double> k = dense.sparseView();
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 3);
+  const Eigen::MatrixXd expected = dense.llt().solve(b);
+  const Ldlt3 f(k, Ldlt3::Order::kAsGiven);
+  EXPECT_EQ(f.supernodes(), 3);
+  EXPECT_EQ(f.factor_nonzeros(), n * (n - 1) / 2);
+  EXPECT_LT((solve3(f, b) - expected).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 }  // namespace
