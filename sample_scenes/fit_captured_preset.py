@@ -1,10 +1,12 @@
 """Fit the built-in 'captured' preset on ICT-FaceKit's nine dev shapes and write its numbers to
-addon/fapmuscle/calibration/fitted_presets.json, the one place they live; with --loo, check it
-by leave-one-out too (fitted on eight, the ninth scored with the fitted and the default
+addon/fapmuscle/calibration/fitted_presets.json, the one place they live; with --loo, check the
+fit by leave-one-out too (fitted on eight, the ninth scored with the fitted and the default
 constants) and store that table beside it. The fits run in --jobs processes, and the file is
-written again as each ends.
+written again as each ends. The shipped preset is the fit with trade-offs allowed (the guarded
+fit on all nine changes no constant); docs/model.md has the leave-one-out of both.
 
-    PYTHONPATH=addon python3 sample_scenes/fit_captured_preset.py [--data DIR] [--loo]"""
+    PYTHONPATH=addon python3 sample_scenes/fit_captured_preset.py --allow-trade [--data DIR]
+    PYTHONPATH=addon python3 sample_scenes/fit_captured_preset.py --loo  # the guarded fit"""
 
 import argparse
 import json

@@ -27,7 +27,8 @@ BUILT_IN = {
 }
 # name -> description; the values are calibration.fitted_presets.values(name)
 FITTED = {
-    "captured": "Fitted by Fit to Shapes on ICT-FaceKit's nine captured dev shapes",
+    "captured": "Fitted by Fit to Shapes, trade-offs allowed, on ICT-FaceKit's nine captured dev "
+                "shapes: the mouth shapes and brows closer, jawOpen further",
 }
 BUILT_IN_NAMES = set(BUILT_IN) | set(FITTED)
 
