@@ -106,6 +106,7 @@ void FaceRig::build_solver() {
   if (!settings_.skin_solve) {
     solver_.reset();
     moving_ = moving_skin(vertex_count(), fields_, dpa_, nullptr, moving_);
+    fold_scope_ = fold_.scope(moving_);
     return;
   }
   const int n = vertex_count();
@@ -141,6 +142,7 @@ void FaceRig::build_solver() {
   solver_ = std::make_unique<SkinSolver>(topology_, SkinMesh{rest_, polys_}, region_, reach,
                                          pinned_, threads, settings_.skin_settings());
   moving_ = moving_skin(n, fields_, dpa_, solver_.get(), moving_);
+  fold_scope_ = fold_.scope(moving_);
 }
 
 void FaceRig::check_faps(const double* faps) const {
@@ -249,8 +251,8 @@ void FaceRig::pose_skin(const double* f, bool unlocked, bool cold, PoseState& st
     st.report = SolveReport{};
   }
   st.skin = st.x;
-  st.folds = relax_frame_folds(fold_, f, fap_vertex_, settings_.fold_rounds, settings_.fold_rings,
-                               unlocked, st.skin, fold_scratch_);
+  st.folds = relax_frame_folds(fold_, fold_scope_, f, fap_vertex_, settings_.fold_rounds,
+                               settings_.fold_rings, unlocked, st.skin, fold_scratch_);
 }
 
 bool FaceRig::folds_nothing(const double* f) {

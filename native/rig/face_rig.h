@@ -154,10 +154,11 @@ class FaceRig {
   std::array<int, kNumFaps> fap_vertex_;  ///< skin vertex of FAP i+1's feature point, or -1
 
   // Per-frame state and buffers (no allocation while evaluating a frame without folds).
-  PoseState frame_;  ///< the last frame's
-  PoseState trial_;  ///< saturation trials'
-  MatX3 target_;     ///< off rest only on moving_
-  RowRuns moving_;   ///< the skin a frame can move (moving_skin.h); it never shrinks
+  PoseState frame_;       ///< the last frame's
+  PoseState trial_;       ///< saturation trials'
+  MatX3 target_;          ///< off rest only on moving_
+  RowRuns moving_;        ///< the skin a frame can move (moving_skin.h); it never shrinks
+  FoldScope fold_scope_;  ///< where skin moving on moving_ can fold
   std::vector<MatX3> part_out_;
   MuscleTargetsScratch muscle_scratch_;
   FrameFoldsScratch fold_scratch_;

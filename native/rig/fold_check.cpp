@@ -78,24 +78,49 @@ bool FoldCheck::turned(const MatX3& x, int p) const {
   return !((s0 * n[0] + s1 * n[1]) + s2 * n[2] >= 0);  // NaN skin counts as folded
 }
 
-void FoldCheck::folded(const MatX3& x, std::vector<int>& out, std::vector<double>& moved2) const {
+FoldScope FoldCheck::scope(const RowRuns& moving) const {
+  FoldScope out;
+  if (!rest_) return out;
+  std::vector<char> moves(static_cast<size_t>(rest_->rows()), 0), corner(moves.size(), 0);
+  for (const RowRun& run : moving) std::fill(moves.begin() + run[0], moves.begin() + run[1], 1);
+  for (int p = 0; p < polygon_count(); ++p) {
+    bool touched = false;
+    for (int i = start_[p]; i < start_[p + 1]; ++i) touched = touched || moves[corner_[i]];
+    if (!touched) continue;
+    out.polygons.push_back(p);
+    for (int i = start_[p]; i < start_[p + 1]; ++i) corner[corner_[i]] = 1;
+  }
+  out.rows = row_runs(corner);
+  return out;
+}
+
+void FoldCheck::folded(const MatX3& x, std::vector<int>& out, std::vector<double>& moved2,
+                       const FoldScope* scope) const {
   out.clear();
   if (!rest_) return;
   const Eigen::Index n = x.rows();
   moved2.resize(static_cast<size_t>(n));
   const double* xp = x.data();
   const double* rp = rest_->data();
-  for (Eigen::Index v = 0; v < n; ++v) {
-    const double d0 = xp[3 * v] - rp[3 * v], d1 = xp[3 * v + 1] - rp[3 * v + 1],
-                 d2 = xp[3 * v + 2] - rp[3 * v + 2];
-    moved2[v] = d0 * d0 + d1 * d1 + d2 * d2;
-  }
-  const int count = polygon_count();
-  for (int p = 0; p < count; ++p) {
+  auto measure = [&](Eigen::Index begin, Eigen::Index end) {
+    for (Eigen::Index v = begin; v < end; ++v) {
+      const double d0 = xp[3 * v] - rp[3 * v], d1 = xp[3 * v + 1] - rp[3 * v + 1],
+                   d2 = xp[3 * v + 2] - rp[3 * v + 2];
+      moved2[v] = d0 * d0 + d1 * d1 + d2 * d2;
+    }
+  };
+  auto test = [&](int p) {
     const double safe2 = safe2_[p];
     bool still = true;  // false for NaN motion too
     for (int i = start_[p]; i < start_[p + 1]; ++i) still &= moved2[corner_[i]] <= safe2;
     if (!still && turned(x, p)) out.push_back(p);
+  };
+  if (scope) {
+    for (const RowRun& run : scope->rows) measure(run[0], run[1]);
+    for (int p : scope->polygons) test(p);
+  } else {
+    measure(0, n);
+    for (int p = 0; p < polygon_count(); ++p) test(p);
   }
 }
 

@@ -4,9 +4,16 @@
 
 #include <vector>
 
-#include "rig/skin_solver.h"
+#include "rig/row_runs.h"
 
 namespace fapmuscle {
+
+/// Where a frame whose skin moves only on given rows can fold: the polygons with a corner there,
+/// and the rows of their corners.
+struct FoldScope {
+  RowRuns rows;
+  std::vector<int> polygons;  ///< ascending
+};
 
 class FoldCheck {
  public:
@@ -16,8 +23,12 @@ class FoldCheck {
 
   /// The folded polygons of x, ascending, into out: those whose normal turned by more than 90
   /// degrees from the neutral one (slivers, of area under 1% of their longest edge squared, never;
-  /// NaN skin always). moved2: scratch, resized to #V.
-  void folded(const MatX3& x, std::vector<int>& out, std::vector<double>& moved2) const;
+  /// NaN skin always). moved2: scratch, resized to #V. scope (may be null): x is exactly at rest
+  /// but on the rows it was made for, so only its polygons are looked at.
+  void folded(const MatX3& x, std::vector<int>& out, std::vector<double>& moved2,
+              const FoldScope* scope = nullptr) const;
+  /// The scope of skin that moves only on the rows `moving`.
+  FoldScope scope(const RowRuns& moving) const;
 
   int polygon_count() const { return static_cast<int>(safe2_.size()); }
   const int* corners_begin(int p) const { return corner_.data() + start_[p]; }

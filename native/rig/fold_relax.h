@@ -35,9 +35,12 @@ class FoldRelax {
   std::vector<int> folded(const MatX3& x) const;
   /// The same into out, with scratch moved2 (FoldCheck::folded): no allocation once they are big
   /// enough.
-  void folded(const MatX3& x, std::vector<int>& out, std::vector<double>& moved2) const {
-    check_.folded(x, out, moved2);
+  void folded(const MatX3& x, std::vector<int>& out, std::vector<double>& moved2,
+              const FoldScope* scope = nullptr) const {
+    check_.folded(x, out, moved2, scope);
   }
+  /// FoldCheck::scope.
+  FoldScope scope(const RowRuns& moving) const { return check_.scope(moving); }
   /// Skin of x the frame leaves still: displaced by under 1% of its largest displacement (the
   /// other half of the face, the other lip), flags per vertex.
   std::vector<char> still(const MatX3& x) const;

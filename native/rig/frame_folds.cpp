@@ -13,11 +13,11 @@ constexpr double kFreeReach = 2.0;
 
 }  // namespace
 
-FoldReport relax_frame_folds(const FoldRelax& fold, const double* f,
+FoldReport relax_frame_folds(const FoldRelax& fold, const FoldScope& scope, const double* f,
                              const std::array<int, kNumFaps>& fap_vertex, int rounds, int rings,
                              bool unlocked, MatX3& skin, FrameFoldsScratch& scratch) {
   std::vector<int>& bad = scratch.bad;
-  fold.folded(skin, bad, scratch.moved2);
+  fold.folded(skin, bad, scratch.moved2, &scope);
   FoldReport report;
   report.found = report.left = static_cast<int>(bad.size());
   if (bad.empty() || rounds == 0) return report;

@@ -18,10 +18,11 @@ struct FrameFoldsScratch {
   std::vector<double> moved2;
 };
 
-/// Inputs: fold (the rig's FoldRelax), f the 68 low-level values, fap_vertex[i] the skin vertex
-/// of FAP i+1's feature point (or -1), rounds and rings (RigSettings::fold_rounds, fold_rings;
-/// rounds 0: only count), unlocked. In/out: skin #V by 3. Returns the folds found and left.
-FoldReport relax_frame_folds(const FoldRelax& fold, const double* f,
+/// Inputs: fold (the rig's FoldRelax), scope (where skin that moves only on the rig's moving rows
+/// can fold, fold_check.h), f the 68 low-level values, fap_vertex[i] the skin vertex of FAP i+1's
+/// feature point (or -1), rounds and rings (RigSettings::fold_rounds, fold_rings; rounds 0: only
+/// count), unlocked. In/out: skin #V by 3. Returns the folds found and left.
+FoldReport relax_frame_folds(const FoldRelax& fold, const FoldScope& scope, const double* f,
                              const std::array<int, kNumFaps>& fap_vertex, int rounds, int rings,
                              bool unlocked, MatX3& skin, FrameFoldsScratch& scratch);
 

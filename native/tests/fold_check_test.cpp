@@ -58,6 +58,28 @@ TEST(FoldCheck, FindsWhatTestingEveryPolygonFinds) {
   }
 }
 
+TEST(FoldCheck, AScopeFindsWhatTheWholeSkinFinds) {
+  // Skin moved only on some rows: the scope made for them looks at their polygons alone.
+  const SkinMesh m = grid(16, 12, 0.1);
+  const FoldCheck check(m.rest, m.polys);
+  const RowRuns moving = {{20, 45}, {60, 61}, {100, 130}};
+  const FoldScope scope = check.scope(moving);
+  EXPECT_LT(scope.polygons.size(), m.polys.size());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<int> whole, scoped;
+  std::vector<double> scratch;
+  for (int trial = 0; trial < 50; ++trial) {
+    MatX3 x = m.rest;
+    for (const RowRun& run : moving)
+      for (int v = run[0]; v < run[1]; ++v)
+        x.row(v) += 0.1 * (trial % 5) * Eigen::RowVector3d(u(rng), u(rng), u(rng));
+    check.folded(x, whole, scratch);
+    check.folded(x, scoped, scratch, &scope);
+    EXPECT_EQ(scoped, whole) << trial;
+  }
+}
+
 TEST(FoldCheck, NaNSkinCountsAsFolded) {
   const SkinMesh m = grid(4, 4);
   const FoldCheck check(m.rest, m.polys);
