@@ -197,9 +197,113 @@ void by_width(int w, Run&& run) {
   }
 }
 
+// The wide kernel: each row's three unknowns padded to four lanes, so that each multiply-add of
+// a row is one 256-bit AVX2 operation instead of three scalar ones. Its operations are the
+// portable kernel's in the same order (no fused multiply-adds), so both give the same bits.
+#if defined(__x86_64__) || defined(__i386__)
+#define FAPMUSCLE_WIDE __attribute__((target("avx2")))
+#else
+#define FAPMUSCLE_WIDE  // generic vector code: correct, with no speed promised
+#endif
+
+typedef double Row4 __attribute__((vector_size(32), aligned(8)));  // the scratch is 8-aligned
+
+template <int W>
+FAPMUSCLE_WIDE inline void forward_run4(int w, const double* v, Row4* yc, Row4* y, const int* row,
+                                        const int* end) {
+  if (W != kDynamic) w = W;
+  for (int i = 0; i < w; ++i) {
+    const Row4 yi = yc[i];
+    for (int k = i + 1; k < w; ++k, ++v) yc[k] -= *v * yi;
+  }
+  for (; row < end; ++row, v += w) {
+    Row4 s = v[0] * yc[0];
+    for (int i = 1; i < w; ++i) s += v[i] * yc[i];
+    y[*row] -= s;
+  }
+}
+
+template <int W>
+FAPMUSCLE_WIDE inline void backward_run4(int w, const double* tri, Row4* yc, const Row4* y,
+                                         const int* row, const int* end, Row4* sum) {
+  if (W != kDynamic) w = W;
+  for (int i = 0; i < w; ++i) sum[i] = Row4{0, 0, 0, 0};
+  for (const double* v = tri + w * (w - 1) / 2; row < end; ++row, v += w) {
+    const Row4 r = y[*row];
+    for (int i = 0; i < w; ++i) sum[i] += v[i] * r;
+  }
+  for (int i = w - 1; i >= 0; --i) {
+    const double* t = tri + i * (w - 1) - i * (i - 1) / 2;  // column i's rows i + 1 .. w - 1
+    Row4 s = yc[i] - sum[i];
+    for (int k = i + 1; k < w; ++k, ++t) s -= *t * yc[k];
+    yc[i] = s;
+  }
+}
+
+// by_width for the wide kernel: compiled for AVX2 too, so that its calls are inlined.
+template <typename Run>
+FAPMUSCLE_WIDE inline void wide_by_width(int w, Run&& run) {
+  switch (w) {
+    case 1:
+      return run(std::integral_constant<int, 1>{});
+    case 2:
+      return run(std::integral_constant<int, 2>{});
+    case 3:
+      return run(std::integral_constant<int, 3>{});
+    case 4:
+      return run(std::integral_constant<int, 4>{});
+    default:
+      return run(std::integral_constant<int, kDynamic>{});
+  }
+}
+
 }  // namespace
 
-void Ldlt3::solve_in_place(double* b, double* y) const {
+bool Ldlt3::wide_supported() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool supported = __builtin_cpu_supports("avx2");
+  return supported;
+#else
+  return false;
+#endif
+}
+
+FAPMUSCLE_WIDE void Ldlt3::solve_wide(double* b, double* scratch) const {
+  const int n = size(), ns = supernodes();
+  Row4* y = reinterpret_cast<Row4*>(scratch);
+  for (int i = 0; i < n; ++i) y[perm_[i]] = Row4{b[3 * i], b[3 * i + 1], b[3 * i + 2], 0};
+  for (int s = 0; s < ns; ++s) {
+    const int c0 = super_col_[s], w = super_col_[s + 1] - c0;
+    const double* v = value_.data() + super_value_[s];
+    const int *row = row_.data() + super_row_[s], *end = row_.data() + super_row_[s + 1];
+    wide_by_width(w, [&](auto width) FAPMUSCLE_WIDE {
+      forward_run4<decltype(width)::value>(w, v, y + c0, y, row, end);
+    });
+  }
+  for (int j = 0; j < n; ++j) y[j] *= diag_inv_[j];
+  Row4 sum[kMaxWidth];
+  for (int s = ns - 1; s >= 0; --s) {
+    const int c0 = super_col_[s], w = super_col_[s + 1] - c0;
+    const double* tri = value_.data() + super_value_[s];
+    const int *row = row_.data() + super_row_[s], *end = row_.data() + super_row_[s + 1];
+    wide_by_width(w, [&](auto width) FAPMUSCLE_WIDE {
+      backward_run4<decltype(width)::value>(w, tri, y + c0, y, row, end, sum);
+    });
+  }
+  for (int i = 0; i < n; ++i) {
+    const Row4 yi = y[perm_[i]];
+    b[3 * i] = yi[0], b[3 * i + 1] = yi[1], b[3 * i + 2] = yi[2];
+  }
+}
+
+void Ldlt3::solve_in_place(double* b, double* scratch, Kernel kernel) const {
+  if (kernel == Kernel::kWide || (kernel == Kernel::kAuto && wide_supported()))
+    solve_wide(b, scratch);
+  else
+    solve_portable(b, scratch);
+}
+
+void Ldlt3::solve_portable(double* b, double* y) const {
   const int n = size();
   // y = P b
   for (int i = 0; i < n; ++i) {

@@ -38,12 +38,25 @@ class Ldlt3 {
     return super_col_.empty() ? 0 : static_cast<int>(super_col_.size()) - 1;
   }
 
-  /// b: size() x 3 row-major values in, solution out. scratch: at least 3 * size() doubles.
-  void solve_in_place(double* b, double* scratch) const;
+  /// How a solve runs. Both kernels give the same bits; kWide is about twice as fast.
+  enum class Kernel {
+    kAuto,      ///< kWide where the CPU has AVX2, else kPortable
+    kPortable,  ///< three scalar lanes per row, any x86-64 (or other) CPU
+    kWide,      ///< each row padded to four lanes, one AVX2 operation per multiply-add
+  };
+  /// Does this CPU run Kernel::kWide?
+  static bool wide_supported();
+
+  /// b: size() x 3 row-major values in, solution out. scratch: at least kScratchPerRow * size()
+  /// doubles. kernel kWide needs wide_supported().
+  void solve_in_place(double* b, double* scratch, Kernel kernel = Kernel::kAuto) const;
+  static constexpr int kScratchPerRow = 4;
 
  private:
   template <typename Factor>
   void init(const Factor& ldlt);
+  void solve_portable(double* b, double* y) const;
+  void solve_wide(double* b, double* y) const;
 
   std::vector<int> perm_;  // row i of K is row perm_[i] of the permuted system
   // The strictly lower factor L by supernodes s: columns [super_col_[s], super_col_[s + 1]), w of

@@ -687,7 +687,7 @@ SolveReport SkinSolver::solve(const Eigen::Ref<const MatX3>& target, Eigen::Ref<
   ws.grad.resize(3 * nc);
   ws.base.resize(3 * nf);
   ws.t.resize(3 * nf);
-  ws.scratch.resize(3 * nf);
+  ws.scratch.resize(skin::Ldlt3::kScratchPerRow * nf);
   ws.y.resize(3 * nc);
   double* y = ws.y.data();
   for (int c = 0; c < nc; ++c) {

@@ -105,12 +105,13 @@ TEST(SkinTerms, ProjectionIsTheNearestZeroEnergyPoint) {
 }
 
 // f's solve of K X = b, b #n by 3.
-Eigen::MatrixXd solve3(const Ldlt3& f, const Eigen::MatrixXd& b) {
+Eigen::MatrixXd solve3(const Ldlt3& f, const Eigen::MatrixXd& b,
+                       Ldlt3::Kernel kernel = Ldlt3::Kernel::kAuto) {
   const int n = static_cast<int>(b.rows());
-  std::vector<double> x(3 * n), scratch(3 * n);
+  std::vector<double> x(3 * n), scratch(Ldlt3::kScratchPerRow * n);
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) x[3 * i + c] = b(i, c);
-  f.solve_in_place(x.data(), scratch.data());
+  f.solve_in_place(x.data(), scratch.data(), kernel);
   Eigen::MatrixXd out(n, 3);
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) out(i, c) = x[3 * i + c];
@@ -142,6 +143,29 @@ TEST(SkinFactor, ThreeColumnSolveMatchesEigen) {
   Eigen::SparseMatrix<double> indefinite = k;
   indefinite.coeffRef(7, 7) = -50;
   EXPECT_THROW(Ldlt3{indefinite}, std::runtime_error);
+}
+
+TEST(SkinFactor, BothKernelsGiveTheSameBits) {
+  if (!Ldlt3::wide_supported()) GTEST_SKIP() << "this CPU has no AVX2: the wide kernel cannot run";
+  // A grid's stiffness: runs of every width, 1-4 (unrolled) and wider.
+  const int side = 40, n = side * side;
+  std::vector<Eigen::Triplet<double>> t;
+  auto spring = [&](int a, int b, double w) {
+    t.emplace_back(a, a, w), t.emplace_back(b, b, w), t.emplace_back(a, b, -w),
+        t.emplace_back(b, a, -w);
+  };
+  for (int v = 0; v < n; ++v) {
+    t.emplace_back(v, v, 1e-3);
+    if (v % side + 1 < side) spring(v, v + 1, 1.0 + 0.1 * (v % 7));
+    if (v + side < n) spring(v, v + side, 1.0 + 0.1 * (v % 5));
+  }
+  Eigen::SparseMatrix<double> k(n, n);
+  k.setFromTriplets(t.begin(), t.end());
+  const Ldlt3 f(k);
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 3);
+  const Eigen::MatrixXd portable = solve3(f, b, Ldlt3::Kernel::kPortable);
+  EXPECT_EQ(portable, solve3(f, b, Ldlt3::Kernel::kWide));
+  EXPECT_LT((k * portable - b).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(SkinFactor, DenseFactorIsSplitIntoRunsOfAtMostMaxWidth) {
