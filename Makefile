@@ -48,6 +48,7 @@ bench: build
 	$(PYPATH) $(PY) native/bench/frame_bench_heads.py $(BUILD)/bench_heads 10000 100000
 	FAPMUSCLE_BENCH_HEADS=$(BUILD)/bench_heads $(BUILD)/frame_bench
 	$(BUILD)/skin_bench
+	$(BUILD)/factor_bench
 	$(BUILD)/bake_bench
 	$(PY) native/bench/frame_vs_numpy.py 10000
 	$(PYPATH) $(PY) native/bench/preview_drag.py 200000
