@@ -11,6 +11,7 @@
 #include "rig/high_level.h"
 #include "rig/muscle_placement.h"
 #include "rig/polygon_check.h"
+#include "rig/skin_factor.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -323,6 +324,8 @@ void bind_frame_constants(py::module_& m) {
         "Share (0..1) of a FAP's wide field at a displacement `amount` for a field of radius R");
   m.attr("COUPLING_DAMPING") = FapCoupling{}.damping;
   m.attr("COUPLING_MAX_SCALE") = FapCoupling{}.max_scale;
+  // Which kernel the skin's global step runs on this CPU (both give the same bits).
+  m.attr("SOLVE_KERNEL") = skin::Ldlt3::wide_supported() ? "wide (AVX2)" : "portable";
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ def test_keys_and_numbers(with_peers):
         assert r[key] > 0, key
     assert set(r["expression_frames_ms"]) == {"joy_viseme_10", "surprise"}
     assert r["repeats"] == 3
+    assert r["solve_kernel"] in ("wide (AVX2)", "portable")
     assert r["ratio"] == pytest.approx(r["numpy_ms"] / r["core_same_ms"])
     assert r["scipy_ratio"] == pytest.approx(r["scipy_ms"] / r["core_same_ms"])
 

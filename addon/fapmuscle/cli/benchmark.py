@@ -4,7 +4,8 @@ bin/fapmuscle bench --vertices N [--no-numpy] [--repeats K] --json
 
 Prints one JSON object (ms are median wall ms per frame over K frames, `*_cpu_ms` the process CPU
 time beside them):
-- `vertices`; `core_ms`: the full frame, every low-level FAP at 10% then 9% of its range with a
+- `vertices`; `solve_kernel`: the skin solve's kernel on this CPU ("wide (AVX2)" or "portable");
+  `core_ms`: the full frame, every low-level FAP at 10% then 9% of its range with a
   viseme blend and joy, default settings, warm-started frame to frame; `build_ms`;
 - `expression_ms`: joy with viseme 10 at full weight, and surprise, each solved cold from neutral
   (`expression_frames_ms` has each);
@@ -70,7 +71,8 @@ def expression_frames(core):
 
 
 def time_core(core, head, repeats):
-    out = {"vertices": int(len(head.skin_vertices)), "repeats": int(repeats)}
+    out = {"vertices": int(len(head.skin_vertices)), "repeats": int(repeats),
+           "solve_kernel": core.SOLVE_KERNEL}
     w0, c0 = time.perf_counter(), time.process_time()
     rig = core.FaceRig(head.skin_vertices, head.skin_polygons, head.feature_points,
                        regions=head.regions, parts=head.parts)
