@@ -89,7 +89,18 @@ void FapCoupling::scales(const double* value, const double* wide, const double* 
   }
   Eigen::MatrixXd& M = scratch.normal;
   Eigen::VectorXd& rhs = scratch.rhs;
-  M.noalias() = A.transpose() * A;
+  // M = A^T A as a sum of the rows' outer products over their nonzeros alone (a field reaches few
+  // other points): each entry gets its terms in row order, as the dense product sums them.
+  std::vector<int>& cols = scratch.nonzero_cols;
+  M.setZero(m, m);
+  for (int p = 0; p < 3 * m; ++p) {
+    cols.clear();
+    for (int k = 0; k < m; ++k)
+      if (A(p, k) != 0.0) cols.push_back(k);
+    for (size_t i = 0; i < cols.size(); ++i)
+      for (size_t j = 0; j <= i; ++j) M(cols[i], cols[j]) += A(p, cols[i]) * A(p, cols[j]);
+  }
+  M.triangularView<Eigen::StrictlyUpper>() = M.transpose();
   rhs.noalias() = A.transpose() * c;
   for (int k = 0; k < m; ++k) {
     const double d = damping * (value[act[k]] * own_[act[k]]).squaredNorm();

@@ -16,6 +16,7 @@ namespace fapmuscle {
 /// allocates nothing.
 struct FapCouplingScratch {
   std::vector<int> active;
+  std::vector<int> nonzero_cols;  // of one row of a
   Eigen::MatrixXd a, normal;
   Eigen::VectorXd c, rhs, s;
   Eigen::LDLT<Eigen::MatrixXd> ldlt;
