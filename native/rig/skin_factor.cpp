@@ -206,7 +206,8 @@ void by_width(int w, Run&& run) {
 #define FAPMUSCLE_WIDE  // generic vector code: correct, with no speed promised
 #endif
 
-typedef double Row4 __attribute__((vector_size(32), aligned(8)));  // the scratch is 8-aligned
+// 8-byte aligned, as the scratch is; may_alias: the scratch is a buffer of doubles.
+typedef double Row4 __attribute__((vector_size(32), aligned(8), may_alias));
 
 template <int W>
 FAPMUSCLE_WIDE inline void forward_run4(int w, const double* v, Row4* yc, Row4* y, const int* row,
